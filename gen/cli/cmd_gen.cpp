@@ -1,0 +1,11 @@
+// Placeholder until the subcommand is written: it refuses to run.
+#include <stdexcept>
+
+#include "cli/commands.hpp"
+
+namespace boomtab::cli {
+void add_gen(CLI::App& app) {
+  auto* sub = app.add_subcommand("gen", "(not yet available)");
+  sub->callback([] { throw std::runtime_error("gen: not yet available in this build"); });
+}
+}  // namespace boomtab::cli

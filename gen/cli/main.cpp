@@ -1,0 +1,34 @@
+// boomtab: mass properties of spinning spacecraft with radial wire booms.
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"boomtab: mass properties, tables and break location for spinning "
+               "spacecraft with radial wire booms"};
+  app.require_subcommand(1);
+  boomtab::cli::add_solve(app);
+  boomtab::cli::add_sweep(app);
+  boomtab::cli::add_calibrate(app);
+  boomtab::cli::add_report(app);
+  boomtab::cli::add_bench(app);
+  boomtab::cli::add_plots(app);
+  boomtab::cli::add_gen(app);
+  boomtab::cli::add_inspect(app);
+  boomtab::cli::add_eval(app);
+  boomtab::cli::add_invert(app);
+  boomtab::cli::add_locate(app);
+  boomtab::cli::add_synth(app);
+  boomtab::cli::add_diagnose(app);
+  boomtab::cli::add_validate(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "boomtab: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
