@@ -1,0 +1,151 @@
+/* Forward evaluation: boom state -> mass properties.  Every quantity is
+ * carried in pair-grid order (tx, ty, cm[3], J[6]) so the one-boom, the
+ * two-boom and the intact cases combine by plain addition. */
+#include <math.h>
+
+#include "bt_internal.h"
+
+#define NV BT_PQ_COUNT
+static const double rad2deg = 57.295779513082320876798154814105;
+
+static int table_ok(const bt_table *t) {
+  return t != NULL && t->loaded == BT_TABLE_LOADED && t->bytes != NULL;
+}
+
+void bt_state_init(bt_state *s, uint32_t n_booms) {
+  uint32_t k;
+  if (s == NULL) return;
+  s->n_booms = n_booms;
+  s->ref_boom = 0;
+  for (k = 0; k < BT_MAX_BOOMS; k++) {
+    s->boom[k].fraction = 1.0;
+    s->boom[k].mode = BT_MODE_SEVERED;
+  }
+}
+
+int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity,
+                  double x_m, double *y, double *dy) {
+  const bt_boom_view *b;
+  bt_seg s;
+  double yy, dd;
+  if (!t || !y || !dy) return BT_E_NULL;
+  if (!table_ok(t)) return BT_E_NOT_LOADED;
+  if (boom >= t->boom_count) return BT_E_BOOM_INDEX;
+  if (mode < 0 || mode >= BT_MODE_COUNT) return BT_E_MODE;
+  if (quantity < 0 || quantity >= BT_Q_COUNT) return BT_E_RANGE;
+  if (!isfinite(x_m)) return BT_E_INPUT_NONFINITE;
+  b = &t->boom[boom];
+  s = bt_find_seg(t->bytes + b->knots_offset, b->n_knots, x_m);
+  bt_curve_on_seg(t, b, mode, quantity, &s, &yy, &dd);
+  *y = yy;
+  *dy = dd;
+  return BT_OK;
+}
+
+static void intact_values(const bt_table *t, double v[NV]) {
+  int i;
+  v[0] = t->intact_tilt[0];
+  v[1] = t->intact_tilt[1];
+  for (i = 0; i < 3; i++) v[2 + i] = t->intact_cm_m[i];
+  for (i = 0; i < 6; i++) v[5 + i] = t->intact_inertia[i];
+}
+
+/* Boom k's curves at X; its tilt (tau1, tau2) about its own frame becomes
+ * OCS tilt: m ~ tau1 u + tau2 v + z, with u, v horizontal, so m_z = 1. */
+static bt_seg boom_values(const bt_table *t, uint32_t k, int mode, double x,
+                          double v[NV]) {
+  const bt_boom_view *b = &t->boom[k];
+  bt_seg s = bt_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
+  double tau1, tau2, d;
+  int q;
+  bt_curve_on_seg(t, b, mode, BT_Q_TAU1, &s, &tau1, &d);
+  bt_curve_on_seg(t, b, mode, BT_Q_TAU2, &s, &tau2, &d);
+  v[0] = tau1 * b->u[0] + tau2 * b->v[0];
+  v[1] = tau1 * b->u[1] + tau2 * b->v[1];
+  for (q = BT_Q_CMX; q < BT_Q_COUNT; q++) bt_curve_on_seg(t, b, mode, q, &s, &v[q - 1], &d);
+  return s;
+}
+
+static int check_state(const bt_table *t, const bt_state *s, uint32_t idx[2],
+                       uint32_t *n_short) {
+  uint32_t k, n = 0;
+  if (s->n_booms != t->boom_count) return BT_E_BOOM_COUNT;
+  if (s->ref_boom >= t->boom_count) return BT_E_BOOM_INDEX;
+  for (k = 0; k < t->boom_count; k++) {
+    double f = s->boom[k].fraction;
+    if (!isfinite(f)) return BT_E_INPUT_NONFINITE;
+    if (f < 0.0 || f > 1.0) return BT_E_FRACTION;
+    if (s->boom[k].mode != BT_MODE_SEVERED && s->boom[k].mode != BT_MODE_UNDEPLOYED)
+      return BT_E_MODE;
+    if (f < 1.0) {
+      if (n < 2) idx[n] = k;
+      n++;
+    }
+  }
+  *n_short = n;
+  return n > 2 ? BT_E_UNSUPPORTED : BT_OK;
+}
+
+static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx[2],
+                        double v[NV]) {
+  uint32_t i = idx[0], j = idx[1], p;
+  int mi = s->boom[i].mode, mj = s->boom[j].mode, q;
+  double xi = s->boom[i].fraction * t->boom[i].length_m;
+  double xj = s->boom[j].fraction * t->boom[j].length_m;
+  double vi[NV], vj[NV], v0[NV];
+  const bt_pair_view *pv = NULL;
+  bt_seg si, sj;
+  for (p = 0; p < t->pair_count; p++) {
+    const bt_pair_view *c = &t->pair[p];
+    if (c->boom_i == i && c->boom_j == j && c->mode_i == (uint32_t)mi &&
+        c->mode_j == (uint32_t)mj) { pv = c; break; }
+  }
+  if (pv == NULL) return BT_E_NO_PAIR_GRID;
+  boom_values(t, i, mi, xi, vi);
+  boom_values(t, j, mj, xj, vj);
+  intact_values(t, v0);
+  si = bt_find_seg(t->bytes + pv->xi_offset, pv->n_i, xi);
+  sj = bt_find_seg(t->bytes + pv->xj_offset, pv->n_j, xj);
+  for (q = 0; q < NV; q++) v[q] = vi[q] + vj[q] - v0[q] + bt_pair_term(t, pv, q, &si, &sj);
+  return BT_OK;
+}
+
+int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out) {
+  double v[NV], m[3], n, J[3][3], w[3], ax[3][3];
+  uint32_t idx[2] = {0, 0}, n_short = 0;
+  const bt_boom_view *r;
+  int rc, i;
+  if (!t || !s || !out) return BT_E_NULL;
+  if (!table_ok(t)) return BT_E_NOT_LOADED;
+  if ((rc = check_state(t, s, idx, &n_short)) != BT_OK) return rc;
+  if (n_short == 0) intact_values(t, v);
+  else if (n_short == 1)
+    (void)boom_values(t, idx[0], s->boom[idx[0]].mode,
+                      s->boom[idx[0]].fraction * t->boom[idx[0]].length_m, v);
+  else if ((rc = combine_pair(t, s, idx, v)) != BT_OK) return rc;
+
+  n = sqrt(v[0] * v[0] + v[1] * v[1] + 1.0);
+  if (!isfinite(n)) return BT_E_DEGENERATE;
+  m[0] = v[0] / n; m[1] = v[1] / n; m[2] = 1.0 / n;
+  J[0][0] = v[5]; J[1][1] = v[6]; J[2][2] = v[7];
+  J[0][1] = J[1][0] = v[8];
+  J[0][2] = J[2][0] = v[9];
+  J[1][2] = J[2][1] = v[10];
+  if ((rc = bt_eigen_sym3((const double(*)[3])J, w, ax)) != BT_OK)
+    return rc == BT_E_INPUT_NONFINITE ? BT_E_DEGENERATE : rc;
+  r = &t->boom[s->ref_boom];
+  for (i = 0; i < 3; i++) {
+    int j;
+    out->cm_m[i] = v[2 + i];
+    out->mpa[i] = m[i];
+    out->principal_moments[i] = w[i];
+    for (j = 0; j < 3; j++) {
+      out->inertia[i][j] = J[i][j];
+      out->principal_axes[i][j] = ax[i][j];
+    }
+  }
+  out->phi1_deg = rad2deg * atan2(m[0] * r->u[0] + m[1] * r->u[1], m[2]);
+  out->phi2_deg = rad2deg * atan2(m[0] * r->v[0] + m[1] * r->v[1], m[2]);
+  out->n_shortened = n_short;
+  return BT_OK;
+}
