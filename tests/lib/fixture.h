@@ -41,14 +41,14 @@ static const fx_spec fx_default = {4, 9, 3, 1};
 static const double fx_cm0[3] = {0.005, 0.002, 0.70};
 static const double fx_j0[6] = {1200.0, 1300.0, 1900.0, -2.0, 3.0, -1.5};
 
-static void fx_attachment(uint32_t b, uint32_t n_booms, double a[3]) {
+static inline void fx_attachment(uint32_t b, uint32_t n_booms, double a[3]) {
   double th = (-30.0 + 360.0 / (double)n_booms * (double)b) * 3.14159265358979323846 / 180.0;
   a[0] = 1.597 * cos(th);
   a[1] = 1.597 * sin(th);
   a[2] = 1.051;
 }
 
-static void fx_frame(uint32_t b, uint32_t n_booms, double u[3], double v[3]) {
+static inline void fx_frame(uint32_t b, uint32_t n_booms, double u[3], double v[3]) {
   double a[3], r;
   fx_attachment(b, n_booms, a);
   r = hypot(a[0], a[1]);
@@ -56,11 +56,11 @@ static void fx_frame(uint32_t b, uint32_t n_booms, double u[3], double v[3]) {
   v[0] = -u[1]; v[1] = u[0]; v[2] = 0.0;
 }
 
-static int fx_monotone(int q) {
+static inline int fx_monotone(int q) {
   return (q == BT_Q_TAU1 || q == BT_Q_TAU2 || q == BT_Q_PHI) ? -1 : 0;
 }
 
-static double fx_intact(uint32_t b, uint32_t n_booms, int q) {
+static inline double fx_intact(uint32_t b, uint32_t n_booms, int q) {
   double u[3], v[3];
   fx_frame(b, n_booms, u, v);
   if (q == BT_Q_TAU1) return FX_TX0 * u[0] + FX_TY0 * u[1];
@@ -70,7 +70,7 @@ static double fx_intact(uint32_t b, uint32_t n_booms, int q) {
   return fx_j0[q - BT_Q_JXX];
 }
 
-static void fx_abc(uint32_t b, int m, int q, double c[3]) {
+static inline void fx_abc(uint32_t b, int m, int q, double c[3]) {
   static const double base[BT_Q_COUNT][3] = {
       {1.0e-3, 2.0e-5, 0.0},  {4.0e-4, 1.0e-5, 0.0}, {6.0e-4, 1.5e-4, 0.0},
       {-2.0e-5, 1.0e-7, 1.0e-8}, {1.0e-5, -2.0e-7, 5.0e-9}, {3.0e-6, 1.0e-7, -2.0e-9},
@@ -82,66 +82,66 @@ static void fx_abc(uint32_t b, int m, int q, double c[3]) {
 }
 
 /* Analytic value and d/dX of curve (b, m, q) at X. */
-static double fx_value(uint32_t b, uint32_t n_booms, int m, int q, double x) {
+static inline double fx_value(uint32_t b, uint32_t n_booms, int m, int q, double x) {
   double c[3], w = FX_L - x;
   fx_abc(b, m, q, c);
   return fx_intact(b, n_booms, q) + w * (c[0] + w * (c[1] + w * c[2]));
 }
-static double fx_deriv(uint32_t b, int m, int q, double x) {
+static inline double fx_deriv(uint32_t b, int m, int q, double x) {
   double c[3], w = FX_L - x;
   fx_abc(b, m, q, c);
   return -(c[0] + w * (2.0 * c[1] + w * 3.0 * c[2]));
 }
 
 /* Pair interaction coefficient per pair quantity (tx, ty, cm, J). */
-static double fx_pair_k(int pq, int mode_j) {
+static inline double fx_pair_k(int pq, int mode_j) {
   static const double k[BT_PQ_COUNT] = {2e-6, -1e-6, 1e-7, -2e-7, 3e-7,
                                         1e-3, 2e-3, -3e-3, 1e-4, -1e-4, 2e-4};
   return k[pq] * (mode_j == BT_MODE_UNDEPLOYED ? 0.5 : 1.0);
 }
 
-static double fx_knot(uint32_t k, uint32_t n) { return FX_L * (double)k / (double)(n - 1u); }
+static inline double fx_knot(uint32_t k, uint32_t n) { return FX_L * (double)k / (double)(n - 1u); }
 
 /* ---------------------------------------------------------- byte writers */
-static void fx_u16(unsigned char *p, unsigned v) { p[0] = (unsigned char)v; p[1] = (unsigned char)(v >> 8); }
-static void fx_u32(unsigned char *p, uint32_t v) {
+static inline void fx_u16(unsigned char *p, unsigned v) { p[0] = (unsigned char)v; p[1] = (unsigned char)(v >> 8); }
+static inline void fx_u32(unsigned char *p, uint32_t v) {
   int i;
   for (i = 0; i < 4; i++) p[i] = (unsigned char)(v >> (8 * i));
 }
-static void fx_u64(unsigned char *p, uint64_t v) {
+static inline void fx_u64(unsigned char *p, uint64_t v) {
   int i;
   for (i = 0; i < 8; i++) p[i] = (unsigned char)(v >> (8 * i));
 }
-static void fx_f64(unsigned char *p, double d) { uint64_t u; memcpy(&u, &d, 8); fx_u64(p, u); }
-static void fx_f32(unsigned char *p, double d) { float f = (float)d; uint32_t u; memcpy(&u, &f, 4); fx_u32(p, u); }
-static uint32_t fx_rd_u32(const unsigned char *p) {
+static inline void fx_f64(unsigned char *p, double d) { uint64_t u; memcpy(&u, &d, 8); fx_u64(p, u); }
+static inline void fx_f32(unsigned char *p, double d) { float f = (float)d; uint32_t u; memcpy(&u, &f, 4); fx_u32(p, u); }
+static inline uint32_t fx_rd_u32(const unsigned char *p) {
   return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
-static uint32_t fx_boom_bytes(const fx_spec *s) { return 72u + 8u * s->n_parts + 200u * s->n_knots; }
-static uint32_t fx_pair_bytes(void) { return 24u + 16u * FX_PAIR_NODES + 176u * FX_PAIR_NODES * FX_PAIR_NODES; }
-static uint32_t fx_pair_count(const fx_spec *s) { return (s->with_pair && s->n_booms >= 2) ? 2u : 0u; }
+static inline uint32_t fx_boom_bytes(const fx_spec *s) { return 72u + 8u * s->n_parts + 200u * s->n_knots; }
+static inline uint32_t fx_pair_bytes(void) { return 24u + 16u * FX_PAIR_NODES + 176u * FX_PAIR_NODES * FX_PAIR_NODES; }
+static inline uint32_t fx_pair_count(const fx_spec *s) { return (s->with_pair && s->n_booms >= 2) ? 2u : 0u; }
 
 /* Recomputes the trailing CRC-32 after a test edits the bytes. */
-static void fx_fix_crc(unsigned char *buf, size_t len) {
+static inline void fx_fix_crc(unsigned char *buf, size_t len) {
   fx_u32(buf + len - 4, bt_crc32(0, buf, len - 4));
 }
 
 /* Offset of boom b's section / pair p's section, read from the directory. */
-static uint32_t fx_section(const unsigned char *buf, uint32_t i) {
+static inline uint32_t fx_section(const unsigned char *buf, uint32_t i) {
   return fx_rd_u32(buf + fx_rd_u32(buf + 12) + 8u * i);
 }
-static uint32_t fx_knots_at(const unsigned char *buf, uint32_t b) {
+static inline uint32_t fx_knots_at(const unsigned char *buf, uint32_t b) {
   uint32_t o = fx_section(buf, b);
   return o + 72u + 8u * fx_rd_u32(buf + o + 4);
 }
 /* Offset of (y, dy) of knot k of curve (m, q) in boom b. */
-static uint32_t fx_coef_at(const unsigned char *buf, uint32_t b, int m, int q, uint32_t k) {
+static inline uint32_t fx_coef_at(const unsigned char *buf, uint32_t b, int m, int q, uint32_t k) {
   uint32_t o = fx_section(buf, b), n = fx_rd_u32(buf + o);
   return fx_knots_at(buf, b) + 8u * n + 8u * (((uint32_t)m * BT_Q_COUNT + (uint32_t)q) * n + k);
 }
 
-static void fx_write_boom(unsigned char *p, const fx_spec *s, uint32_t b) {
+static inline void fx_write_boom(unsigned char *p, const fx_spec *s, uint32_t b) {
   uint32_t n = s->n_knots, k;
   int m, q;
   double a[3];
@@ -166,7 +166,7 @@ static void fx_write_boom(unsigned char *p, const fx_spec *s, uint32_t b) {
       }
 }
 
-static void fx_write_pair(unsigned char *p, int mode_j) {
+static inline void fx_write_pair(unsigned char *p, int mode_j) {
   uint32_t n = FX_PAIR_NODES, a, bb;
   int q;
   unsigned char *d;
@@ -189,7 +189,7 @@ static void fx_write_pair(unsigned char *p, int mode_j) {
 }
 
 /* Writes the table; returns its size, or 0 if `cap` is too small. */
-static size_t fx_build(unsigned char *buf, size_t cap, const fx_spec *s) {
+static inline size_t fx_build(unsigned char *buf, size_t cap, const fx_spec *s) {
   uint32_t np = fx_pair_count(s), ns = s->n_booms + np, i, at;
   size_t total = FX_HDR + 8u * ns + 4u + (size_t)s->n_booms * fx_boom_bytes(s) + np * fx_pair_bytes();
   static const unsigned char magic[8] = {0x42, 0x54, 0x41, 0x42, 0x0D, 0x0A, 0x1A, 0x0A};
