@@ -1,0 +1,305 @@
+// Table writer (tables/FORMAT.md v1.0). The layout constants here and in
+// lib/bt_internal.h describe the same bytes; tests/gen and the C loader
+// tests keep them in step.
+#include "fit/table_write.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "boomtab.h"
+
+namespace boomtab {
+namespace {
+
+constexpr uint32_t kHeaderBytes = 320;
+constexpr std::size_t kTextBytes = 64;
+constexpr unsigned char kMagic[8] = {0x42, 0x54, 0x41, 0x42, 0x0D, 0x0A, 0x1A, 0x0A};
+// Slack for "monotone by construction" data before rounding: beyond it the
+// fit is wrong and the writer refuses rather than repairs.
+constexpr double kMonoRelSlack = 1e-6;
+
+[[noreturn]] void bad(const std::string& field, const std::string& rule) {
+  throw std::invalid_argument("table image: " + field + ": " + rule);
+}
+
+std::string idx(const std::string& base, std::size_t i) {
+  return base + "[" + std::to_string(i) + "]";
+}
+
+struct Out {
+  std::vector<uint8_t> b;
+  void u8(uint8_t v) { b.push_back(v); }
+  void u16(uint16_t v) { for (int i = 0; i < 2; i++) b.push_back(uint8_t(v >> (8 * i))); }
+  void u32(uint32_t v) { for (int i = 0; i < 4; i++) b.push_back(uint8_t(v >> (8 * i))); }
+  void u64(uint64_t v) { for (int i = 0; i < 8; i++) b.push_back(uint8_t(v >> (8 * i))); }
+  void f64(double d) { uint64_t u; std::memcpy(&u, &d, 8); u64(u); }
+  void f32(float f) { uint32_t u; std::memcpy(&u, &f, 4); u32(u); }
+  void text(const std::string& s) {
+    b.insert(b.end(), s.begin(), s.end());
+    b.insert(b.end(), kTextBytes - s.size(), 0);
+  }
+  void put_u32(std::size_t at, uint32_t v) { for (int i = 0; i < 4; i++) b[at + i] = uint8_t(v >> (8 * i)); }
+};
+
+void finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) bad(field, "must be finite");
+}
+void nonneg(double v, const std::string& field) {
+  finite(v, field);
+  if (v < 0) bad(field, "must be >= 0");
+}
+void text_field(const std::string& s, const std::string& field) {
+  if (s.size() > kTextBytes - 1) bad(field, "longer than 63 bytes");
+  if (s.find('\0') != std::string::npos) bad(field, "contains a NUL byte");
+}
+
+// Float32 of a finite double; refuses values float32 cannot hold.
+float to_f32(double v, const std::string& field) {
+  finite(v, field);
+  if (std::fabs(v) > double(std::numeric_limits<float>::max())) bad(field, "exceeds the float32 range");
+  return float(v);
+}
+
+// Strictly increasing, finite; first == 0 and last == span exactly.
+void check_nodes(const std::vector<double>& x, double span, std::size_t max_n, const std::string& f) {
+  if (x.size() < 2 || x.size() > max_n) bad(f, "needs 2.." + std::to_string(max_n) + " nodes");
+  for (std::size_t k = 0; k < x.size(); k++) {
+    finite(x[k], idx(f, k));
+    if (k > 0 && !(x[k] > x[k - 1])) bad(idx(f, k), "not strictly increasing");
+  }
+  if (x.front() != 0.0) bad(idx(f, 0), "must be exactly 0");
+  if (x.back() != span) bad(idx(f, x.size() - 1), "must equal the boom length exactly");
+}
+
+// The loader's secant bound (lib/hermite.c), computed identically.
+double fc_bound(const std::vector<double>& x, const std::vector<float>& y, std::size_t k) {
+  double b = std::numeric_limits<double>::infinity();
+  if (k + 1 < y.size()) b = std::min(b, 3.0 * std::fabs((double(y[k + 1]) - double(y[k])) / (x[k + 1] - x[k])));
+  if (k > 0) b = std::min(b, 3.0 * std::fabs((double(y[k]) - double(y[k - 1])) / (x[k] - x[k - 1])));
+  return b;
+}
+
+// Rounds one curve to float32 (y, dy) pairs. A monotone curve keeps its
+// order (rounding to nearest is monotone), and each slope is then clipped
+// into [0, bound] in the curve's direction, with bound from the rounded
+// values, stepping down one float ulp until the loader's test passes.
+void round_curve(const HermiteCurve& c, const std::vector<double>& x, bool is_phi,
+                 const std::string& f, std::vector<float>& y, std::vector<float>& dy) {
+  const std::size_t n = x.size();
+  if (c.y.size() != n || c.dy.size() != n) bad(f, "needs one value and one slope per knot");
+  if (c.monotone < -1 || c.monotone > 1) bad(f + ".monotone", "must be -1, 0 or +1");
+  if (is_phi && c.monotone != -1) bad(f + ".monotone", "PHI must be flagged non-increasing (-1)");
+  y.assign(n, 0.0f);
+  dy.assign(n, 0.0f);
+  double scale = 0;
+  for (std::size_t k = 0; k < n; k++) {
+    finite(c.y[k], idx(f + ".y", k));
+    finite(c.dy[k], idx(f + ".dy", k));
+    scale = std::max(scale, std::fabs(c.y[k]));
+  }
+  const double s = c.monotone, tol = kMonoRelSlack * std::max(scale, 1e-12);
+  for (std::size_t k = 0; k < n; k++) {
+    double v = c.y[k];
+    if (is_phi) {
+      if (v < -tol) bad(idx(f + ".y", k), "PHI must be >= 0");
+      if (k + 1 == n && std::fabs(v) > 1e-9) bad(idx(f + ".y", k), "PHI must be 0 at X = L");
+      v = (k + 1 == n) ? 0.0 : std::max(v, 0.0);
+    }
+    y[k] = to_f32(v, idx(f + ".y", k));
+    dy[k] = to_f32(c.dy[k], idx(f + ".dy", k));
+    if (s != 0 && k > 0) {
+      if (s * (c.y[k] - c.y[k - 1]) < -tol) bad(idx(f + ".y", k), "breaks the curve's monotone flag");
+      if (s * (double(y[k]) - double(y[k - 1])) < 0) y[k] = y[k - 1];  // within slack: flatten
+    }
+  }
+  if (s == 0) return;
+  for (std::size_t k = 0; k < n; k++) {
+    double a = s * c.dy[k];
+    const double bound = fc_bound(x, y, k);
+    if (a < -tol) bad(idx(f + ".dy", k), "slope of the wrong sign for a monotone curve");
+    if (a > bound * (1 + kMonoRelSlack) + tol) bad(idx(f + ".dy", k), "slope beyond 3x a neighbouring secant (Fritsch-Carlson)");
+    a = std::clamp(a, 0.0, bound);
+    float fa = float(a);
+    for (int i = 0; i < 4 && double(fa) > bound; i++) fa = std::nextafter(fa, 0.0f);
+    if (double(fa) > bound) fa = 0.0f;
+    dy[k] = fa == 0.0f ? 0.0f : float(s) * fa;
+  }
+}
+
+void check_image(const TableImage& img) {
+  text_field(img.spacecraft_name, "spacecraft_name");
+  text_field(img.generator_version, "generator_version");
+  finite(img.fuel_fraction, "fuel_fraction");
+  if (img.fuel_fraction < 0 || img.fuel_fraction > 1) bad("fuel_fraction", "must be in [0, 1]");
+  finite(img.total_mass_kg, "total_mass_kg");
+  if (!(img.total_mass_kg > 0)) bad("total_mass_kg", "must be > 0");
+  nonneg(img.budget.tilt_deg, "budget.tilt_deg");
+  nonneg(img.budget.cm_m, "budget.cm_m");
+  nonneg(img.budget.inertia_rel, "budget.inertia_rel");
+  nonneg(img.budget.pair_tilt_deg, "budget.pair_tilt_deg");
+  for (int i = 0; i < 3; i++) finite(img.intact_cm_m[i], idx("intact_cm_m", i));
+  for (int i = 0; i < 6; i++) finite(img.intact_inertia[i], idx("intact_inertia", i));
+  for (int i = 0; i < 2; i++) finite(img.intact_tilt[i], idx("intact_tilt", i));
+  if (img.booms.empty() || img.booms.size() > BT_MAX_BOOMS) bad("booms", "needs 1..8 booms");
+  if (img.pairs.size() > BT_MAX_PAIRS) bad("pairs", "at most 32 pair grids");
+  for (std::size_t b = 0; b < img.booms.size(); b++) {
+    const BoomSection& s = img.booms[b];
+    const std::string f = idx("booms", b);
+    finite(s.length_m, f + ".length_m");
+    if (!(s.length_m > 0)) bad(f + ".length_m", "must be > 0");
+    for (int i = 0; i < 3; i++) finite(s.attachment_m[i], idx(f + ".attachment_m", i));
+    if (!(std::hypot(s.attachment_m[0], s.attachment_m[1]) > 0)) bad(f + ".attachment_m", "must not lie on the spin axis");
+    if (s.part_ends_m.size() > BT_MAX_PARTS) bad(f + ".part_ends_m", "at most 64 part ends");
+    for (std::size_t k = 0; k < s.part_ends_m.size(); k++) {
+      const double e = s.part_ends_m[k];
+      finite(e, idx(f + ".part_ends_m", k));
+      if (!(e > (k ? s.part_ends_m[k - 1] : 0.0)) || e > s.length_m)
+        bad(idx(f + ".part_ends_m", k), "must increase strictly inside (0, L]");
+    }
+    check_nodes(s.knots_m, s.length_m, BT_MAX_KNOTS, f + ".knots_m");
+  }
+  for (std::size_t p = 0; p < img.pairs.size(); p++) {
+    const PairGrid& g = img.pairs[p];
+    const std::string f = idx("pairs", p);
+    if (!(g.boom_i >= 0 && g.boom_i < g.boom_j && std::size_t(g.boom_j) < img.booms.size()))
+      bad(f, "needs 0 <= boom_i < boom_j < boom count");
+    if (g.mode_i < 0 || g.mode_i >= TM_COUNT || g.mode_j < 0 || g.mode_j >= TM_COUNT) bad(f, "mode must be 0 or 1");
+    check_nodes(g.xi_m, img.booms[g.boom_i].length_m, BT_MAX_GRID, f + ".xi_m");
+    check_nodes(g.xj_m, img.booms[g.boom_j].length_m, BT_MAX_GRID, f + ".xj_m");
+    for (int q = 0; q < PQ_COUNT; q++)
+      if (g.d[q].size() != 4 * g.xi_m.size() * g.xj_m.size()) bad(idx(f + ".d", q), "needs 4 values per grid node");
+    for (std::size_t o = 0; o < p; o++) {
+      const PairGrid& h = img.pairs[o];
+      if (h.boom_i == g.boom_i && h.boom_j == g.boom_j && h.mode_i == g.mode_i && h.mode_j == g.mode_j)
+        bad(f, "duplicates " + idx("pairs", o));
+    }
+  }
+}
+
+void write_boom(Out& o, const BoomSection& s, const std::string& f) {
+  const std::size_t n = s.knots_m.size();
+  o.u32(uint32_t(n));
+  o.u32(uint32_t(s.part_ends_m.size()));
+  o.u32(0);
+  o.u32(0);
+  o.f64(s.length_m);
+  for (double a : s.attachment_m) o.f64(a);
+  for (int m = 0; m < TM_COUNT; m++)
+    for (int q = 0; q < TQ_COUNT; q++) o.u8(uint8_t(int8_t(s.mode[m].q[q].monotone)));
+  for (double e : s.part_ends_m) o.f64(e);
+  for (double x : s.knots_m) o.f64(x);
+  std::vector<float> y, dy;
+  for (int m = 0; m < TM_COUNT; m++)
+    for (int q = 0; q < TQ_COUNT; q++) {
+      round_curve(s.mode[m].q[q], s.knots_m, q == TQ_PHI,
+                  f + "." + table_mode_name(m) + "." + table_quantity_name(q), y, dy);
+      for (std::size_t k = 0; k < n; k++) {
+        o.f32(y[k]);
+        o.f32(dy[k]);
+      }
+    }
+}
+
+void write_pair(Out& o, const PairGrid& g, const std::string& f) {
+  for (int v : {g.boom_i, g.boom_j, g.mode_i, g.mode_j}) o.u32(uint32_t(v));
+  o.u32(uint32_t(g.xi_m.size()));
+  o.u32(uint32_t(g.xj_m.size()));
+  for (double x : g.xi_m) o.f64(x);
+  for (double x : g.xj_m) o.f64(x);
+  for (int q = 0; q < PQ_COUNT; q++)
+    for (std::size_t i = 0; i < g.d[q].size(); i++) o.f32(to_f32(g.d[q][i], idx(idx(f + ".d", q), i)));
+}
+
+}  // namespace
+
+const char* table_quantity_name(int q) {
+  static const char* const names[TQ_COUNT] = {"TAU1", "TAU2", "PHI", "CMX", "CMY", "CMZ",
+                                              "JXX", "JYY", "JZZ", "JXY", "JXZ", "JYZ"};
+  return q >= 0 && q < TQ_COUNT ? names[q] : "?";
+}
+
+const char* table_mode_name(int m) {
+  return m == TM_SEVERED ? "severed" : m == TM_UNDEPLOYED ? "undeployed" : "?";
+}
+
+std::size_t boom_section_bytes(std::size_t n_knots, std::size_t n_parts) {
+  return 72 + 8 * n_parts + 200 * n_knots;
+}
+
+std::size_t pair_section_bytes(std::size_t n_i, std::size_t n_j) {
+  return 24 + 8 * (n_i + n_j) + 16 * PQ_COUNT * n_i * n_j;
+}
+
+std::vector<uint8_t> table_bytes(const TableImage& img) {
+  check_image(img);
+  Out o;
+  const std::size_t nb = img.booms.size(), np = img.pairs.size();
+  std::size_t total = kHeaderBytes + 8 * (nb + np) + 4;
+  for (const auto& b : img.booms) total += boom_section_bytes(b.knots_m.size(), b.part_ends_m.size());
+  for (const auto& p : img.pairs) total += pair_section_bytes(p.xi_m.size(), p.xj_m.size());
+  if (total > 0xFFFFFFF0u) bad("table", "larger than 4 GiB");
+  o.b.reserve(total);
+  o.b.insert(o.b.end(), kMagic, kMagic + 8);
+  o.u16(kTableFormatMajor);
+  o.u16(kTableFormatMinor);
+  o.u32(kHeaderBytes);
+  o.u32(uint32_t(total));
+  o.u32(uint32_t(nb));
+  o.u32(uint32_t(np));
+  o.u32(0);  // flags
+  o.u64(img.spacecraft_hash);
+  o.f64(img.fuel_fraction);
+  o.f64(img.total_mass_kg);
+  o.f64(img.budget.tilt_deg);
+  o.f64(img.budget.cm_m);
+  o.f64(img.budget.inertia_rel);
+  o.f64(img.budget.pair_tilt_deg);
+  o.u32(img.budget.samples);
+  o.u32(0);
+  for (double v : img.intact_cm_m) o.f64(v);
+  for (double v : img.intact_inertia) o.f64(v);
+  for (double v : img.intact_tilt) o.f64(v);
+  o.u64(0);
+  o.text(img.spacecraft_name);
+  o.text(img.generator_version);
+  const std::size_t dir = o.b.size();
+  o.b.resize(dir + 8 * (nb + np), 0);
+  for (std::size_t i = 0; i < nb + np; i++) {
+    const std::size_t at = o.b.size();
+    if (i < nb) write_boom(o, img.booms[i], idx("booms", i));
+    else write_pair(o, img.pairs[i - nb], idx("pairs", i - nb));
+    o.put_u32(dir + 8 * i, uint32_t(at));
+    o.put_u32(dir + 8 * i + 4, uint32_t(o.b.size() - at));
+  }
+  o.u32(bt_crc32(0, o.b.data(), o.b.size()));
+  if (o.b.size() != total) throw std::logic_error("table writer: size bookkeeping is wrong");
+  return o.b;
+}
+
+std::string table_c_source(const std::vector<uint8_t>& bytes, const std::string& symbol) {
+  bool ok = !symbol.empty() && !std::isdigit(static_cast<unsigned char>(symbol[0]));
+  for (char c : symbol) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!ok) throw std::invalid_argument("table_c_source: symbol '" + symbol + "' is not a C identifier");
+  if (bytes.empty()) throw std::invalid_argument("table_c_source: no table bytes");
+  std::ostringstream s;
+  s << "/* boomtab table (tables/FORMAT.md), " << bytes.size()
+    << " bytes. Generated; do not edit. Load with\n"
+    << " * bt_table_load(&t, " << symbol << ", " << symbol << "_len). */\n"
+    << "const unsigned char " << symbol << "[" << bytes.size() << "] = {\n";
+  char hex[8];
+  for (std::size_t i = 0; i < bytes.size(); i++) {
+    std::snprintf(hex, sizeof hex, "0x%02x", bytes[i]);
+    s << (i % 12 == 0 ? "  " : " ") << hex << (i + 1 < bytes.size() ? "," : "")
+      << (i % 12 == 11 || i + 1 == bytes.size() ? "\n" : "");
+  }
+  s << "};\nconst unsigned long " << symbol << "_len = " << bytes.size() << "ul;\n";
+  return s.str();
+}
+
+}  // namespace boomtab
