@@ -1,0 +1,106 @@
+// synth -> obs text -> reader -> diagnose round trips: each effect of the
+// vocabulary at a large magnitude is found exactly, with its parameters;
+// pure noise gives `none`. Expectations come from the model, not numbers.
+#include <cmath>
+#include <string>
+
+#include "diagnose/diagnose.hpp"
+#include "diagnose/synth.hpp"
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+extern "C" {  // cmocka 1.1.5 declares print_error without C linkage
+#include <cmocka.h>
+}
+
+#include "bt_test.h"
+
+using namespace boomtab;
+using namespace boomtab::diag;
+
+static Diagnosis run(const std::vector<Effect>& truth, uint64_t seed) {
+  const Spacecraft sc = default_spacecraft();
+  std::mt19937_64 rng(seed);
+  StateDraw d;
+  d.p_broken = 0.6;
+  d.p_tip_cut = 0.5;
+  std::vector<ObsRow> rows = random_rows(sc, 30, d, rng);
+  synth_rows(sc, truth, rows, 0.001, rng);
+  const ObsSet obs = read_obs_text(write_obs_text(rows, sc.booms.size()), "roundtrip.csv", sc.booms.size());
+  DiagnoseOptions opt;
+  opt.threads = 2;
+  return diagnose(sc, obs, opt);
+}
+
+static void round_trip(const Effect& truth) {
+  const Diagnosis d = run({truth}, 20240 + truth.name.size());
+  if (d.verdict != truth.name) {
+    print_error("%s: verdict %s\n%s", truth.name.c_str(), d.verdict.c_str(), d.summary.c_str());
+    fail();
+  }
+  assert_int_equal(d.added.size(), 0);
+  assert_true(d.final_effects.size() == 1);
+  double big = 0;
+  for (double p : truth.params) big = std::fmax(big, std::fabs(p));
+  for (size_t k = 0; k < truth.params.size(); ++k) {
+    // Within 4 sigma of the fit covariance, or 3 % of the effect's size
+    // (the covariance is a linearisation; it is tiny at large magnitude).
+    const double tol = std::fmax(4 * d.final_sigma[0][k], 0.03 * big);
+    assert_near(d.final_effects[0].params[k], truth.params[k], tol);
+  }
+  assert_true(d.heldout_after_deg < 1.3 * d.noise_floor_deg * std::sqrt(2.0));
+}
+
+static void fuel_asymmetry(void** s) { (void)s; round_trip({"fuel_asymmetry", {0.05, -0.02, -0.04, 0.01}}); }
+static void body_cm_offset(void** s) { (void)s; round_trip({"body_cm_offset", {0.004, -0.003}}); }
+static void body_products(void** s) { (void)s; round_trip({"body_products", {0.05, -0.04}}); }
+static void mpa_bias(void** s) { (void)s; round_trip({"mpa_bias", {0.01, -0.006}}); }
+static void boom_density_scale(void** s) { (void)s; round_trip({"boom_density_scale", {0.1}}); }
+static void tip_mass_scale(void** s) { (void)s; round_trip({"tip_mass_scale", {0.15}}); }
+static void attachment_height(void** s) { (void)s; round_trip({"attachment_height", {0.03}}); }
+static void undeployed_on_spool(void** s) { (void)s; round_trip({"undeployed_on_spool", {}}); }
+static void lumped_hardware(void** s) { (void)s; round_trip({"lumped_hardware", {}}); }
+
+static void pure_noise(void** s) {
+  (void)s;
+  for (uint64_t seed : {7u, 8u}) {
+    const Diagnosis d = run({}, seed);
+    if (d.verdict != "none") {
+      print_error("verdict %s on pure noise\n%s", d.verdict.c_str(), d.summary.c_str());
+      fail();
+    }
+    assert_int_equal(d.added.size(), 0);
+    assert_string_equal(d.json["verdict"]["effect"].get<std::string>().c_str(), "none");
+  }
+}
+
+static void report_shape(void** s) {
+  (void)s;
+  const Diagnosis d = run({{"body_cm_offset", {0.004, -0.003}}}, 5);
+  const auto& j = d.json;
+  assert_string_equal(j["format"].get<std::string>().c_str(), "boomtab.diagnosis/1");
+  assert_int_equal(j["n_obs"].get<int>(), 30);
+  for (const char* k : {"rms_deg", "chi2_per_dof", "by_regime"}) assert_true(j["gap"].contains(k));
+  assert_true(j["effects"].size() == effect_names().size());  // the whole vocabulary and none
+  for (const auto& e : j["effects"])
+    for (const char* k : {"name", "params", "sigma", "delta_bic", "heldout_rms_before_deg", "heldout_rms_after_deg",
+                          "shrink", "confused_with"})
+      assert_true(e.contains(k));
+  for (size_t i = 1; i < j["effects"].size(); ++i)  // best first
+    assert_true(j["effects"][i - 1]["delta_bic"].get<double>() <= j["effects"][i]["delta_bic"].get<double>());
+  for (const char* k : {"effect", "evidence", "confused_with", "added"}) assert_true(j["verdict"].contains(k));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(fuel_asymmetry),     cmocka_unit_test(body_cm_offset),
+      cmocka_unit_test(body_products),      cmocka_unit_test(mpa_bias),
+      cmocka_unit_test(boom_density_scale), cmocka_unit_test(tip_mass_scale),
+      cmocka_unit_test(attachment_height),  cmocka_unit_test(undeployed_on_spool),
+      cmocka_unit_test(lumped_hardware),    cmocka_unit_test(pure_noise),
+      cmocka_unit_test(report_shape),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
