@@ -46,6 +46,8 @@ extern "C" {
 #define BT_MAX_KNOTS 1024u     /* knots per boom */
 #define BT_MAX_PARTS 64u       /* part boundaries per boom */
 #define BT_MAX_GRID 256u       /* nodes per pair-grid axis */
+#define BT_MAX_LENGTH_M 1.0e6  /* boom length bound, m */
+#define BT_MIN_SPACING_M 1.0e-6 /* smallest knot / grid-node step, m */
 #define BT_NAME_BYTES 64u      /* spacecraft name field, NUL included */
 #define BT_VERSION_BYTES 64u   /* generator version field, NUL included */
 
@@ -95,10 +97,12 @@ enum bt_status {
   BT_E_STRING = 17,       /* text field not NUL-terminated / not zero-padded */
   BT_E_NONFINITE = 18,    /* a stored number is NaN or infinite */
   BT_E_RANGE = 19,        /* a stored value is outside its range (fuel
-                             fraction, mass, length, budget, flag value,
+                             fraction, mass, length (0, 1e6 m], budget,
+                             flag value,
                              pair boom/mode index, attachment on the axis) */
-  BT_E_KNOTS = 20,        /* knots/grid nodes not strictly increasing from
-                             0 to the boom length */
+  BT_E_KNOTS = 20,        /* knots/grid nodes not increasing from 0 to the
+                             boom length in steps >= BT_MIN_SPACING_M, or
+                             part ends not increasing inside (0, L] */
   BT_E_NOT_MONOTONE = 21, /* a monotone-flagged curve breaks the rules */
   BT_E_PHI_CURVE = 22,    /* PHI not flagged non-increasing, negative, or
                              not exactly 0 at X = L */
@@ -111,7 +115,7 @@ enum bt_status {
   BT_E_BOOM_INDEX = 44,   /* boom index not in the table */
   BT_E_BOOM_COUNT = 45,   /* state's boom count differs from the table's */
   BT_E_MODE = 46,         /* mode is not severed/undeployed */
-  BT_E_SIGMA = 47,        /* sigma <= 0 */
+  BT_E_SIGMA = 47,        /* sigma <= 0, or so large 3 sigma overflows */
   BT_E_UNSUPPORTED = 48,  /* unsupported state: three or more booms short */
   BT_E_NO_PAIR_GRID = 49, /* two booms short, no pair grid for them/modes */
   BT_E_NO_SOLUTION = 50,  /* PHI outside the curve by more than its 3 sigma */

@@ -67,7 +67,7 @@ int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad,
   if (boom >= t->boom_count) return BT_E_BOOM_INDEX;
   if (mode != BT_MODE_SEVERED && mode != BT_MODE_UNDEPLOYED) return BT_E_MODE;
   if (!isfinite(phi_rad) || !isfinite(sigma_phi_rad)) return BT_E_INPUT_NONFINITE;
-  if (!(sigma_phi_rad > 0.0)) return BT_E_SIGMA;
+  if (!(sigma_phi_rad > 0.0) || !isfinite(3.0 * sigma_phi_rad)) return BT_E_SIGMA;
   c.t = t;
   c.b = &t->boom[boom];
   c.n = c.b->n_knots;

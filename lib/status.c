@@ -15,7 +15,7 @@ const char *bt_strerror(int status) {
     case BT_E_STRING: return "table text field not NUL-terminated and zero-padded";
     case BT_E_NONFINITE: return "table holds a NaN or infinite number";
     case BT_E_RANGE: return "table value out of range (fraction, mass, length, budget, flag, index or attachment)";
-    case BT_E_KNOTS: return "table knots not strictly increasing from 0 to the boom length";
+    case BT_E_KNOTS: return "table knots or grid nodes not increasing from 0 to the boom length in steps >= 1 micrometre, or part ends out of (0, L]";
     case BT_E_NOT_MONOTONE: return "table monotone-flagged curve is not monotone (values or Fritsch-Carlson derivative bound)";
     case BT_E_PHI_CURVE: return "table PHI curve not flagged non-increasing, negative, or not 0 at the boom tip";
     case BT_E_DUPLICATE_PAIR: return "table has two pair grids for the same booms and modes";
@@ -26,7 +26,7 @@ const char *bt_strerror(int status) {
     case BT_E_BOOM_INDEX: return "boom index not in the table";
     case BT_E_BOOM_COUNT: return "state boom count differs from the table's";
     case BT_E_MODE: return "boom mode is neither severed nor undeployed";
-    case BT_E_SIGMA: return "sigma must be > 0";
+    case BT_E_SIGMA: return "sigma must be > 0 (and 3 sigma finite)";
     case BT_E_UNSUPPORTED: return "unsupported state: three or more booms shortened";
     case BT_E_NO_PAIR_GRID: return "unsupported state: two booms shortened and the table has no pair grid for them and their modes";
     case BT_E_NO_SOLUTION: return "no solution: PHI outside the boom's curve by more than its uncertainty";

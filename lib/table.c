@@ -70,7 +70,8 @@ static int check_header(bt_table *t) {
 }
 
 /* n float64 at off: finite (NONFINITE), strictly increasing (KNOTS); when
- * span > 0, first == 0 and last == span exactly (KNOTS). */
+ * span > 0 (knots, grid nodes), first == 0, last == span exactly and steps
+ * >= BT_MIN_SPACING_M, which keeps every slope and cubic finite (KNOTS). */
 static int check_nodes(bt_table *t, uint32_t off, uint32_t n, double span,
                        int32_t sec) {
   uint32_t k;
@@ -79,6 +80,8 @@ static int check_nodes(bt_table *t, uint32_t off, uint32_t n, double span,
     double x = bt_rd_f64(t->bytes + off + 8u * k);
     if (!isfinite(x)) return fail(t, BT_E_NONFINITE, off + 8u * k, sec, -1);
     if (k > 0 && !(x > prev)) return fail(t, BT_E_KNOTS, off + 8u * k, sec, -1);
+    if (k > 0 && span > 0.0 && !(x - prev >= BT_MIN_SPACING_M))
+      return fail(t, BT_E_KNOTS, off + 8u * k, sec, -1);
     prev = x;
   }
   if (span > 0.0 && (bt_rd_f64(t->bytes + off) != 0.0 || prev != span))
@@ -115,7 +118,7 @@ static int check_boom(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   b->length_m = bt_rd_f64(p + 16);
   for (k = 0; k < 3; k++) b->attachment_m[k] = bt_rd_f64(p + 24 + 8 * k);
   r = hypot(b->attachment_m[0], b->attachment_m[1]);
-  if (!(b->length_m > 0.0)) return fail(t, BT_E_RANGE, off + 16u, sec, -1);
+  if (!(b->length_m > 0.0 && b->length_m <= BT_MAX_LENGTH_M)) return fail(t, BT_E_RANGE, off + 16u, sec, -1);
   if (!(r > 0.0) || !isfinite(r)) return fail(t, BT_E_RANGE, off + 24u, sec, -1);
   b->u[0] = b->attachment_m[0] / r; b->u[1] = b->attachment_m[1] / r; b->u[2] = 0.0;
   b->v[0] = -b->u[1]; b->v[1] = b->u[0]; b->v[2] = 0.0;

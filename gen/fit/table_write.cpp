@@ -71,7 +71,7 @@ void check_nodes(const std::vector<double>& x, double span, std::size_t max_n, c
   if (x.size() < 2 || x.size() > max_n) bad(f, "needs 2.." + std::to_string(max_n) + " nodes");
   for (std::size_t k = 0; k < x.size(); k++) {
     finite(x[k], idx(f, k));
-    if (k > 0 && !(x[k] > x[k - 1])) bad(idx(f, k), "not strictly increasing");
+    if (k > 0 && !(x[k] - x[k - 1] >= BT_MIN_SPACING_M)) bad(idx(f, k), "must exceed the previous node by >= 1e-6 m");
   }
   if (x.front() != 0.0) bad(idx(f, 0), "must be exactly 0");
   if (x.back() != span) bad(idx(f, x.size() - 1), "must equal the boom length exactly");
@@ -152,7 +152,7 @@ void check_image(const TableImage& img) {
     const BoomSection& s = img.booms[b];
     const std::string f = idx("booms", b);
     finite(s.length_m, f + ".length_m");
-    if (!(s.length_m > 0)) bad(f + ".length_m", "must be > 0");
+    if (!(s.length_m > 0 && s.length_m <= BT_MAX_LENGTH_M)) bad(f + ".length_m", "must be in (0, 1e6] m");
     for (int i = 0; i < 3; i++) finite(s.attachment_m[i], idx(f + ".attachment_m", i));
     if (!(std::hypot(s.attachment_m[0], s.attachment_m[1]) > 0)) bad(f + ".attachment_m", "must not lie on the spin axis");
     if (s.part_ends_m.size() > BT_MAX_PARTS) bad(f + ".part_ends_m", "at most 64 part ends");

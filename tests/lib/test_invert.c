@@ -107,6 +107,7 @@ static void input_errors(void **state) {
   assert_int_equal(bt_invert(&tab, 0, 0, 0.01, INFINITY, &r), BT_E_INPUT_NONFINITE);
   assert_int_equal(bt_invert(&tab, 0, 0, 0.01, 0.0, &r), BT_E_SIGMA);
   assert_int_equal(bt_invert(&tab, 0, 0, 0.01, -1e-5, &r), BT_E_SIGMA);
+  assert_int_equal(bt_invert(&tab, 0, 0, 0.01, 1e308, &r), BT_E_SIGMA);
   assert_int_equal(bt_invert(&tab, 4, 0, 0.01, 1e-5, &r), BT_E_BOOM_INDEX);
   assert_int_equal(bt_invert(&tab, 0, 2, 0.01, 1e-5, &r), BT_E_MODE);
   assert_int_equal(bt_invert(&tab, 0, -1, 0.01, 1e-5, &r), BT_E_MODE);

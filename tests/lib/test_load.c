@@ -192,6 +192,7 @@ static void boom_fields(void **state) {
   expect_u32(b + 8, 1, BT_E_RESERVED);
   expect_u32(b + 12, 1, BT_E_RESERVED);
   expect_f64(b + 16, 0.0, BT_E_RANGE);
+  expect_f64(b + 16, 2e6, BT_E_RANGE);
   expect_f64(b + 16, NAN, BT_E_NONFINITE);
   expect_f64(b + 40, INFINITY, BT_E_NONFINITE);
   fresh(); fx_f64(work + b + 24, 0.0); fx_f64(work + b + 32, 0.0);
@@ -215,6 +216,8 @@ static void boom_fields(void **state) {
   expect_f64(k1 + 8 * 4, fx_knot(2, 9), BT_E_KNOTS);
   expect_f64(k1, 0.5, BT_E_KNOTS);
   expect_f64(k1 + 8 * 8, FX_L - 1e-9, BT_E_KNOTS);
+  expect_f64(k1 + 8 * 4, fx_knot(3, 9) + 0.5e-6, BT_E_KNOTS); /* step < 1 um */
+  expect_f64(k1 + 8 * 4, fx_knot(3, 9) + 2e-6, BT_OK);
   expect_f64(k1 + 8 * 3, NAN, BT_E_NONFINITE);
   expect_f32(fx_coef_at(buf, 1, 1, BT_Q_JXY, 3), NAN, BT_E_NONFINITE);
   expect_f32(fx_coef_at(buf, 1, 0, BT_Q_CMZ, 2) + 4, INFINITY, BT_E_NONFINITE);

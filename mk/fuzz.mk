@@ -1,0 +1,35 @@
+# Fuzzing the table loader and evaluators (libFuzzer, clang).
+#   make fuzz            FUZZ_SECONDS (default 60) over tests/fuzz/corpus
+#   make fuzz-short      20 s, for CI
+#   make fuzz-corpus     rewrite the seed tables from tests/lib/fixture.h
+# The corpus in the repository is only read; new inputs the fuzzer finds go
+# to $(BUILD)/fuzz/corpus, so runs never dirty the tree.
+
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_FLAGS   := -std=c99 -g -O1 -Iinclude -Itests -fsanitize=fuzzer,address,undefined \
+                -fno-sanitize-recover=all
+FUZZ_BIN     := $(BUILD)/fuzz/fuzz_table
+FUZZ_CORPUS  := tests/fuzz/corpus
+
+.PHONY: fuzz fuzz-short fuzz-corpus
+
+$(FUZZ_BIN): tests/fuzz/fuzz_table.c $(LIB_SRC) $(wildcard include/*.h lib/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_FLAGS) tests/fuzz/fuzz_table.c $(LIB_SRC) -lm -o $@
+
+fuzz: $(FUZZ_BIN)
+	@mkdir -p $(BUILD)/fuzz/corpus
+	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 \
+	  -artifact_prefix=$(BUILD)/fuzz/ $(BUILD)/fuzz/corpus $(FUZZ_CORPUS)
+
+fuzz-short:
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
+
+$(BUILD)/fuzz/mkcorpus: tests/fuzz/mkcorpus.c $(LIB_A) $(wildcard tests/lib/*.h)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -Iinclude -Itests $< $(LIB_A) -lm -o $@
+
+fuzz-corpus: $(BUILD)/fuzz/mkcorpus
+	@mkdir -p $(FUZZ_CORPUS)
+	$(BUILD)/fuzz/mkcorpus $(FUZZ_CORPUS)
