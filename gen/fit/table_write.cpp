@@ -77,8 +77,10 @@ void check_nodes(const std::vector<double>& x, double span, std::size_t max_n, c
   if (x.back() != span) bad(idx(f, x.size() - 1), "must equal the boom length exactly");
 }
 
-// The loader's secant bound (lib/hermite.c), computed identically.
-double fc_bound(const std::vector<double>& x, const std::vector<float>& y, std::size_t k) {
+// The loader's secant bound (lib/hermite.c), computed identically when Y
+// holds the rounded values (and used on the unrounded ones to judge the fit).
+template <class Y>
+double fc_bound(const std::vector<double>& x, const std::vector<Y>& y, std::size_t k) {
   double b = std::numeric_limits<double>::infinity();
   if (k + 1 < y.size()) b = std::min(b, 3.0 * std::fabs((double(y[k + 1]) - double(y[k])) / (x[k + 1] - x[k])));
   if (k > 0) b = std::min(b, 3.0 * std::fabs((double(y[k]) - double(y[k - 1])) / (x[k] - x[k - 1])));
@@ -121,9 +123,9 @@ void round_curve(const HermiteCurve& c, const std::vector<double>& x, bool is_ph
   if (s == 0) return;
   for (std::size_t k = 0; k < n; k++) {
     double a = s * c.dy[k];
-    const double bound = fc_bound(x, y, k);
+    const double bound = fc_bound(x, y, k), exact = fc_bound(x, c.y, k);
     if (a < -tol) bad(idx(f + ".dy", k), "slope of the wrong sign for a monotone curve");
-    if (a > bound * (1 + kMonoRelSlack) + tol) bad(idx(f + ".dy", k), "slope beyond 3x a neighbouring secant (Fritsch-Carlson)");
+    if (a > exact * (1 + kMonoRelSlack) + tol) bad(idx(f + ".dy", k), "slope beyond 3x a neighbouring secant (Fritsch-Carlson)");
     a = std::clamp(a, 0.0, bound);
     float fa = float(a);
     for (int i = 0; i < 4 && double(fa) > bound; i++) fa = std::nextafter(fa, 0.0f);
