@@ -135,7 +135,7 @@ const char *bt_strerror(int status);
 uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len);
 
 /* ------------------------------------------------------------ table view
- * Filled by bt_table_load.  Plain data the caller allocates (about 3 KiB);
+ * Filled by bt_table_load.  Plain data the caller allocates (2.7 KiB on LP64);
  * fields are documented so tools may read them, but only bt_table_load
  * writes them.  Byte offsets are into the caller's buffer `bytes`. */
 
@@ -208,7 +208,7 @@ int bt_table_load(bt_table *t, const void *buf, size_t len);
 /* One tabulated curve at X (clamped to [0, L]): value and d/dX.
  * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_RANGE (quantity), BT_E_INPUT_NONFINITE.
- * Loops: binary search, <= 32 steps.  Stack: < 128 B. */
+ * Loops: binary search, <= 32 steps.  Stack: < 192 B. */
 int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity,
                   double x_m, double *y, double *dy);
 
@@ -251,8 +251,8 @@ typedef struct bt_eval_result {
  * BT_E_BOOM_INDEX (ref boom), BT_E_INPUT_NONFINITE, BT_E_FRACTION,
  * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_NO_CONVERGENCE,
  * BT_E_DEGENERATE.
- * Loops: <= BT_MAX_BOOMS + BT_MAX_PAIRS + 2 binary searches + Jacobi bound.
- * Stack: < 768 B. */
+ * Loops: <= BT_MAX_BOOMS + BT_MAX_PAIRS + 4 binary searches + Jacobi bound.
+ * Stack: < 1 KiB (640 B own + 352 B bt_eigen_sym3). */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
 /* Eigen-decomposition of a symmetric 3x3 matrix (only the upper triangle is
@@ -260,7 +260,7 @@ int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
  * sorted descending; column k of `vectors` is the unit eigenvector of
  * values[k], sign fixed so its largest-magnitude component is positive.
  * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_NO_CONVERGENCE.
- * Stack: < 256 B. */
+ * Stack: < 384 B. */
 #define BT_JACOBI_MAX_SWEEPS 32
 int bt_eigen_sym3(const double a[3][3], double values[3], double vectors[3][3]);
 

@@ -245,17 +245,16 @@ static void monotone_rules(void **state) {
   /* exactly at the bound is admissible (bound computed as the loader does) */
   fresh();
   {
-    float f3, f4, f5;
-    memcpy(&f3, &(uint32_t){fx_rd_u32(work + c + 24)}, 4);
-    memcpy(&f4, &(uint32_t){fx_rd_u32(work + c + 32)}, 4);
-    memcpy(&f5, &(uint32_t){fx_rd_u32(work + c + 40)}, 4);
-    double bound = 3.0 * fabs(((double)f5 - (double)f4) / h);
-    float d = (float)bound;
+    uint32_t u4 = fx_rd_u32(work + c + 32), u5 = fx_rd_u32(work + c + 40);
+    float f4, f5, d;
+    double bound;
+    memcpy(&f4, &u4, 4);
+    memcpy(&f5, &u5, 4);
+    bound = 3.0 * fabs(((double)f5 - (double)f4) / h);
+    d = (float)bound;
     if ((double)d > bound) d = nextafterf(d, 0.0f);
-    (void)f3;
     fx_f32(work + c + 32 + 4, -(double)d);
     assert_int_equal(load_fixed(len), BT_OK);
-    d = nextafterf(d, 1.0f);
     while ((double)d <= bound) d = nextafterf(d, 1.0f);
     fx_f32(work + c + 32 + 4, -(double)d);
     assert_int_equal(load_fixed(len), BT_E_NOT_MONOTONE);
