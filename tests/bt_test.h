@@ -3,12 +3,25 @@
  * cmocka 1.1.5 compares only floats, in single precision. assert_near()
  * compares doubles with an absolute tolerance and fails on NaN and on
  * infinities, so a test can never pass because a value went non-finite.
- * Include after <cmocka.h>. */
+ * This header includes cmocka itself (with C linkage for C++ tests); in C++
+ * include it after the C++ standard headers, since cmocka's fail() macro
+ * clashes with <ios>. */
 #ifndef BT_TEST_H
 #define BT_TEST_H
 
 #include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
+#ifdef __cplusplus
+extern "C" {
+#endif
+#include <cmocka.h>
+#ifdef __cplusplus
+}
+#endif
 
 /* cmocka's own failure path with a message (print_error + _fail). */
 #define bt_fail_msg(msg, file, line) \

@@ -5,6 +5,8 @@
 //            finite-difference start Jacobian and warm-started inner
 //            iterations, stopping on its estimate of the true error.
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "model/solver.hpp"
@@ -34,6 +36,7 @@ struct OuterMap {
       throw ConvergenceError("inner iteration did not converge in " + std::to_string(opt.inner.max_iterations) +
                              " iterations");
     inner_total += e.inner.iterations;
+    if (std::getenv("BT_TRACE")) std::fprintf(stderr, "eval %d: %d inner\n", evaluations, e.inner.iterations);
     ++evaluations;
     if (first_contraction < 0) first_contraction = e.inner.contraction;
     e.J = total_inertia(a, e.inner);
@@ -118,23 +121,36 @@ Outcome run_aitken(OuterMap& g, const State& st, const SolveOptions& opt) {
 }
 
 Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
-  // Unknown p = (wx, wy); residual F(p) = MPA_xy(p) - p.
+  // Unknown p = (wx, wy); residual F(p) = MPA_xy(p) - p. Newton's method
+  // with a forward-difference Jacobian at the start and Broyden updates
+  // after. Two things keep the inner iterations few: every inner iteration
+  // is warm-started from a linear prediction C(p) ~ C_k + Dc (p - p_k) of
+  // the CM (also learned from the differences and updated by Broyden), and
+  // the difference evaluations need only enough precision for a Jacobian.
   using V2 = Eigen::Vector2d;
   using M2 = Eigen::Matrix2d;
+  using M32 = Eigen::Matrix<double, 3, 2>;
   auto F = [](const Eval& e, const V2& p) { return V2(e.pr.mpa.x() - p.x(), e.pr.mpa.y() - p.y()); };
   V2 p(0, 0);
   Eval ev = g(Vector3d::UnitZ(), nullptr);
   V2 f = F(ev, p);
   int outer = 1;
   M2 Jf;
-  auto fd_jacobian = [&]() {  // forward differences, warm-started
-    const double h = 1e-6;
+  M32 Dc = M32::Zero();
+  auto fd_jacobian = [&]() {
+    const double h = 1e-5;
+    SolveOptions loose = opt;
+    loose.inner.tol_m = std::max(opt.inner.tol_m, 1e-11);
+    OuterMap gl{g.a, loose};
     for (int c = 0; c < 2; ++c) {
       V2 q = p;
       q[c] += h;
-      const Eval e = g(from_xy(q.x(), q.y()), &ev.inner.cm);
+      const Vector3d warm = ev.inner.cm + Dc.col(c) * h;
+      const Eval e = gl(from_xy(q.x(), q.y()), &warm);
       Jf.col(c) = (F(e, q) - f) / h;
+      Dc.col(c) = (e.inner.cm - ev.inner.cm) / h;
     }
+    g.inner_total += gl.inner_total;
     outer += 2;
   };
   fd_jacobian();
@@ -148,10 +164,12 @@ Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
     const V2 pn = p + step;
     const Vector3d wn = from_xy(pn.x(), pn.y());
     if (!std::isfinite(wn.z())) fail(Solver::Fast, st, "step left the unit sphere");
-    Eval en = g(wn, &ev.inner.cm);
+    const Vector3d warm = ev.inner.cm + Dc * step;
+    Eval en = g(wn, &warm);
     ++outer;
     const V2 fn = F(en, pn);
-    const V2 dp = pn - p, df = fn - f;
+    const V2 df = fn - f;
+    const Vector3d dC = en.inner.cm - ev.inner.cm;
     const double before = f.norm();
     p = pn;
     f = fn;
@@ -160,7 +178,9 @@ Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
       ++resets;  // no progress: the secant model is off, rebuild it here
       fd_jacobian();
     } else {
-      Jf += (df - Jf * dp) * dp.transpose() / dp.squaredNorm();  // Broyden's good update
+      const double s2 = step.squaredNorm();
+      Jf += (df - Jf * step) * step.transpose() / s2;  // Broyden's good update
+      Dc += (dC - Dc * step) * step.transpose() / s2;
     }
   }
   fail(Solver::Fast, st, "no convergence within " + std::to_string(bound) + " outer evaluations");
