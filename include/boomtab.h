@@ -37,6 +37,19 @@
 extern "C" {
 #endif
 
+/* ------------------------------------------------------------ version
+ * The library's semantic version: the single source of it (mk/install.mk
+ * reads these three lines for boomtab.pc).  Independent of the table
+ * format version BT_FORMAT_MAJOR/MINOR below.  Plain integers (no suffix)
+ * so they stringify and work in #if. */
+#define BT_VERSION_MAJOR 0
+#define BT_VERSION_MINOR 1
+#define BT_VERSION_PATCH 0
+#define BT_VERSION_STR2_(a, b, c) #a "." #b "." #c
+#define BT_VERSION_STR_(a, b, c) BT_VERSION_STR2_(a, b, c)
+#define BT_VERSION_STRING \
+  BT_VERSION_STR_(BT_VERSION_MAJOR, BT_VERSION_MINOR, BT_VERSION_PATCH)
+
 /* ------------------------------------------------------------ limits */
 
 #define BT_FORMAT_MAJOR 1u     /* loader rejects any other major */
