@@ -1,0 +1,95 @@
+/* Compares a target's vector output with the host's, line by line: the
+ * same number of lines, the same tokens, and every token that is a number
+ * on both sides equal to REL relative (|a - b| <= REL max(|a|, |b|); equal
+ * values, including both zero, always pass).  Prints the largest relative
+ * difference and the first mismatches.  Exit 0 when everything agrees.
+ * Usage: compare HOST.txt TARGET.txt [REL] [LABEL] */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LINE_BYTES 4096
+#define MAX_REPORTS 10
+
+/* Next whitespace-separated token of *s into tok; 0 at the end. */
+static int next_token(const char **s, char *tok, size_t cap) {
+  size_t n = 0;
+  while (**s == ' ' || **s == '\t') (*s)++;
+  if (**s == '\0') return 0;
+  while (**s != '\0' && **s != ' ' && **s != '\t') {
+    if (n + 1 < cap) tok[n++] = **s;
+    (*s)++;
+  }
+  tok[n] = '\0';
+  return 1;
+}
+
+static int number(const char *s, double *v) {
+  char *end;
+  *v = strtod(s, &end);
+  return end != s && *end == '\0';
+}
+
+int main(int argc, char **argv) {
+  FILE *fh, *ft;
+  static char lh[LINE_BYTES], lt[LINE_BYTES], worst_line[LINE_BYTES];
+  char a[LINE_BYTES], b[LINE_BYTES];
+  double rel = argc > 3 ? atof(argv[3]) : 1e-12, worst = 0.0;
+  const char *label = argc > 4 ? argv[4] : "target";
+  unsigned long line = 0, values = 0, identical = 0, bad = 0;
+  if (argc < 3) {
+    fprintf(stderr, "usage: %s HOST.txt TARGET.txt [REL] [LABEL]\n", argv[0]);
+    return 2;
+  }
+  fh = fopen(argv[1], "r");
+  ft = fopen(argv[2], "r");
+  if (!fh || !ft) {
+    fprintf(stderr, "compare: cannot open %s\n", !fh ? argv[1] : argv[2]);
+    return 2;
+  }
+  for (;;) {
+    const char *gh = fgets(lh, sizeof lh, fh), *gt = fgets(lt, sizeof lt, ft);
+    const char *ph = lh, *pt = lt;
+    if (!gh && !gt) break;
+    line++;
+    if (!gh || !gt) {
+      printf("%s: line %lu: the %s output ends early\n", label, line, !gh ? "host" : "target");
+      bad++;
+      break;
+    }
+    lh[strcspn(lh, "\r\n")] = '\0';
+    lt[strcspn(lt, "\r\n")] = '\0';
+    for (;;) {
+      int more_h = next_token(&ph, a, sizeof a), more_t = next_token(&pt, b, sizeof b);
+      double x, y;
+      if (!more_h && !more_t) break;
+      if (more_h != more_t) {
+        if (bad++ < MAX_REPORTS) printf("%s: line %lu: token count differs\n  host:   %s\n  target: %s\n", label, line, lh, lt);
+        break;
+      }
+      if (number(a, &x) && number(b, &y)) {
+        double d, scale;
+        values++;
+        if (x == y || (x != x && y != y)) { identical++; continue; }
+        d = fabs(x - y);
+        scale = fmax(fabs(x), fabs(y));
+        d = scale > 0.0 ? d / scale : d;
+        if (!(d <= worst)) {
+          worst = d;
+          strcpy(worst_line, lh);
+        }
+        if (!(d <= rel) && bad++ < MAX_REPORTS)
+          printf("%s: line %lu: %s vs %s (relative %.3g)\n  %s\n", label, line, a, b, d, lh);
+      } else if (strcmp(a, b) != 0) {
+        if (bad++ < MAX_REPORTS) printf("%s: line %lu: '%s' vs '%s'\n  host:   %s\n  target: %s\n", label, line, a, b, lh, lt);
+      }
+    }
+  }
+  printf("%s: %lu lines, %lu numbers (%lu bit-identical), max relative difference %.3g%s%s%s, %lu mismatches (tolerance %.0e)\n",
+         label, line, values, identical, worst, worst > 0.0 ? " at \"" : "",
+         worst > 0.0 ? worst_line : "", worst > 0.0 ? "\"" : "", bad, rel);
+  fclose(fh);
+  fclose(ft);
+  return bad == 0 && line > 0 ? 0 : 1;
+}

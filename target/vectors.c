@@ -1,0 +1,265 @@
+/* Test vectors: one program, built for the host, for a Cortex-M4 (bare
+ * metal under QEMU, semihosting) and for big-endian PowerPC (qemu-ppc).
+ * It loads a table linked in as a C array, runs a fixed list of library
+ * calls and prints every result with %.17g, one "case field value..." per
+ * line.  target/compare.c then checks the target's lines against the
+ * host's (same keys, numbers equal to 1e-12 relative).
+ *
+ * The cases are derived from the loaded table (its booms, pair grids and
+ * PHI range), so any valid table works: the fixture one by default, a
+ * generated tables/<name>.c with TARGET_TABLE_C / TARGET_TABLE_SYM.
+ * Strict C99, no heap, printf only: it must run where there is no OS. */
+#include <math.h>
+#include <stdio.h>
+
+#include "boomtab.h"
+
+#ifndef BT_TABLE_SYM
+#define BT_TABLE_SYM fixture_table
+#endif
+#define BT_CAT_(a, b) a##b
+#define BT_CAT(a, b) BT_CAT_(a, b)
+#define BT_TABLE_LEN BT_CAT(BT_TABLE_SYM, _len)
+
+/* The shape table_c_source() writes. */
+extern const unsigned char BT_TABLE_SYM[];
+extern const unsigned long BT_TABLE_LEN;
+
+#define N_ELEMS(a) (sizeof(a) / sizeof((a)[0]))
+
+static bt_table tab; /* 2.7 KiB: static, not on a small target stack */
+static unsigned long n_cases;
+
+static void put_vec(const char *c, const char *f, const double *v, int n) {
+  int i;
+  printf("%s %s", c, f);
+  for (i = 0; i < n; i++) printf(" %.17g", v[i]);
+  printf("\n");
+}
+
+static void put_eval(const char *c, int rc, const bt_eval_result *r) {
+  double up[6];
+  int i;
+  n_cases++;
+  printf("%s rc %d\n", c, rc);
+  if (rc != BT_OK) return;
+  put_vec(c, "cm", r->cm_m, 3);
+  up[0] = r->inertia[0][0]; up[1] = r->inertia[1][1]; up[2] = r->inertia[2][2];
+  up[3] = r->inertia[0][1]; up[4] = r->inertia[0][2]; up[5] = r->inertia[1][2];
+  put_vec(c, "J", up, 6);
+  put_vec(c, "moments", r->principal_moments, 3);
+  for (i = 0; i < 3; i++) {
+    double col[3];
+    col[0] = r->principal_axes[0][i];
+    col[1] = r->principal_axes[1][i];
+    col[2] = r->principal_axes[2][i];
+    printf("%s axis%d", c, i);
+    put_vec("", "", col, 3);
+  }
+  put_vec(c, "mpa", r->mpa, 3);
+  printf("%s phi12_deg %.17g %.17g\n", c, r->phi1_deg, r->phi2_deg);
+  printf("%s n_short %lu\n", c, (unsigned long)r->n_shortened);
+}
+
+static void put_invert(const char *c, int rc, const bt_invert_result *r) {
+  n_cases++;
+  printf("%s rc %d\n", c, rc);
+  if (rc != BT_OK) return;
+  printf("%s x %.17g %.17g\n", c, r->x_m, r->f_b);
+  printf("%s slope %.17g dphi %.17g dx3s %.17g\n", c, r->dphi_dx, r->dphi, r->dx_3sigma_m);
+  printf("%s interval %.17g %.17g clipped %d\n", c, r->interval_m[0], r->interval_m[1], r->clipped);
+}
+
+static void header_cases(void) {
+  static const char digits[] = "123456789";
+  const unsigned char *b = BT_TABLE_SYM;
+  unsigned long n = BT_TABLE_LEN;
+  printf("crc check %lu\n", (unsigned long)bt_crc32(0, digits, 9));
+  printf("crc table %lu\n", (unsigned long)bt_crc32(0, b, n - 4u));
+  printf("table size %lu booms %lu pairs %lu\n", (unsigned long)tab.size,
+         (unsigned long)tab.boom_count, (unsigned long)tab.pair_count);
+  printf("table fuel %.17g mass %.17g\n", tab.fuel_fraction, tab.total_mass_kg);
+  put_vec("table", "intact_cm", tab.intact_cm_m, 3);
+  put_vec("table", "intact_J", tab.intact_inertia, 6);
+  put_vec("table", "intact_tilt", tab.intact_tilt, 2);
+  n_cases += 2;
+}
+
+static void eigen_cases(void) {
+  /* two nearly equal transverse moments, as on a spinning spacecraft */
+  static const double a[3][3] = {{1200.0, -2.0, 3.0}, {0.0, 1200.000001, -1.5}, {0.0, 0.0, 1900.0}};
+  static const double d[3][3] = {{5.0, 0.0, 0.0}, {0.0, 5.0, 0.0}, {0.0, 0.0, 1.0}};
+  double w[3], v[3][3], col[3];
+  int rc, i, k;
+  const double(*m[2])[3] = {a, d};
+  for (k = 0; k < 2; k++) {
+    char c[16];
+    sprintf(c, "eigen%d", k);
+    rc = bt_eigen_sym3(m[k], w, v);
+    n_cases++;
+    printf("%s rc %d\n", c, rc);
+    if (rc != BT_OK) continue;
+    put_vec(c, "values", w, 3);
+    for (i = 0; i < 3; i++) {
+      col[0] = v[0][i]; col[1] = v[1][i]; col[2] = v[2][i];
+      printf("%s vec%d", c, i);
+      put_vec("", "", col, 3);
+    }
+  }
+}
+
+static void phi_cases(void) {
+  static const double pairs[][6] = {
+      {0.0, 0.0, 1.0, 1e-9, 0.0, 1.0},
+      {1e-300, 2e-300, 1e-299, 1e-300, 2.0000001e-300, 1e-299},
+      {1e300, -2e299, 3e300, 1e300, -2e299, 2.9e300},
+      {1.0, 0.0, 0.0, -1.0, 1e-12, 0.0},
+      {0.3, -0.2, 0.9, -0.1, 0.4, 0.8},
+      {1.0, 2.0, 3.0, 0.0, 0.0, 0.0}};
+  size_t i;
+  for (i = 0; i < N_ELEMS(pairs); i++) {
+    double phi = -1.0;
+    int rc = bt_phi_from_mpa(pairs[i], pairs[i] + 3, &phi);
+    n_cases++;
+    printf("phi%lu rc %d value %.17g\n", (unsigned long)i, rc, rc == BT_OK ? phi : 0.0);
+  }
+}
+
+static void curve_cases(void) {
+  static const double fr[] = {0.0, 0.123, 0.5, 0.87654321, 1.0, 1.5};
+  unsigned b;
+  int m, q;
+  size_t i;
+  for (b = 0; b < tab.boom_count; b++)
+    for (m = 0; m < BT_MODE_COUNT; m++)
+      for (q = 0; q < BT_Q_COUNT; q++)
+        for (i = 0; i < N_ELEMS(fr); i++) {
+          double y = 0.0, dy = 0.0;
+          int rc = bt_curve_eval(&tab, b, m, q, fr[i] * tab.boom[b].length_m, &y, &dy);
+          n_cases++;
+          printf("curve%u.%d.%d.%lu rc %d %.17g %.17g\n", b, m, q, (unsigned long)i, rc, y, dy);
+        }
+}
+
+static void eval_cases(void) {
+  static const double fr[] = {0.0, 0.05, 0.37, 0.5, 0.81, 0.999999};
+  static const double fp[][2] = {{0.0, 0.0}, {0.3, 0.7}, {0.55, 0.12}, {0.9, 0.99}, {1.0 - 1e-9, 0.25}};
+  bt_state s;
+  bt_eval_result r;
+  char c[48];
+  unsigned b;
+  int m;
+  size_t i;
+  uint32_t p;
+  bt_state_init(&s, tab.boom_count);
+  sprintf(c, "eval.intact");
+  put_eval(c, bt_eval(&tab, &s, &r), &r);
+  for (b = 0; b < tab.boom_count; b++)
+    for (m = 0; m < BT_MODE_COUNT; m++)
+      for (i = 0; i < N_ELEMS(fr); i++) {
+        bt_state_init(&s, tab.boom_count);
+        s.ref_boom = (b + 1u) % tab.boom_count;
+        s.boom[b].fraction = fr[i];
+        s.boom[b].mode = m;
+        sprintf(c, "eval1.%u.%d.%lu", b, m, (unsigned long)i);
+        put_eval(c, bt_eval(&tab, &s, &r), &r);
+      }
+  for (p = 0; p < tab.pair_count; p++) {
+    const bt_pair_view *pv = &tab.pair[p];
+    for (i = 0; i < N_ELEMS(fp); i++) {
+      bt_state_init(&s, tab.boom_count);
+      s.ref_boom = pv->boom_j;
+      s.boom[pv->boom_i].fraction = fp[i][0];
+      s.boom[pv->boom_i].mode = (int)pv->mode_i;
+      s.boom[pv->boom_j].fraction = fp[i][1];
+      s.boom[pv->boom_j].mode = (int)pv->mode_j;
+      sprintf(c, "eval2.%lu.%lu", (unsigned long)p, (unsigned long)i);
+      put_eval(c, bt_eval(&tab, &s, &r), &r);
+    }
+  }
+  /* refusals: each status must be the same everywhere too */
+  bt_state_init(&s, tab.boom_count);
+  s.boom[0].fraction = 1.5;
+  put_eval("evalerr.fraction", bt_eval(&tab, &s, &r), &r);
+  s.boom[0].fraction = nan("");
+  put_eval("evalerr.nan", bt_eval(&tab, &s, &r), &r);
+  s.boom[0].fraction = 0.5;
+  s.boom[0].mode = 7;
+  put_eval("evalerr.mode", bt_eval(&tab, &s, &r), &r);
+  bt_state_init(&s, tab.boom_count + 1u);
+  put_eval("evalerr.count", bt_eval(&tab, &s, &r), &r);
+  if (tab.boom_count >= 3) {
+    bt_state_init(&s, tab.boom_count);
+    s.boom[0].fraction = s.boom[1].fraction = s.boom[2].fraction = 0.5;
+    put_eval("evalerr.three", bt_eval(&tab, &s, &r), &r);
+  }
+  if (tab.boom_count >= 2) { /* undeployed/undeployed: not in the fixture */
+    bt_state_init(&s, tab.boom_count);
+    s.boom[0].fraction = s.boom[tab.boom_count - 1u].fraction = 0.5;
+    s.boom[0].mode = s.boom[tab.boom_count - 1u].mode = BT_MODE_UNDEPLOYED;
+    put_eval("evalerr.pair", bt_eval(&tab, &s, &r), &r);
+  }
+}
+
+static void invert_cases(void) {
+  static const double share[] = {1.0, 0.999, 0.75, 0.5, 0.25, 0.01, 1e-6, 0.0};
+  bt_invert_result r;
+  bt_eval_result e0, e1;
+  bt_state s;
+  char c[48];
+  unsigned b;
+  int m;
+  size_t i;
+  for (b = 0; b < tab.boom_count; b++)
+    for (m = 0; m < BT_MODE_COUNT; m++) {
+      double phi0 = 0.0, d = 0.0, sig;
+      (void)bt_curve_eval(&tab, b, m, BT_Q_PHI, 0.0, &phi0, &d);
+      sig = phi0 > 0.0 ? 1e-4 * phi0 : 1e-9;
+      for (i = 0; i < N_ELEMS(share); i++) {
+        sprintf(c, "inv.%u.%d.%lu", b, m, (unsigned long)i);
+        put_invert(c, bt_invert(&tab, b, m, share[i] * phi0, sig, &r), &r);
+      }
+      sprintf(c, "inv.%u.%d.wide", b, m);
+      put_invert(c, bt_invert(&tab, b, m, 0.5 * phi0, 0.1 * phi0 + 1e-9, &r), &r);
+      sprintf(c, "inv.%u.%d.above", b, m);
+      put_invert(c, bt_invert(&tab, b, m, phi0 + 1.5 * sig, sig, &r), &r);
+      sprintf(c, "inv.%u.%d.below", b, m);
+      put_invert(c, bt_invert(&tab, b, m, -2.0 * sig, sig, &r), &r);
+      sprintf(c, "inv.%u.%d.nosol", b, m);
+      put_invert(c, bt_invert(&tab, b, m, phi0 + 10.0 * sig, sig, &r), &r);
+      sprintf(c, "inv.%u.%d.sigma", b, m);
+      put_invert(c, bt_invert(&tab, b, m, 0.5 * phi0, 0.0, &r), &r);
+    }
+  /* end to end: MPA before/after -> PHI -> break location */
+  bt_state_init(&s, tab.boom_count);
+  if (bt_eval(&tab, &s, &e0) != BT_OK) return;
+  for (b = 0; b < tab.boom_count; b++) {
+    double phi = 0.0;
+    int rc;
+    bt_state_init(&s, tab.boom_count);
+    s.boom[b].fraction = 0.4375;
+    rc = bt_eval(&tab, &s, &e1);
+    if (rc == BT_OK) rc = bt_phi_from_mpa(e0.mpa, e1.mpa, &phi);
+    sprintf(c, "e2e.%u", b);
+    printf("%s phi %d %.17g\n", c, rc, phi);
+    if (rc == BT_OK) put_invert(c, bt_invert(&tab, b, BT_MODE_SEVERED, phi, 1e-7, &r), &r);
+  }
+}
+
+int main(void) {
+  int rc = bt_table_load(&tab, BT_TABLE_SYM, (size_t)BT_TABLE_LEN);
+  printf("vectors: boomtab %s, table %lu bytes\n", BT_VERSION_STRING, (unsigned long)BT_TABLE_LEN);
+  printf("load rc %d\n", rc);
+  if (rc != BT_OK) {
+    printf("load failed: %s\n", bt_strerror(rc));
+    return 1;
+  }
+  header_cases();
+  eigen_cases();
+  phi_cases();
+  curve_cases();
+  eval_cases();
+  invert_cases();
+  printf("end cases %lu\n", n_cases);
+  return 0;
+}
