@@ -1,14 +1,15 @@
 // Outer iteration: spin axis <- MPA until they agree. Three solvers:
 //   plain  - the paper's straightforward iteration (Fig. 5);
 //   aitken - the paper's accelerated series (Eqs. 27-34, Fig. 6);
-//   fast   - ours: Newton-Broyden on the 2-D fixed point p = g(p), with a
-//            finite-difference start Jacobian and warm-started inner
-//            iterations, stopping on its estimate of the true error.
+//   fast   - ours: exact Newton on the coupled fixed point (CM and spin
+//            axis at once), stopping on its estimate of the true error.
+#include <ceres/jet.h>
+
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
+#include "model/kernels.hpp"
 #include "model/solver.hpp"
 
 namespace boomtab {
@@ -36,7 +37,6 @@ struct OuterMap {
       throw ConvergenceError("inner iteration did not converge in " + std::to_string(opt.inner.max_iterations) +
                              " iterations");
     inner_total += e.inner.iterations;
-    if (std::getenv("BT_TRACE")) std::fprintf(stderr, "eval %d: %d inner\n", evaluations, e.inner.iterations);
     ++evaluations;
     if (first_contraction < 0) first_contraction = e.inner.contraction;
     e.J = total_inertia(a, e.inner);
@@ -120,70 +120,158 @@ Outcome run_aitken(OuterMap& g, const State& st, const SolveOptions& opt) {
   }
 }
 
-Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
-  // Unknown p = (wx, wy); residual F(p) = MPA_xy(p) - p. Newton's method
-  // with a forward-difference Jacobian at the start and Broyden updates
-  // after. Two things keep the inner iterations few: every inner iteration
-  // is warm-started from a linear prediction C(p) ~ C_k + Dc (p - p_k) of
-  // the CM (also learned from the differences and updated by Broyden), and
-  // the difference evaluations need only enough precision for a Jacobian.
-  using V2 = Eigen::Vector2d;
-  using M2 = Eigen::Matrix2d;
-  using M32 = Eigen::Matrix<double, 3, 2>;
-  auto F = [](const Eval& e, const V2& p) { return V2(e.pr.mpa.x() - p.x(), e.pr.mpa.y() - p.y()); };
-  V2 p(0, 0);
-  Eval ev = g(Vector3d::UnitZ(), nullptr);
-  V2 f = F(ev, p);
-  int outer = 1;
-  M2 Jf;
-  M32 Dc = M32::Zero();
-  auto fd_jacobian = [&]() {
-    const double h = 1e-5;
-    SolveOptions loose = opt;
-    loose.inner.tol_m = std::max(opt.inner.tol_m, 1e-11);
-    OuterMap gl{g.a, loose};
-    for (int c = 0; c < 2; ++c) {
-      V2 q = p;
-      q[c] += h;
-      const Vector3d warm = ev.inner.cm + Dc.col(c) * h;
-      const Eval e = gl(from_xy(q.x(), q.y()), &warm);
-      Jf.col(c) = (F(e, q) - f) / h;
-      Dc.col(c) = (e.inner.cm - ev.inner.cm) / h;
-    }
-    g.inner_total += gl.inner_total;
-    outer += 2;
-  };
-  fd_jacobian();
-  int resets = 0;
-  const int bound = std::min(opt.max_outer, 60);
-  while (outer <= bound) {
-    const V2 step = -Jf.partialPivLu().solve(f);
-    const double est = step.norm();  // Newton step ~ distance to the fixed point
-    if (!std::isfinite(est)) fail(Solver::Fast, st, "singular Jacobian");
-    if (est < 0.5 * opt.tol_rad) return {ev, outer, est};
-    const V2 pn = p + step;
-    const Vector3d wn = from_xy(pn.x(), pn.y());
-    if (!std::isfinite(wn.z())) fail(Solver::Fast, st, "step left the unit sphere");
-    const Vector3d warm = ev.inner.cm + Dc * step;
-    Eval en = g(wn, &warm);
-    ++outer;
-    const V2 fn = F(en, pn);
-    const V2 df = fn - f;
-    const Vector3d dC = en.inner.cm - ev.inner.cm;
-    const double before = f.norm();
-    p = pn;
-    f = fn;
-    ev = en;
-    if (fn.norm() > 0.9 * before && resets < 3) {
-      ++resets;  // no progress: the secant model is off, rebuild it here
-      fd_jacobian();
-    } else {
-      const double s2 = step.squaredNorm();
-      Jf += (df - Jf * step) * step.transpose() / s2;  // Broyden's good update
-      Dc += (dC - Dc * step) * step.transpose() / s2;
-    }
+// --------------------------------------------------------------- fast
+// Newton on the coupled fixed point x = (C, p): C = Phi(C, p) (Eqs. 4, 8-9)
+// and p = MPA_xy(C, p) (Eqs. 21-26), p = (wx, wy). A nested Newton that
+// converges the inner iteration at every outer step cannot do better than
+// one cold inner solve (5-9 iterations) plus the warm ones, which is more
+// than 1/10 of the plain method on states where plain needs only a handful
+// of outer steps; solving both levels at once spends exactly one inner
+// iteration (one pass of Eqs. 4, 8-9) per Newton step. Derivatives are exact:
+// forward mode (ceres::Jet) through the same kernels the iterations use,
+// and the eigenvector derivative from first-order perturbation theory.
+using Jet = ceres::Jet<double, 5>;
+using V5 = Eigen::Matrix<double, 5, 1>;
+using M5 = Eigen::Matrix<double, 5, 5>;
+
+struct Linearization {
+  V5 residual;   // (Phi - C, MPA_xy - p)
+  M5 jacobian;   // d residual / d (C, p)
+  Principal pr;  // of the inertia at x
+};
+
+kernels::Vec3<Jet> spin_of(const Jet& x, const Jet& y) {
+  return kernels::Vec3<Jet>(x, y, sqrt(1.0 - x * x - y * y));
+}
+
+Linearization linearize(const Assembly& a, const V5& x) {
+  kernels::Vec3<Jet> C;
+  for (int i = 0; i < 3; ++i) C[i] = Jet(x[i], i);
+  const kernels::Vec3<Jet> w = spin_of(Jet(x[3], 3), Jet(x[4], 4));
+  kernels::Dirs<Jet> dirs;
+  kernels::boom_directions(a, w, C, dirs);
+  const kernels::Vec3<Jet> Phi = kernels::cm_from_directions(a, dirs);
+  const kernels::Mat3<Jet> J = kernels::total_inertia(a, C, dirs);
+  Matrix3d Jv;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) Jv(r, c) = J(r, c).a;
+  Eigen::SelfAdjointEigenSolver<Matrix3d> es(Jv);
+  const Matrix3d& V = es.eigenvectors();
+  const Vector3d& lam = es.eigenvalues();  // ascending: column 2 is the MPA
+  Linearization L;
+  L.pr.moments = lam.reverse();
+  L.pr.mpa = V.col(2);
+  if (L.pr.mpa.z() < 0) L.pr.mpa = -L.pr.mpa;
+  const Vector3d& v1 = L.pr.mpa;
+  // dv1 = sum_{k != 1} v_k (v_k^T dJ v1) / (lambda_1 - lambda_k): the
+  // perturbation keeps |v1| = 1 and the sign chosen above.
+  Eigen::Matrix<double, 2, 3> W;
+  for (int k = 0; k < 2; ++k) W.row(k) = V.col(k).transpose() / (lam[2] - lam[k]);
+  for (int d = 0; d < 5; ++d) {
+    Matrix3d dJ;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) dJ(r, c) = J(r, c).v[d];
+    const Vector3d dv = V.leftCols<2>() * (W * (dJ * v1));
+    L.jacobian(3, d) = dv.x();
+    L.jacobian(4, d) = dv.y();
+    for (int r = 0; r < 3; ++r) L.jacobian(r, d) = Phi[r].v[d];
   }
-  fail(Solver::Fast, st, "no convergence within " + std::to_string(bound) + " outer evaluations");
+  for (int r = 0; r < 3; ++r) {
+    L.residual[r] = Phi[r].a - x[r];
+    L.jacobian(r, r) -= 1;
+  }
+  L.residual[3] = v1.x() - x[3];
+  L.residual[4] = v1.y() - x[4];
+  L.jacobian(3, 3) -= 1;
+  L.jacobian(4, 4) -= 1;
+  return L;
+}
+
+// Step size in one unit: spin-axis radians plus the CM move seen from a
+// boom attachment (metres over the attachment radius).
+struct Scale {
+  double inv_radius = 1;
+  double operator()(const V5& d) const { return d.tail<2>().norm() + inv_radius * d.head<3>().norm(); }
+};
+
+Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
+  const Assembly& a = g.a;
+  Scale norm;
+  {
+    double R = 0;
+    for (const Boom& b : a.sc->booms) R += std::hypot(b.attachment_m.x(), b.attachment_m.y());
+    norm.inv_radius = a.sc->booms.size() / std::max(R, 1e-3);
+  }
+  // Outer iterations are counted as the paper's are: evaluations of the
+  // inertia and its MPA (each linearization, and the final check).
+  const int bound = std::min(opt.max_outer, 40);
+  int evals = 0;
+  auto count = [&]() {
+    if (++evals > bound)
+      fail(Solver::Fast, st, "no convergence within " + std::to_string(bound) + " outer iterations");
+  };
+  auto lin = [&](const V5& x, Linearization& L) {
+    if (!(x.tail<2>().squaredNorm() < 1)) return false;  // spin axis off the hemisphere
+    count();
+    ++g.inner_total;  // one pass of Eqs. 4, 8-9 (with derivatives)
+    try {
+      L = linearize(a, x);
+    } catch (const ConvergenceError&) {
+      return false;  // a trial step put the spin axis through an attachment
+    }
+    return L.residual.allFinite() && L.jacobian.allFinite();
+  };
+  V5 x;
+  x << a.body.cm, 0, 0;  // the paper's start: body CM, spin along Z
+  Linearization L;
+  if (!lin(x, L)) fail(Solver::Fast, st, "cannot evaluate the model at the start");
+  Eigen::PartialPivLU<M5> lu(L.jacobian);
+  V5 dx = -lu.solve(L.residual);
+  double s = norm(dx), s_prev = -1;
+  for (;;) {
+    if (!std::isfinite(s)) fail(Solver::Fast, st, "singular Newton system");
+    // Error of x + dx: the Newton tail, from the observed contraction.
+    const double theta = s_prev > 0 ? std::min(s / s_prev, 0.5) : 0.5;
+    const double tail = s * theta / (1 - theta);
+    if (tail <= opt.tol_rad) {
+      const V5 xf = x + dx;
+      count();
+      Eval ev;
+      const Vector3d w = from_xy(xf[3], xf[4]);
+      const Vector3d cf = xf.head<3>();
+      kernels::Dirs<double> dirs;
+      kernels::boom_directions(a, w, cf, dirs);  // Eqs. 8-9 at the final CM
+      ev.inner.cm = cf;
+      ev.inner.boom_dirs.assign(dirs, dirs + a.sc->booms.size());
+      ev.inner.iterations = g.inner_total;
+      ev.inner.converged = true;
+      ev.J = total_inertia(a, ev.inner);
+      ev.pr = principal(ev.J);
+      const double gap = angle_between(w, ev.pr.mpa);
+      if (gap < opt.tol_rad) return {ev, evals, tail + gap};
+    }
+    // Take the step; damp it while the simplified Newton step at the trial
+    // point does not contract (the restricted monotonicity test).
+    double lambda = 1;
+    Linearization Ln;
+    V5 xn;
+    double theta_t = 0;
+    for (;;) {
+      xn = x + lambda * dx;
+      if (lin(xn, Ln)) {
+        theta_t = norm(lu.solve(Ln.residual)) / s;
+        if (theta_t < 1 - lambda / 4) break;
+      }
+      lambda *= 0.5;
+      if (lambda < 1.0 / 64) fail(Solver::Fast, st, "Newton step does not reduce the residual");
+    }
+    x = xn;
+    L = Ln;
+    lu.compute(L.jacobian);
+    dx = -lu.solve(L.residual);
+    s_prev = lambda == 1 ? s : -1;
+    s = norm(dx);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "model/solver.hpp"
 
+#include "model/kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -91,28 +93,15 @@ Assembly assemble(const Spacecraft& sc, const State& st) {
 
 InnerResult inner_iteration(const Assembly& a, const Vector3d& spin, const InnerOptions& opt,
                             const Vector3d* warm) {
-  const Spacecraft& sc = *a.sc;
-  const size_t n = sc.booms.size();
-  const Matrix3d P = Matrix3d::Identity() - spin * spin.transpose();  // Eq. 10
+  const size_t n = a.sc->booms.size();
   InnerResult r;
-  r.boom_dirs.resize(n);
   Vector3d C = warm ? *warm : a.body.cm;
-  auto directions = [&](const Vector3d& c) {  // Eqs. 8-9
-    for (size_t i = 0; i < n; ++i) {
-      const Vector3d pd = P * (sc.booms[i].attachment_m - c);
-      const double len = pd.norm();
-      if (!(len > 1e-9)) throw ConvergenceError("inner iteration: spin axis passes through the attachment of boom " +
-                                                std::to_string(i + 1));
-      r.boom_dirs[i] = pd / len;
-    }
-  };
+  kernels::Dirs<double> dirs;
   double prev = 0;
   std::vector<double> ratios;
   for (int it = 1; it <= opt.max_iterations; ++it) {
-    directions(C);
-    Vector3d s1 = a.body.mass * a.body.cm;  // Eq. 4 with Eq. 5
-    for (size_t i = 0; i < n; ++i) s1 += a.booms[i].mass * (sc.booms[i].attachment_m + a.booms[i].cm * r.boom_dirs[i]);
-    const Vector3d Cn = s1 / a.total_mass;
+    kernels::boom_directions(a, spin, C, dirs);              // Eqs. 8-9
+    const Vector3d Cn = kernels::cm_from_directions(a, dirs);  // Eq. 4 with Eq. 5
     const double step = (Cn - C).norm();
     C = Cn;
     r.iterations = it;
@@ -120,7 +109,8 @@ InnerResult inner_iteration(const Assembly& a, const Vector3d& spin, const Inner
     prev = step;
     if (step <= opt.tol_m) { r.converged = true; break; }
   }
-  directions(C);
+  kernels::boom_directions(a, spin, C, dirs);
+  r.boom_dirs.assign(dirs, dirs + n);
   r.cm = C;
   if (!ratios.empty()) {
     std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
@@ -130,18 +120,7 @@ InnerResult inner_iteration(const Assembly& a, const Vector3d& spin, const Inner
 }
 
 Matrix3d total_inertia(const Assembly& a, const InnerResult& in) {
-  const Spacecraft& sc = *a.sc;
-  Matrix3d J = a.body.inertia + shift(a.body.mass, a.body.cm - in.cm);  // Eq. 26, body term
-  for (size_t i = 0; i < sc.booms.size(); ++i) {
-    const BoomMass& bm = a.booms[i];
-    if (bm.mass <= 0) continue;
-    const Vector3d& b = in.boom_dirs[i];
-    // Eq. 21 in closed form: A diag(ja, jt, jt) A^T = ja b b^T + jt (I - b b^T).
-    const Matrix3d bbT = b * b.transpose();
-    J += bm.ja * bbT + bm.jt * (Matrix3d::Identity() - bbT);
-    J += shift(bm.mass, sc.booms[i].attachment_m + bm.cm * b - in.cm);
-  }
-  return J;
+  return kernels::total_inertia<double>(a, in.cm, in.boom_dirs.data());
 }
 
 Matrix3d boom_inertia_ocs_eq21(const BoomMass& bm, const Vector3d& b) {
