@@ -5,8 +5,9 @@
 # own functions (sum of frames along the call chain).  Callees outside the
 # library (libm, libgcc soft-float helpers, memcpy ...) have no frame in
 # these files; they are listed so the reader knows what the sum leaves out.
-# A frame that is not "static" (dynamic alloca/VLA) or a call cycle makes
-# the bound unknown; both are reported and fail the run.
+# A frame gcc calls "dynamic" without "bounded" (alloca, VLA) or a call
+# cycle makes the bound unknown; both are reported and fail the run
+# ("dynamic,bounded" is still a bound: gcc's number covers it).
 
 /^node: / {
   title = field($0, "title")
@@ -40,7 +41,7 @@ function depth(f,    n, c, i, d, m, p) {
   if (f in memo) return memo[f]
   if (f in onstack) { bad = bad " cycle:" f; return 0 }
   if (!(f in own)) { ext[f] = 1; return 0 }
-  if (kind[f] != "static") bad = bad " " kind[f] ":" f
+  if (kind[f] != "static" && kind[f] !~ /bounded/) bad = bad " " kind[f] ":" f
   onstack[f] = 1
   m = 0; p = ""
   n = split(callees[f], c, " ")
