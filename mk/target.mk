@@ -86,6 +86,12 @@ $(ARM_ELF): target/vectors.c $(TGT)/table.stamp target/startup.c target/mps2-an3
 	$(ARM_CC) $(ARM_CPU) --specs=rdimon.specs -T target/mps2-an386.ld -nostartfiles \
 	  $(TGT)/arm/startup.o $(TGT)/arm/vectors.o $(TGT)/arm/table.o $(ARM_LIB_A) -lm -o $@
 
+# Measured high-water marks (painted stack), libm and libgcc included.
+$(TGT)/arm/stackprobe.elf: target/stackprobe.c $(ARM_ELF)
+	$(ARM_CC) $(VEC_CFLAGS) $(ARM_CPU) -DBT_TABLE_SYM=$(TGT_SYM) -c $< -o $(TGT)/arm/stackprobe.o
+	$(ARM_CC) $(ARM_CPU) --specs=rdimon.specs -T target/mps2-an386.ld -nostartfiles \
+	  $(TGT)/arm/startup.o $(TGT)/arm/stackprobe.o $(TGT)/arm/table.o $(ARM_LIB_A) -lm -o $@
+
 # ---- PowerPC (big-endian, static Linux binary for qemu-ppc).
 $(TGT)/ppc/lib/%.o: lib/%.c $(wildcard include/*.h lib/*.h)
 	@mkdir -p $(@D)
@@ -110,7 +116,7 @@ $(TGT_COMPARE): target/compare.c
 	@mkdir -p $(@D)
 	$(CC) $(VEC_CFLAGS) $< -lm -o $@
 
-target-build: $(ARM_ELF) $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)
+target-build: $(ARM_ELF) $(TGT)/arm/stackprobe.elf $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)
 
 # Steps run in order (tools first, then builds, then runs); each prints its
 # time.  QEMU is wrapped in `timeout`: a fault on the target hangs.
@@ -122,7 +128,9 @@ target-check: target-deps
 	arm-none-eabi-size -t $(ARM_LIB_A) | awk 'NR == 1 || /TOTALS/ { printf "   %s\n", $$0 }'; \
 	echo "== stack on the Cortex-M4 (-fstack-usage frames; path = deepest call chain inside the library):"; \
 	awk -f target/stack.awk -v roots="$(TARGET_STACK_FNS)" $(TGT)/arm/lib/*.ci || exit 1; \
-	echo "   (each path leaves out libm and the soft-double helpers it calls; see docs/api.md)"; \
+	echo "   (paths leave out libm and the soft-double helpers; measured on QEMU, painted stack:)"; \
+	timeout $(TARGET_TIMEOUT) qemu-system-arm -M mps2-an386 -nographic -monitor none -semihosting \
+	  -kernel $(TGT)/arm/stackprobe.elf < /dev/null || { echo "stackprobe failed"; exit 1; }; \
 	echo "== test vectors on $(TARGET_TABLE_C)"; \
 	h0=$$(date +%s.%N); $(HOST_VEC) > $(TGT)/host.txt || { echo "host run failed"; tail -3 $(TGT)/host.txt; exit 1; }; \
 	a0=$$(date +%s.%N); \
