@@ -276,6 +276,16 @@ Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
 
 }  // namespace
 
+Eigen::Matrix2d outer_map_jacobian(const Spacecraft& sc, const State& st, const MassProps& fp) {
+  const Assembly a = assemble(sc, st);
+  V5 x;
+  x << fp.cm, fp.mpa.x(), fp.mpa.y();
+  const M5 A = linearize(a, x).jacobian;
+  // Eliminate the CM (inner iteration converged): dC/dp = -A_CC^-1 A_Cp.
+  const Eigen::Matrix<double, 3, 2> dCdp = -A.topLeftCorner<3, 3>().partialPivLu().solve(A.topRightCorner<3, 2>());
+  return A.bottomRightCorner<2, 2>() + Eigen::Matrix2d::Identity() + A.bottomLeftCorner<2, 3>() * dCdp;
+}
+
 MassProps solve(const Spacecraft& sc, const State& st, const SolveOptions& opt) {
   const Assembly a = assemble(sc, st);
   OuterMap g{a, opt};

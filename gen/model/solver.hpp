@@ -112,6 +112,11 @@ struct ConvergenceError : std::runtime_error {
 
 MassProps solve(const Spacecraft& sc, const State& st, const SolveOptions& opt = {});
 
+// Jacobian dg/dp of the paper's outer map g: p -> MPA_xy (inner iteration
+// converged at every p; p = spin axis x, y) at the solution `fp`: the plain
+// iteration's error obeys e_{k+1} = (dg/dp) e_k near the fixed point.
+Eigen::Matrix2d outer_map_jacobian(const Spacecraft& sc, const State& st, const MassProps& fp);
+
 // Tilt angles of an MPA direction about reference boom k (0-based).
 struct Tilt { double phi1_deg, phi2_deg; };
 Tilt tilt_angles(const Spacecraft& sc, const Vector3d& mpa, int ref_boom = 0);
