@@ -24,8 +24,10 @@ cp "$here/tests/install/hello.c" .
 $CC hello.c $(pkg-config --cflags --libs boomtab) -o hello_shared || fail "build against libboomtab.so"
 out=$(LD_LIBRARY_PATH=$prefix/lib ./hello_shared) || fail "hello (shared) exited non-zero"
 echo "   shared: $out"
-LD_LIBRARY_PATH=$prefix/lib ldd ./hello_shared | grep -q "$prefix/lib/libboomtab.so" ||
-  fail "hello_shared did not load the installed libboomtab.so"
+# (ldd's output is kept first: grep -q closing the pipe early would make
+# ldd die of SIGPIPE, which pipefail turns into a failure)
+deps=$(LD_LIBRARY_PATH=$prefix/lib ldd ./hello_shared)
+case $deps in *"$prefix/lib/libboomtab.so"*) ;; *) fail "hello_shared did not load the installed libboomtab.so";; esac
 case $out in "boomtab $version:"*) ;; *) fail "header version differs from boomtab.pc ($version)";; esac
 # static: Libs.private must be enough
 $CC -static hello.c $(pkg-config --static --cflags --libs boomtab) -o hello_static ||
