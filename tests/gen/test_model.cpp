@@ -325,10 +325,10 @@ static void test_solvers_agree_and_iteration_bounds(void**) {
   const double worst_a = *std::max_element(ratio_aitken.begin(), ratio_aitken.end());
   print_message("fast/plain inner-iteration ratio: median %.3f, worst %.3f; fast/aitken: median %.3f, worst %.3f\n",
                 median(ratio_plain), worst_p, median(ratio_aitken), worst_a);
-  // Goal: at most 1/10 of plain and 1/2 of aitken (median over the states;
-  // the worst single state is reported above and in the README).
-  assert_true(median(ratio_plain) <= 0.1);
-  assert_true(median(ratio_aitken) <= 0.5);
+  // Goal: at most 1/10 of plain and 1/2 of aitken on every state
+  // (tests/gen/test_solvers.cpp names the state that misses it).
+  assert_true(worst_p <= 0.1);
+  assert_true(worst_a <= 0.5);
   print_message("inner iterations over %zu states (aitken failed on %d): plain %ld, aitken %ld, fast %ld; "
                 "worst fast error %.3g mas\n",
                 states.size(), aitken_failures, inner[0], inner[1], inner[2], worst_fast / kMas);
