@@ -104,15 +104,21 @@ void bench_set(const Spacecraft& sc, const char* name, const std::vector<State>&
   }
   // Per-state ratios of our inner iterations (the goal is per state).
   std::vector<double> rp, ra;
+  int over = 0, over_plain_max = 0;
   for (size_t i = 0; i < states.size(); ++i) {
     if (!runs[2][i].ok) continue;
     const double f = runs[2][i].mp.inner_iterations;
-    if (runs[0][i].ok) rp.push_back(f / runs[0][i].mp.inner_iterations);
-    if (runs[1][i].ok) ra.push_back(f / runs[1][i].mp.inner_iterations);
+    bool miss = false;
+    if (runs[0][i].ok) rp.push_back(f / runs[0][i].mp.inner_iterations), miss |= rp.back() > 0.1;
+    if (runs[1][i].ok) ra.push_back(f / runs[1][i].mp.inner_iterations), miss |= ra.back() > 0.5;
+    if (miss) ++over, over_plain_max = std::max(over_plain_max, runs[0][i].mp.inner_iterations);
   }
   std::printf("per state, fast/plain inner: median %.4f, worst %.4f; fast/aitken inner: median %.4f, worst %.4f "
               "(%zu states where aitken converged)\n",
               median(rp), maximum(rp), median(ra), maximum(ra), ra.size());
+  std::printf("states over the per-state goal (<= 1/10 plain, <= 1/2 aitken): %d", over);
+  if (over) std::printf(" (plain needs at most %d inner iterations on them)", over_plain_max);
+  std::printf("\n");
 }
 
 void cross_check_reference(const Spacecraft& sc, const std::vector<State>& states) {
