@@ -1,11 +1,35 @@
-// Placeholder until the subcommand is written: it refuses to run.
-#include <stdexcept>
+// boomtab sweep: the paper's Figure 7 as CSV.
+#include <cstdio>
 
+#include "cli/common.hpp"
 #include "cli/commands.hpp"
+#include "fit/sweep.hpp"
 
 namespace boomtab::cli {
+
 void add_sweep(CLI::App& app) {
-  auto* sub = app.add_subcommand("sweep", "(not yet available)");
-  sub->callback([] { throw std::runtime_error("sweep: not yet available in this build"); });
+  auto* sub = app.add_subcommand("sweep", "PHI, dPHI/dX and the Eq. 35 uncertainty along one boom (Figure 7), CSV");
+  auto sc_path = std::make_shared<std::string>();
+  auto boom = std::make_shared<int>(1);
+  auto fuel = std::make_shared<double>(0.3);
+  auto n = std::make_shared<int>(200);
+  auto sigma = std::make_shared<double>(0.003);
+  auto undeployed = std::make_shared<bool>(false);
+  sub->add_option("--spacecraft", *sc_path, "Spacecraft description (default: built-in MMS-like)");
+  sub->add_option("--boom", *boom, "Boom (1-based)")->required();
+  sub->add_option("--fuel", *fuel, "Fuel fill fraction")->required();
+  sub->add_option("--n", *n, "Number of break locations (evenly over the boom)");
+  sub->add_option("--sigma-deg", *sigma, "MPA 3-sigma per observation, deg (Delta PHI = 2x this)");
+  sub->add_flag("--undeployed", *undeployed, "The boom failed to deploy instead of being severed");
+  sub->callback([=] {
+    const Spacecraft sc = sc_path->empty() ? default_spacecraft() : load_spacecraft(*sc_path);
+    if (!(*fuel >= 0 && *fuel <= 1)) throw InputError("--fuel: must be in [0, 1]");
+    const auto rows = sweep_boom(sc, *boom - 1, *fuel, *n, *sigma, *undeployed ? BoomMode::Undeployed : BoomMode::Severed);
+    std::printf("x_m,f_b,phi1_deg,phi2_deg,Phi_deg,dPhi_dx_deg_per_m,dx_3sigma_m\n");
+    for (const auto& r : rows)
+      std::printf("%.6f,%.8f,%.8f,%.8f,%.8f,%.8g,%.6g\n", r.x_m, r.f_b, r.phi1_deg, r.phi2_deg, r.Phi_deg,
+                  r.dPhi_dx_deg_per_m, r.dx_3sigma_m);
+  });
 }
+
 }  // namespace boomtab::cli
