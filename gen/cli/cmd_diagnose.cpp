@@ -77,6 +77,9 @@ void add_diagnose(CLI::App& app) {
   val->add_option("--threads", v->threads, "Data sets diagnosed in parallel (0: all cores)");
   val->add_option("--plots", v->plots_dir, "Write the plots of one diagnosed set here");
   val->add_option("--json", v->json_out, "Write per-set results (JSON)");
+  val->add_option("--sets", v->sets_dir, "Score data sets made elsewhere: NAME.csv + NAME.truth.json (synth --truth)");
+  val->add_option("--only", v->only, "Run only the set with this index (debugging)");
+  val->add_option("--dump", v->dump_dir, "Write every generated set here (set_NNN.csv + set_NNN.truth.json)");
   val->callback([v] {
     if (diag::run_validation(*v) != 0) throw std::runtime_error("validate-diagnosis: goals not met (see above)");
   });

@@ -27,8 +27,16 @@ constexpr double kConfuseBic = 6.0;
 constexpr double kConfuseHeldout = 6.0;
 // Parameters this correlated with an accepted effect's are not separable.
 constexpr double kConfuseCorr = 0.95;
-// A remaining gap is "significant" below this p-value of chi2 vs its dof.
-constexpr double kGapP = 0.05;
+// "Does worse than the base on held-out rows": held-out chi2 worse by more
+// than this. A signal carried by one or two rows cannot be cross-validated
+// (held out, nothing else constrains it), so the check only rejects effects
+// that clearly generalise worse, and then the next candidates are weighed.
+constexpr double kCvSlack = 6.0;
+// An effect that fails that check hands the verdict to the next candidate
+// that passes only if the latter is within this BIC margin: beyond it the
+// in-sample evidence is decisive, and the failure is one of cross-validation
+// itself (a signal in a row or two, unconstrained once those are held out).
+constexpr double kWeighBic = 10.0;
 
 // One fitted model (base effects + one candidate), scored in and out of sample.
 struct Cand {
@@ -38,6 +46,7 @@ struct Cand {
   int dim = 0;
   double chi2 = 0, bic = 0, delta_bic = 0, p = 1;
   std::vector<Vector2d> in, ho;  // residuals (rad): in sample, held out
+  std::vector<std::vector<double>> fold_u;  // parameters fitted without each fold
   double ho_rms_deg = 0, ho_before_deg = 0, shrink = 0;
   bool detected = false, cv_better = false, ok = false;
   std::vector<std::string> confused;
@@ -75,6 +84,12 @@ std::string state_class(const Spacecraft& sc, const ObsState& s) {
   return out.empty() ? "intact" : out;
 }
 
+double heldout_chi2(const FitData& d, const Cand& c) {
+  double s = 0;
+  for (size_t i = 0; i < d.states.size(); ++i) s += c.ho[i].squaredNorm() / (d.sigma_rad[i] * d.sigma_rad[i]);
+  return s;
+}
+
 std::vector<std::vector<int>> make_folds(const Spacecraft& sc, const FitData& d, int k) {
   const int n = (int)d.states.size();
   k = std::max(2, std::min(k, n));
@@ -93,8 +108,12 @@ std::vector<std::vector<int>> make_folds(const Spacecraft& sc, const FitData& d,
 }
 
 // Fits base + candidate on all rows (with covariance) and per fold.
+// Fold fits start from the base model's fit without that fold and zero for
+// the candidate, never from the all-rows fit: a direction the training rows
+// do not constrain would otherwise keep what the held-out rows taught it.
 Cand evaluate(const FitData& d, const std::vector<std::vector<int>>& folds, const std::vector<std::string>& base,
-              const std::vector<double>& base_u, const std::string& cand) {
+              const std::vector<double>& base_u, const std::vector<std::vector<double>>& base_fold_u,
+              const std::string& cand) {
   Cand c;
   c.name = cand;
   c.model = base;
@@ -112,13 +131,17 @@ Cand evaluate(const FitData& d, const std::vector<std::vector<int>>& folds, cons
   c.bic = c.chi2 + c.dim * std::log(N);
   c.ho = c.in;
   if (c.dim > 0) {
-    for (const auto& f : folds) {
+    for (size_t fi = 0; fi < folds.size(); ++fi) {
+      const auto& f = folds[fi];
       std::vector<bool> out(d.states.size(), false);
       for (int i : f) out[i] = true;
       std::vector<int> train;
       for (int i : all)
         if (!out[i]) train.push_back(i);
-      const FitResult ff = fit_model(d, c.model, train, c.fit.u, false);
+      std::vector<double> start = fi < base_fold_u.size() ? base_fold_u[fi] : std::vector<double>{};
+      start.resize(c.dim, 0.0);
+      const FitResult ff = fit_model(d, c.model, train, start, false, true);
+      c.fold_u.push_back(ff.u);
       std::vector<Vector2d> r;
       if (!ff.ok || !model_residuals(d, c.model, ff.u, r)) {
         c.ok = false;
@@ -133,27 +156,22 @@ Cand evaluate(const FitData& d, const std::vector<std::vector<int>>& folds, cons
 
 std::vector<Cand> evaluate_all(const FitData& d, const std::vector<std::vector<int>>& folds,
                                const std::vector<std::string>& base, const std::vector<double>& base_u,
+                               const std::vector<std::vector<double>>& base_fold_u,
                                const std::vector<std::string>& cands, int threads) {
   std::vector<Cand> out(cands.size());
   if (threads <= 1) {
-    for (size_t i = 0; i < cands.size(); ++i) out[i] = evaluate(d, folds, base, base_u, cands[i]);
+    for (size_t i = 0; i < cands.size(); ++i) out[i] = evaluate(d, folds, base, base_u, base_fold_u, cands[i]);
     return out;
   }
   // Work queue over the candidates; results keep the candidates' order.
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i; (i = next++) < cands.size();) out[i] = evaluate(d, folds, base, base_u, cands[i]);
+    for (size_t i; (i = next++) < cands.size();) out[i] = evaluate(d, folds, base, base_u, base_fold_u, cands[i]);
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   return out;
-}
-
-double heldout_chi2(const FitData& d, const Cand& c) {
-  double s = 0;
-  for (size_t i = 0; i < d.states.size(); ++i) s += c.ho[i].squaredNorm() / (d.sigma_rad[i] * d.sigma_rad[i]);
-  return s;
 }
 
 bool indistinguishable(const FitData& d, const Cand& a, const Cand& b) {
@@ -176,6 +194,18 @@ double lrt_p(const FitData& d, const Cand& base, const Cand& c) {
   if (dv2 <= 1e-12) return 1.0;
   const double z = (gain + dv2) / (2 * std::sqrt(dv2));
   return normal_sf(z);
+}
+
+// Sorted by BIC: the first detected candidate, unless it fails on held-out
+// rows and a detected candidate that passes is within kWeighBic of it.
+const Cand* pick_best(const std::vector<Cand>& cs) {
+  const Cand* first = nullptr;
+  for (const Cand& c : cs)
+    if (c.name != "none" && c.ok && c.detected) { first = &c; break; }
+  if (!first || first->cv_better) return first;
+  for (const Cand& c : cs)
+    if (c.name != "none" && c.ok && c.detected && c.cv_better && c.bic - first->bic < kWeighBic) return &c;
+  return first;
 }
 
 const char* evidence_label(double dbic) {
@@ -236,7 +266,7 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   const auto folds = make_folds(sc, d, opt.folds);
 
   // ---- the nominal model and where its gap lies
-  Cand nominal = evaluate(d, folds, {}, {}, "none");
+  Cand nominal = evaluate(d, folds, {}, {}, {}, "none");
   if (!nominal.ok) throw ConvergenceError("diagnose: the nominal model cannot be solved for every observation");
   nominal.detected = true;  // it is the reference, never "confused"
   nlohmann::json j;
@@ -291,7 +321,7 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   j["gap"] = gap;
 
   // ---- step 1: every effect alone on top of the nominal model
-  std::vector<Cand> c1 = evaluate_all(d, folds, {}, {}, vocab, threads);
+  std::vector<Cand> c1 = evaluate_all(d, folds, {}, {}, {}, vocab, threads);
   const double alpha1 = opt.alpha / std::max<size_t>(1, vocab.size());
   for (Cand& c : c1) {
     c.ho_before_deg = nominal.ho_rms_deg;
@@ -299,7 +329,7 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
     c.delta_bic = c.bic - nominal.bic;
     c.p = lrt_p(d, nominal, c);
     c.detected = c.p < alpha1;
-    c.cv_better = c.ho_rms_deg < nominal.ho_rms_deg;
+    c.cv_better = heldout_chi2(d, c) < heldout_chi2(d, nominal) + kCvSlack;
     c.shrink = nominal.ho_rms_deg > 0 ? 1 - c.ho_rms_deg / nominal.ho_rms_deg : 0;
   }
   Cand none_c = nominal;
@@ -317,9 +347,7 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   // Verdict: the best BIC among effects that beat noise and also predict
   // held-out rows better than the nominal model; a BIC-best effect that fails
   // on held-out rows hands over to the next candidates, not to `none`.
-  const Cand* verdict = nullptr;
-  for (const Cand& c : c1)
-    if (c.name != "none" && c.ok && c.detected && c.cv_better) { verdict = &c; break; }
+  const Cand* verdict = pick_best(c1);
   std::vector<int> held_ranks(c1.size());
   {
     std::vector<int> idx(c1.size());
@@ -375,17 +403,15 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   nlohmann::json steps = nlohmann::json::array();
   for (int step = 0; verdict && step < opt.max_added; ++step) {
     const double gap_p = chi2_sf(cur.chi2, std::max(1.0, N - cur.dim));
+    // The remaining gap is judged along each candidate's own direction (its
+    // likelihood-ratio test below), which is sharper than chi2 vs its dof;
+    // the latter is reported.
     nlohmann::json sj{{"model", cur.model}, {"chi2", cur.chi2}, {"dof", N - cur.dim}, {"gap_p_value", gap_p}};
-    if (gap_p >= kGapP) {
-      sj["stop"] = "remaining gap consistent with noise";
-      steps.push_back(sj);
-      break;
-    }
     std::vector<std::string> rest;
     for (const auto& e : vocab)
       if (std::find(cur.model.begin(), cur.model.end(), e) == cur.model.end()) rest.push_back(e);
     if (rest.empty()) break;
-    std::vector<Cand> cs = evaluate_all(d, folds, cur.model, cur.fit.u, rest, threads);
+    std::vector<Cand> cs = evaluate_all(d, folds, cur.model, cur.fit.u, cur.fold_u, rest, threads);
     const double alpha = opt.alpha / rest.size();
     for (Cand& c : cs) {
       if (!c.ok) continue;
@@ -393,16 +419,15 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
       c.p = lrt_p(d, cur, c);
       c.detected = c.p < alpha;
       c.ho_before_deg = cur.ho_rms_deg;
-      c.cv_better = c.ho_rms_deg < cur.ho_rms_deg;
+      c.cv_better = heldout_chi2(d, c) < heldout_chi2(d, cur) + kCvSlack;
       c.shrink = cur.ho_rms_deg > 0 ? 1 - c.ho_rms_deg / cur.ho_rms_deg : 0;
     }
     std::stable_sort(cs.begin(), cs.end(), [](const Cand& a, const Cand& b) {
       if (a.ok != b.ok) return a.ok;
       return a.bic < b.bic;
     });
-    const Cand* pick = nullptr;
-    for (const Cand& c : cs)
-      if (c.ok && c.detected && c.cv_better && c.delta_bic < 0) { pick = &c; break; }
+    const Cand* pick = pick_best(cs);
+    if (pick && !(pick->delta_bic < 0)) pick = nullptr;
     if (!pick) {
       sj["stop"] = "no further effect beats noise";
       steps.push_back(sj);
@@ -433,6 +458,32 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
     out.added.push_back(next.name);
     out.added_confused_with.push_back(next.confused);
     cur = next;
+  }
+  // Swap test for a model of several effects: an effect outside the model
+  // that replaces one inside it at a BIC cost below kConfuseBic is confused
+  // with it (judged with the others present, which step 1 could not do).
+  if (cur.model.size() >= 2) {
+    std::vector<int> all(n);
+    std::iota(all.begin(), all.end(), 0);
+    for (size_t k = 0; k < cur.model.size(); ++k) {
+      std::vector<std::string>& conf = k == 0 ? out.confused_with : out.added_confused_with[k - 1];
+      for (const auto& alt : vocab) {
+        if (std::find(cur.model.begin(), cur.model.end(), alt) != cur.model.end()) continue;
+        if (std::find(conf.begin(), conf.end(), alt) != conf.end()) continue;
+        std::vector<std::string> m = cur.model;
+        m[k] = alt;
+        std::vector<double> u0;
+        for (size_t q = 0; q < cur.model.size(); ++q) {
+          const auto [a0, ak] = block_of(sc, cur.model, cur.model[q]);
+          for (int i = 0; i < (q == k ? effect_free_dim(alt, sc) : ak); ++i)
+            u0.push_back(q == k ? 0.0 : cur.fit.u[a0 + i]);
+        }
+        const FitResult f = fit_model(d, m, all, u0, false);
+        if (f.ok && f.chi2 + model_dim(sc, m) * std::log(N) - cur.bic < kConfuseBic) conf.push_back(alt);
+      }
+    }
+    vj["confused_with"] = out.confused_with;
+    for (size_t k = 1; k < cur.model.size(); ++k) added[k - 1]["confused_with"] = out.added_confused_with[k - 1];
   }
   vj["added"] = added;
   // The final model, jointly fitted, and how far it shrinks the held-out gap.

@@ -91,7 +91,7 @@ bool model_residuals(const FitData& d, const std::vector<std::string>& effects, 
 }
 
 FitResult fit_model(const FitData& d, const std::vector<std::string>& effects, const std::vector<int>& rows,
-                    const std::vector<double>& u0, bool covariance) {
+                    const std::vector<double>& u0, bool covariance, bool loose) {
   FitResult fr;
   const int dim = model_dim(*d.sc, effects);
   fr.u.assign(dim, 0.0);
@@ -132,8 +132,8 @@ FitResult fit_model(const FitData& d, const std::vector<std::string>& effects, c
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.max_num_iterations = 60;
-  so.function_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-12;
+  so.function_tolerance = loose ? 1e-9 : 1e-12;
+  so.parameter_tolerance = loose ? 1e-9 : 1e-12;
   so.gradient_tolerance = 1e-14;
   so.num_threads = 1;
   ceres::Solver::Summary sum;

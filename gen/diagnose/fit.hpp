@@ -39,7 +39,9 @@ bool model_residuals(const FitData& d, const std::vector<std::string>& effects, 
 
 // Fit on `rows` (indices into d), starting from `u0` (empty: zero). With
 // `covariance`, fills sigma and corr from ceres::Covariance.
+// `loose`: cross-validation refits stop at 1e-9 relative cost change
+// instead of 1e-12 (the held-out score does not need more).
 FitResult fit_model(const FitData& d, const std::vector<std::string>& effects, const std::vector<int>& rows,
-                    const std::vector<double>& u0, bool covariance);
+                    const std::vector<double>& u0, bool covariance, bool loose = false);
 
 }  // namespace boomtab::diag
