@@ -316,6 +316,97 @@ int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad,
 int bt_phi_from_mpa(const double before[3], const double after[3],
                     double *phi_rad);
 
+/* ------------------------------------------------------------ break location
+ * Which boom broke, where, and how sure, from the whole 2-D MPA shift.
+ *
+ * Model.  The observed shift is s = t(after) - t(before), t = (m_x/m_z,
+ * m_y/m_z) the OCS tilt of a measured MPA (scale-free: vectors need not be
+ * unit).  Hypothesis (k, mode): s = d_k(X; fuel) + noise with d_k = t(X) -
+ * t_intact from boom k's tau1/tau2 curves (t = tau1 u_k + tau2 v_k).
+ * Noise per axis: 2 sigma^2 (two observations) + model_sigma^2 (table fit).
+ * Fuel: d is interpolated linearly in the fill fraction between the two
+ * tables that bracket it (central difference when it sits on a table), so
+ * a Gaussian fuel error of 1-sigma fuel_sigma is marginalised exactly: it
+ * adds fuel_sigma^2 g g^T to the covariance, g = dd/dfuel.
+ * "No break": s = noise.  Priors: prior_no_break for "no break", the rest
+ * split equally over booms and modes, uniform in X on [0, L].
+ * Per hypothesis the likelihood over X is scanned on every knot interval
+ * cut into BT_LOCATE_SUB cells, with chord bounds so narrow dips between
+ * samples are not missed, refined by golden section (ML X), and integrated
+ * with a step set by the local likelihood width (evidence).  The interval
+ * is the likelihood-ratio set {X : -2 ln L(X) <= min + BT_LOCATE_DCHI2}
+ * (X is the one parameter; 9 = 3 sigma, 99.73 %, for 1 dof), a union of
+ * segments clipped only by 0 and L. */
+
+#define BT_LOCATE_MAX_TABLES 16u  /* tables (fuel states) per call */
+#define BT_LOCATE_MAX_SEGMENTS 8u /* interval segments per candidate */
+#define BT_LOCATE_SUB 16u         /* scan cells per knot interval */
+#define BT_LOCATE_MAX_STEPS 512u  /* integration steps per scan cell */
+#define BT_LOCATE_DCHI2 9.0       /* likelihood-ratio level, 3 sigma 1 dof */
+#define BT_LOCATE_FIT_CHI2 40.0   /* best -2 ln L above this: no hypothesis fits */
+
+/* Status codes of bt_locate (range 100..199). */
+enum bt_locate_status {
+  BT_E_LOCATE_TABLES = 100,   /* no table, more than BT_LOCATE_MAX_TABLES, a
+                                 table not loaded, or tables of different
+                                 spacecraft (boom count / lengths) */
+  BT_E_LOCATE_FUEL = 101,     /* fuel outside [0, 1], fuel_sigma < 0, or two
+                                 tables at the same fuel fraction */
+  BT_E_LOCATE_PRIOR = 102,    /* prior_no_break outside (0, 1) or
+                                 model_sigma_rad < 0 */
+  BT_E_LOCATE_DIRECTION = 103,/* an MPA has m_z <= 0: tilt undefined */
+  BT_E_LOCATE_NO_FIT = 104    /* the shift is outside every curve: the
+                                 smallest chi2 of all hypotheses (no-break
+                                 included) is above BT_LOCATE_FIT_CHI2;
+                                 out is still filled for diagnosis */
+};
+
+typedef struct bt_locate_options {
+  double sigma_rad;       /* MPA 1-sigma per axis of each observation, > 0 */
+  double fuel_fraction;   /* nominal fill fraction, [0, 1] */
+  double fuel_sigma;      /* its 1-sigma, absolute, >= 0 (0: known) */
+  double prior_no_break;  /* prior of "no break", (0, 1) */
+  double model_sigma_rad; /* table-vs-model tilt 1-sigma per axis, >= 0 */
+} bt_locate_options;
+
+/* sigma 0.001 deg, fuel from nothing (0.5), fuel_sigma 0, prior 0.5,
+ * model_sigma 0. */
+void bt_locate_options_init(bt_locate_options *o);
+
+typedef struct bt_locate_candidate {
+  uint32_t boom;          /* 0-based */
+  int32_t mode;           /* enum bt_mode */
+  double probability;     /* posterior */
+  double log_evidence;    /* ln of (1/L) int L(X) dX, same constant as no-break */
+  double x_m, f_b;        /* maximum-likelihood X and X / L */
+  double chi2_min;        /* shift chi2 r^T C^-1 r at x_m (2 dof) */
+  uint32_t n_segments;    /* 1..BT_LOCATE_MAX_SEGMENTS */
+  int32_t merged;         /* 1: more segments than room, the last ones joined */
+  double segment_m[BT_LOCATE_MAX_SEGMENTS][2]; /* ascending [lo, hi] */
+} bt_locate_candidate;
+
+typedef struct bt_locate_result {
+  double no_break_probability;
+  double chi2_no_break;   /* |s|^2 / (2 sigma^2 + model_sigma^2) */
+  double shift[2];        /* observed OCS tilt shift s */
+  uint32_t table_lo, table_hi; /* indices of the tables used for the fuel */
+  double fuel_weight;     /* weight of table_hi at the nominal fuel */
+  uint32_t n_candidates;  /* boom_count * 2, sorted by probability, desc */
+  bt_locate_candidate candidate[BT_MAX_BOOMS * BT_MODE_COUNT];
+} bt_locate_result;
+
+/* Break location from MPAs before and after.  `tables` holds n_tables
+ * loaded tables of one spacecraft at distinct fuel fractions (any order);
+ * with one table fuel_sigma is ignored (no slope to propagate).
+ * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_ZERO_VECTOR,
+ * BT_E_SIGMA, BT_E_LOCATE_* (100..104).  On BT_E_LOCATE_NO_FIT out is
+ * filled.  Loops: per boom and mode (n_knots - 1) * BT_LOCATE_SUB cells,
+ * each <= BT_LOCATE_MAX_STEPS steps plus bounded golden/bisection (<= 80).
+ * Stack: < 2 KiB plus the caller's bt_locate_result (about 3.6 KiB). */
+int bt_locate(const bt_table *const *tables, uint32_t n_tables,
+              const double before[3], const double after[3],
+              const bt_locate_options *opt, bt_locate_result *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -33,6 +33,11 @@ const char *bt_strerror(int status) {
     case BT_E_ZERO_VECTOR: return "direction vector is zero";
     case BT_E_NO_CONVERGENCE: return "eigen-solve did not converge within its sweep bound";
     case BT_E_DEGENERATE: return "MPA undefined (degenerate tilt)";
+    case BT_E_LOCATE_TABLES: return "locate: no table, too many, one not loaded, or tables of different spacecraft";
+    case BT_E_LOCATE_FUEL: return "locate: fuel fraction outside [0, 1], negative fuel sigma, or two tables at the same fuel";
+    case BT_E_LOCATE_PRIOR: return "locate: no-break prior outside (0, 1) or negative model sigma";
+    case BT_E_LOCATE_DIRECTION: return "locate: an MPA has a non-positive z component (tilt undefined)";
+    case BT_E_LOCATE_NO_FIT: return "locate: the MPA shift lies outside every boom's curve (no hypothesis fits)";
     default: return "unknown boomtab status";
   }
 }
