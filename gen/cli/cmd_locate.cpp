@@ -1,11 +1,368 @@
-// Placeholder until the subcommand is written: it refuses to run.
+// `boomtab locate`: which boom broke, where, how sure, from MPAs before and
+// after, through the C library (bt_locate), so the command line and the
+// library cannot drift apart.  `boomtab validate-locate`: Monte-Carlo with
+// the full model (solve()) as truth and the tables as the estimator's model.
+//
+// --sigma-deg S is the MPA 1-sigma per axis of ONE observation (unlike
+// `invert`, whose S is a 3-sigma): the library uses 2 S^2 per axis for the
+// difference.  Several --table: the library picks/interpolates by fuel.
+// Two-boom answers (`pairs`) are not implemented: the key is always [].
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
 
+#include "boomtab.h"
 #include "cli/commands.hpp"
+#include "model/solver.hpp"
 
 namespace boomtab::cli {
-void add_locate(CLI::App& app) {
-  auto* sub = app.add_subcommand("locate", "(not yet available)");
-  sub->callback([] { throw std::runtime_error("locate: not yet available in this build"); });
+namespace {
+
+constexpr double kRadPerDeg = 0.017453292519943295;
+
+[[noreturn]] void fail(const std::string& what) { throw std::runtime_error("locate: " + what); }
+
+struct Loaded {  // table bytes and views; views point into the bytes
+  std::vector<std::vector<unsigned char>> bytes;
+  std::vector<bt_table> t;
+  std::vector<const bt_table*> ptr;
+};
+
+void load(Loaded& L, const std::vector<std::string>& files) {
+  L.bytes.resize(files.size());
+  L.t.resize(files.size());
+  for (size_t i = 0; i < files.size(); i++) {
+    std::ifstream in(files[i], std::ios::binary);
+    if (!in) fail(files[i] + ": cannot open the file");
+    L.bytes[i].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (L.bytes[i].empty()) fail(files[i] + ": empty file, not a table");
+    const int rc = bt_table_load(&L.t[i], L.bytes[i].data(), L.bytes[i].size());
+    if (rc != BT_OK) fail(files[i] + ": " + bt_strerror(rc));
+  }
+  for (auto& t : L.t) L.ptr.push_back(&t);
 }
+
+std::vector<double> vec3(const std::string& s, const std::string& field) {
+  std::vector<double> v;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x)) fail(field + ": '" + item + "' is not a finite number");
+    v.push_back(x);
+  }
+  if (v.size() != 3) fail(field + ": needs three components x,y,z, got '" + s + "'");
+  return v;
+}
+
+double budget_sigma(const Loaded& L) {
+  double m = 0;
+  for (const auto& t : L.t) m = std::max(m, t.budget.tilt_deg);
+  return m * kRadPerDeg;
+}
+
+nlohmann::json result_json(const bt_locate_result& r, double min_prob) {
+  nlohmann::json j;
+  j["no_break_probability"] = r.no_break_probability;
+  j["chi2_no_break"] = r.chi2_no_break;
+  j["shift_rad"] = {r.shift[0], r.shift[1]};
+  j["candidates"] = nlohmann::json::array();
+  for (uint32_t i = 0; i < r.n_candidates; i++) {
+    const auto& c = r.candidate[i];
+    if (c.probability < min_prob && i > 0) continue;
+    nlohmann::json s = nlohmann::json::array();
+    for (uint32_t k = 0; k < c.n_segments; k++) s.push_back({c.segment_m[k][0], c.segment_m[k][1]});
+    nlohmann::json cj;
+    cj["boom"] = c.boom + 1;
+    cj["mode"] = c.mode == BT_MODE_SEVERED ? "severed" : "undeployed";
+    cj["probability"] = c.probability;
+    cj["x_m"] = c.x_m;
+    cj["f_b"] = c.f_b;
+    cj["chi2_min"] = c.chi2_min;
+    cj["interval_m"] = c.n_segments == 1 ? s[0] : s;
+    cj["segments_merged"] = c.merged != 0;
+    j["candidates"].push_back(cj);
+  }
+  j["pairs"] = nlohmann::json::array();  // two-boom estimation: not implemented
+  return j;
+}
+
+struct Args {
+  std::vector<std::string> tables;
+  std::string before, after;
+  double sigma_deg = 0.001, fuel = NAN, fuel_sigma = 0, prior = 0.5, model_sigma_deg = NAN, min_prob = 1e-4;
+  bool json = false;
+};
+
+void run(const Args& a) {
+  Loaded L;
+  load(L, a.tables);
+  bt_locate_options o;
+  bt_locate_options_init(&o);
+  o.sigma_rad = a.sigma_deg * kRadPerDeg;
+  o.fuel_fraction = std::isnan(a.fuel) ? L.t[0].fuel_fraction : a.fuel;
+  o.fuel_sigma = a.fuel_sigma;
+  o.prior_no_break = a.prior;
+  o.model_sigma_rad = std::isnan(a.model_sigma_deg) ? budget_sigma(L) : a.model_sigma_deg * kRadPerDeg;
+  const auto b = vec3(a.before, "--before"), f = vec3(a.after, "--after");
+  bt_locate_result r;
+  const int rc = bt_locate(L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), b.data(), f.data(), &o, &r);
+  if (rc != BT_OK) fail(bt_strerror(rc));
+  const auto j = result_json(r, a.min_prob);
+  if (a.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("no break      p = %.4g  (chi2 %.3g)\n", r.no_break_probability, r.chi2_no_break);
+  for (const auto& c : j["candidates"]) {
+    std::printf("boom %d %-10s p = %.4g  x = %.4f m  f_b = %.5f  3-sigma %s\n", c["boom"].get<int>(),
+                c["mode"].get<std::string>().c_str(), c["probability"].get<double>(), c["x_m"].get<double>(),
+                c["f_b"].get<double>(), c["interval_m"].dump().c_str());
+  }
+  std::printf("pairs         (two-boom estimation not implemented)\n");
+}
+
+// ---------------------------------------------------------------- validation
+struct VArgs {
+  std::vector<std::string> tables;
+  int trials = 15000, noise_trials = 2000, threads = 2;
+  double fuel = 0.3, fuel_sigma = 0.01, sigma_deg = 0.001;
+  unsigned seed = 20240611;
+};
+
+struct Trial {
+  int region = 0, boom = 0, mode = 0;
+  double x = 0;
+  bool ok = false, boom_right = false, covered = false, mode_right = false, mode_sure = false;
+  double width = 0, crb = 0, crb_nofuel = 0;
+};
+
+const char* kRegion[5] = {"X < 2 m", "2-56 m", "56 m-preamp end", "thin wire", "sphere"};
+
+// Cramer-Rao 3-sigma full width of X from the tables at the nominal fuel:
+// I = d'^T C^-1 d', C = 2 s^2 + fuel term (g from the bracketing tables).
+void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2, double vf,
+         double& w_fuel, double& w_nofuel) {
+  auto tilt_d = [&](const bt_table& t, double xx, double d[2], double dd[2]) {
+    double t1, t2, d1, d2;
+    bt_curve_eval(&t, k, m, BT_Q_TAU1, xx, &t1, &d1);
+    bt_curve_eval(&t, k, m, BT_Q_TAU2, xx, &t2, &d2);
+    const auto& b = t.boom[k];
+    d[0] = t1 * b.u[0] + t2 * b.v[0] - t.intact_tilt[0];
+    d[1] = t1 * b.u[1] + t2 * b.v[1] - t.intact_tilt[1];
+    dd[0] = d1 * b.u[0] + d2 * b.v[0];
+    dd[1] = d1 * b.u[1] + d2 * b.v[1];
+  };
+  double d[2], dd[2], da[2], db[2], tmp[2];
+  tilt_d(L.t[on], x, d, dd);
+  tilt_d(L.t[lo], x, da, tmp);
+  tilt_d(L.t[hi], x, db, tmp);
+  const double df = L.t[hi].fuel_fraction - L.t[lo].fuel_fraction;
+  const double g0 = (db[0] - da[0]) / df, g1 = (db[1] - da[1]) / df;
+  const double i0 = (dd[0] * dd[0] + dd[1] * dd[1]) / s2;
+  const double gg = g0 * g0 + g1 * g1, gd = g0 * dd[0] + g1 * dd[1];
+  const double i1 = i0 - vf * gd * gd / (s2 * (s2 + vf * gg));
+  const double L0 = L.t[on].boom[k].length_m;
+  w_nofuel = i0 > 0 ? std::min(6.0 / std::sqrt(i0), L0) : L0;
+  w_fuel = i1 > 0 ? std::min(6.0 / std::sqrt(i1), L0) : L0;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+void validate(const VArgs& a) {
+  Loaded L;
+  load(L, a.tables);
+  const Spacecraft sc = default_spacecraft();
+  const auto& parts = sc.booms[0].parts;
+  const double Lb = parts.length(), pre_end = parts.part_start(2), wire_end = parts.part_start(3);
+  const double edges[6] = {0.0, 2.0, 56.0, pre_end, wire_end, Lb};
+  const double sig = a.sigma_deg * kRadPerDeg, msig = budget_sigma(L);
+  size_t on = 0, lo = 0, hi = 0;
+  for (size_t i = 0; i < L.t.size(); i++)
+    if (std::fabs(L.t[i].fuel_fraction - a.fuel) < std::fabs(L.t[on].fuel_fraction - a.fuel)) on = i;
+  lo = hi = on;
+  for (size_t i = 0; i < L.t.size(); i++) {
+    const double f = L.t[i].fuel_fraction;
+    if (f < L.t[on].fuel_fraction && (lo == on || f > L.t[lo].fuel_fraction)) lo = i;
+    if (f > L.t[on].fuel_fraction && (hi == on || f < L.t[hi].fuel_fraction)) hi = i;
+  }
+  std::vector<Trial> trials(a.trials);
+  std::vector<int> noise_false(a.noise_trials, -1);
+  std::atomic<int> next{0};
+  const int total = a.trials + a.noise_trials;
+  auto noisy = [&](const Vector3d& m, std::mt19937_64& rng, double out[3]) {
+    std::normal_distribution<double> n(0.0, sig);
+    out[0] = m.x() / m.z() + n(rng);
+    out[1] = m.y() / m.z() + n(rng);
+    out[2] = 1.0;
+  };
+  auto work = [&]() {
+    for (int i; (i = next++) < total;) {
+      std::mt19937_64 rng(a.seed * 1000003ull + static_cast<unsigned long long>(i));
+      std::normal_distribution<double> nf(0.0, a.fuel_sigma);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      const double ftrue = std::clamp(a.fuel + nf(rng), 0.0, 1.0);
+      bt_locate_options o;
+      bt_locate_options_init(&o);
+      o.sigma_rad = sig;
+      o.fuel_fraction = a.fuel;
+      o.fuel_sigma = a.fuel_sigma;
+      o.model_sigma_rad = msig;
+      try {
+        const State st0 = intact_state(sc, ftrue);
+        const MassProps p0 = solve(sc, st0);
+        double b[3], f[3];
+        noisy(p0.mpa, rng, b);
+        bt_locate_result r;
+        if (i >= a.trials) {
+          noisy(p0.mpa, rng, f);
+          const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b, f, &o, &r);
+          noise_false[i - a.trials] = (rc == BT_OK || rc == BT_E_LOCATE_NO_FIT) && r.no_break_probability < 0.5;
+          continue;
+        }
+        Trial& t = trials[i];
+        t.region = i % 5;
+        t.boom = static_cast<int>(u(rng) * 4) % 4;
+        t.mode = u(rng) < 0.5 ? 0 : 1;
+        t.x = edges[t.region] + u(rng) * (edges[t.region + 1] - edges[t.region]);
+        State st = st0;
+        st.booms[t.boom].fraction = t.x / Lb;
+        st.booms[t.boom].mode = t.mode ? BoomMode::Undeployed : BoomMode::Severed;
+        const MassProps p1 = solve(sc, st);
+        noisy(p1.mpa, rng, f);
+        const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b, f, &o, &r);
+        if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) continue;
+        t.ok = true;
+        double pb[BT_MAX_BOOMS] = {0};
+        for (uint32_t c = 0; c < r.n_candidates; c++) pb[r.candidate[c].boom] += r.candidate[c].probability;
+        int best = 0;
+        for (int k = 1; k < 4; k++) if (pb[k] > pb[best]) best = k;
+        t.boom_right = best == t.boom && pb[best] > r.no_break_probability;
+        for (uint32_t c = 0; c < r.n_candidates; c++) {
+          const auto& cd = r.candidate[c];
+          if ((int)cd.boom == t.boom && cd.mode == t.mode) {
+            for (uint32_t s = 0; s < cd.n_segments; s++) {
+              t.width += cd.segment_m[s][1] - cd.segment_m[s][0];
+              if (t.x >= cd.segment_m[s][0] && t.x <= cd.segment_m[s][1]) t.covered = true;
+            }
+          }
+          if ((int)cd.boom == t.boom && cd.mode != t.mode) {
+            const double pother = cd.probability / std::max(pb[t.boom], 1e-300);
+            t.mode_sure = pother < 0.1 || pother > 0.9;
+            t.mode_right = pother < 0.5;
+          }
+        }
+        crb(L, on, lo, hi, t.boom, t.mode, t.x, 2 * sig * sig + msig * msig, a.fuel_sigma * a.fuel_sigma, t.crb,
+            t.crb_nofuel);
+      } catch (const std::exception&) {
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < std::max(1, a.threads); k++) pool.emplace_back(work);
+  for (auto& th : pool) th.join();
+
+  std::printf("validate-locate: %d break trials (stratified over 5 regions, 4 booms, 2 modes), %d pure-noise trials\n",
+              a.trials, a.noise_trials);
+  std::printf("truth: full model solve(); estimator: %zu tables; nominal fuel %.2f, true fuel ~ N(nominal, %.3f)\n",
+              L.t.size(), a.fuel, a.fuel_sigma);
+  std::printf("MPA noise %.4f deg per axis 1-sigma per observation; table model sigma %.2e deg\n\n", a.sigma_deg,
+              msig / kRadPerDeg);
+  std::printf("%-16s %6s %9s %9s %9s %9s %10s %10s %10s\n", "region", "n", "boom_ok%", "cover%", "mode_ok%",
+              "mode_sure%", "med_w_m", "crb3s_f_m", "crb3s_m");
+  int N = 0, nb = 0, nc = 0, nbig = 0, nbig_ok = 0;
+  for (int rg = -1; rg < 5; rg++) {
+    int n = 0, bok = 0, cov = 0, mok = 0, msure = 0;
+    std::vector<double> w, c1, c0;
+    for (const auto& t : trials) {
+      if (!t.ok || (rg >= 0 && t.region != rg)) continue;
+      n++;
+      bok += t.boom_right;
+      cov += t.covered;
+      if (t.mode_sure) { msure++; mok += t.mode_right; }
+      w.push_back(t.width);
+      c1.push_back(t.crb);
+      c0.push_back(t.crb_nofuel);
+      if (rg == -1) {
+        N++; nb += t.boom_right; nc += t.covered;
+        if (t.x < pre_end) { nbig++; nbig_ok += t.boom_right; }
+      }
+    }
+    std::printf("%-16s %6d %9.3f %9.3f %9.3f %9.3f %10.4g %10.4g %10.4g\n", rg < 0 ? "all" : kRegion[rg], n,
+                100.0 * bok / std::max(n, 1), 100.0 * cov / std::max(n, 1), 100.0 * mok / std::max(msure, 1),
+                100.0 * msure / std::max(n, 1), median(w), median(c1), median(c0));
+  }
+  int nf = 0, nn = 0;
+  for (int v : noise_false) if (v >= 0) { nn++; nf += v; }
+  std::printf("\nboom identified, X < preamp end (break removes more than the tip hardware): %.3f %% of %d (goal >= 99.9)\n",
+              100.0 * nbig_ok / std::max(nbig, 1), nbig);
+  std::printf("coverage of the 99.73 %% set, all: %.3f %% of %d (goal 99.73 +- 0.3)\n", 100.0 * nc / std::max(N, 1), N);
+  std::printf("false break calls on pure noise: %.3f %% of %d (goal <= 0.3)\n", 100.0 * nf / std::max(nn, 1), nn);
+  std::printf("\nwidth vs position (median over 8 m bins, 0-56 m; crb3s_f: Cramer-Rao 3-sigma full width with fuel uncertainty, crb3s: without):\n%8s %10s %10s %10s\n", "X_m", "med_w_m",
+              "crb3s_f_m", "crb3s_m");
+  for (double x0 = 0; x0 < 56; x0 += 8) {
+    std::vector<double> w, c1, c0;
+    for (const auto& t : trials)
+      if (t.ok && t.x >= x0 && t.x < x0 + 8) { w.push_back(t.width); c1.push_back(t.crb); c0.push_back(t.crb_nofuel); }
+    std::printf("%8.1f %10.4g %10.4g %10.4g\n", x0 + 4, median(w), median(c1), median(c0));
+  }
+}
+
+}  // namespace
+
+void add_locate(CLI::App& app) {
+  {
+    auto* sub = app.add_subcommand("locate", "Which boom broke, where, how sure, from MPAs before/after (C library)");
+    auto a = std::make_shared<Args>();
+    sub->add_option("--table", a->tables, "table file(s) (.btab); several: interpolated by fuel")->required();
+    sub->add_option("--before", a->before, "MPA before, x,y,z (need not be unit)")->required();
+    sub->add_option("--after", a->after, "MPA after, x,y,z (need not be unit)")->required();
+    sub->add_option("--sigma-deg", a->sigma_deg, "MPA 1-sigma per axis of each observation, deg")->capture_default_str();
+    sub->add_option("--fuel", a->fuel, "nominal fill fraction (default: the first table's)");
+    sub->add_option("--fuel-sigma", a->fuel_sigma, "1-sigma of the fill fraction, absolute")->capture_default_str();
+    sub->add_option("--prior-no-break", a->prior, "prior probability of no break")->capture_default_str();
+    sub->add_option("--model-sigma-deg", a->model_sigma_deg, "table fit 1-sigma per axis, deg (default: budget)");
+    sub->add_option("--min-probability", a->min_prob, "list candidates above this")->capture_default_str();
+    sub->add_flag("--json", a->json, "print JSON");
+    sub->callback([a] { run(*a); });
+  }
+  {
+    auto* sub = app.add_subcommand("validate-locate", "Monte-Carlo check of locate against the full model");
+    auto a = std::make_shared<VArgs>();
+    sub->add_option("--table", a->tables, "table files (default: tables/mms-like-f*.btab)");
+    sub->add_option("--trials", a->trials, "break trials (stratified over 5 regions)")->capture_default_str();
+    sub->add_option("--noise-trials", a->noise_trials, "pure-noise trials")->capture_default_str();
+    sub->add_option("--threads", a->threads, "worker threads")->capture_default_str();
+    sub->add_option("--fuel", a->fuel, "nominal fill fraction")->capture_default_str();
+    sub->add_option("--fuel-sigma", a->fuel_sigma, "fuel 1-sigma, absolute")->capture_default_str();
+    sub->add_option("--sigma-deg", a->sigma_deg, "MPA 1-sigma per axis, deg")->capture_default_str();
+    sub->add_option("--seed", a->seed, "random seed")->capture_default_str();
+    sub->callback([a] {
+      if (a->tables.empty())
+        for (int k = 1; k <= 10; k++) {
+          char name[64];
+          std::snprintf(name, sizeof name, "tables/mms-like-f%.2f.btab", k / 10.0);
+          a->tables.push_back(name);
+        }
+      validate(*a);
+    });
+  }
+}
+
 }  // namespace boomtab::cli
