@@ -24,7 +24,7 @@ CMOCKA     := $(shell pkg-config --cflags --libs cmocka 2>/dev/null || echo -lcm
 # Debian packages the project needs (build, tests, plots, checks).
 DEB_PKGS := g++ gcc clang make pkg-config libeigen3-dev liblapacke-dev libopenblas-dev \
             libceres-dev libcmocka-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
-            libgsl-dev cppcheck valgrind
+            libgsl-dev cppcheck valgrind libclang-rt-14-dev
 
 LIB_SRC  := $(wildcard lib/*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -120,15 +120,22 @@ $(BUILD)/tests/gen/%: tests/gen/%.cpp $(GEN_CORE) $(LIB_A) $(wildcard tests/*.h)
 	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) -Itests $< $(GEN_CORE) $(LIB_A) $(GEN_LIBS) $(CMOCKA) -o $@
 
 # Runs every test binary; the last line is the overall count.
+# Test suites: every cmocka binary, then the quality checks (cppcheck,
+# valgrind, a bounded fuzz run, API documentation) and the install check.
+CHECKS := check-lib-heap quality install-check
 test: deps
-	@$(MAKE) --no-print-directory all check-lib-heap
+	@$(MAKE) --no-print-directory all
 	@pass=0; fail=0; failed=""; \
 	for t in $(TEST_LIB_BIN) $(TEST_GEN_BIN); do \
 	  echo "== $$t"; \
 	  if (cd $(CURDIR) && BOOMTAB=$(CURDIR)/$(BOOMTAB) $$t); then pass=$$((pass+1)); else fail=$$((fail+1)); failed="$$failed $$t"; fi; \
 	done; \
-	echo "test binaries:$$failed failed"; \
-	echo "tests: $$pass passed, $$fail failed"; \
+	for c in $(CHECKS); do \
+	  echo "== make $$c"; \
+	  if $(MAKE) --no-print-directory $$c; then pass=$$((pass+1)); else fail=$$((fail+1)); failed="$$failed $$c"; fi; \
+	done; \
+	[ -z "$$failed" ] || echo "failed:$$failed"; \
+	echo "suites: $$pass passed, $$fail failed"; \
 	[ $$fail = 0 ]
 
 # ---------------------------------------------------------------- main job

@@ -28,7 +28,11 @@ void add_solve(CLI::App& app) {
     j["converged"] = mp.converged;
     j["solver"] = *solver;
     j["error_estimate_mas"] = mp.error_estimate_rad / kMasRad;
-    j["inner_contraction"] = mp.inner_contraction;
+    // The paper's inner iteration (cold, from the body CM) at the solution's
+    // spin axis: its measured contraction, next to the Eq. 16 bound.
+    const InnerResult in = inner_iteration(assemble(sc, st), mp.mpa);
+    j["inner_contraction"] = in.contraction;
+    j["inner_iterations_cold"] = in.iterations;
     j["eq16_factor"] = eq16_factor(sc, st.fuel);
     j["total_mass_kg"] = mp.total_mass;
     if (*json_out) {
