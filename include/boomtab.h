@@ -316,6 +316,57 @@ int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad,
 int bt_phi_from_mpa(const double before[3], const double after[3],
                     double *phi_rad);
 
+/* ------------------------------------------------------------ fuel interpolation
+ * Mass properties between tabulated fuel states.  A table holds one fuel
+ * fill fraction; a caller with tables at several fractions of the same
+ * spacecraft gets the properties at any fraction inside their range.
+ * Codes 200..219 are reserved for this section. */
+
+#define BT_FUEL_MAX_TABLES 64u /* tables per bt_eval_fuel / bt_fuel_select call */
+#define BT_FUEL_MAX_NODES 4u   /* tables one result is interpolated from */
+
+enum bt_fuel_status {
+  BT_E_FUEL_COUNT = 200,      /* n_tables is 0 or > BT_FUEL_MAX_TABLES */
+  BT_E_FUEL_SPACECRAFT = 201, /* tables' spacecraft hashes differ */
+  BT_E_FUEL_BOOMS = 202,      /* tables' boom counts, lengths or attachments
+                                 differ */
+  BT_E_FUEL_DUPLICATE = 203,  /* two tables at the same fuel fraction */
+  BT_E_FUEL_RANGE = 204       /* fuel outside [min, max] of the tables' fuel
+                                 fractions (never extrapolated) */
+};
+
+/* Which tables bt_eval_fuel uses for `fuel`, and with which weights.
+ * The tables need not be sorted (they are scanned, no heap).  They must all
+ * be loaded and share spacecraft hash, boom count, boom lengths and
+ * attachments, with distinct fuel fractions.  If `fuel` equals a table's
+ * fraction exactly, that one table is used (n_used = 1, weight 1).
+ * Otherwise the two tables bracketing `fuel` plus, where they exist, the
+ * next ones outward (nearest first) up to BT_FUEL_MAX_NODES, and the
+ * weights of the Lagrange polynomial through their fractions (cubic with 4
+ * tables, so a 0.1 fuel step meets the MPA goal; see docs/api.md).  idx[]
+ * are indices into tables[], in ascending fuel; weights sum to 1.
+ * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_INPUT_NONFINITE and the
+ * codes 200..204.  On failure *bad_index (if not NULL) is the index of the
+ * first offending table (or -1), for messages; it is written always.
+ * Loops: <= n_tables^2 / 2 (distinct fuels) + 6 n_tables + 16 steps.
+ * Stack: < 128 B. */
+int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
+                   double fuel, unsigned idx[BT_FUEL_MAX_NODES],
+                   double weight[BT_FUEL_MAX_NODES], unsigned *n_used,
+                   int *bad_index);
+
+/* Mass properties at fuel fill fraction `fuel` for boom state `s`:
+ * bt_eval on each table bt_fuel_select picks, then the weighted sum of CM,
+ * inertia tensor and OCS tilt (m_x/m_z, m_y/m_z); principal moments/axes,
+ * MPA and phi1/phi2 are recomputed from the interpolated tensor and tilt.
+ * n_shortened is as bt_eval's.  Returns BT_OK, the codes of bt_fuel_select
+ * and those of bt_eval.
+ * Loops: <= 4 bt_eval + bt_fuel_select + Jacobi bound.
+ * Stack: < 1.75 KiB (704 B own + 992 B bt_eval; results are accumulated,
+ * one bt_eval_result at a time). */
+int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
+                 double fuel, const bt_state *s, bt_eval_result *out);
+
 /* ------------------------------------------------------------ break location
  * Which boom broke, where, and how sure, from the whole 2-D MPA shift.
  *

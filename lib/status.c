@@ -33,6 +33,11 @@ const char *bt_strerror(int status) {
     case BT_E_ZERO_VECTOR: return "direction vector is zero";
     case BT_E_NO_CONVERGENCE: return "eigen-solve did not converge within its sweep bound";
     case BT_E_DEGENERATE: return "MPA undefined (degenerate tilt)";
+    case BT_E_FUEL_COUNT: return "fuel interpolation: no tables, or more than BT_FUEL_MAX_TABLES";
+    case BT_E_FUEL_SPACECRAFT: return "fuel interpolation: tables are for different spacecraft (hash differs)";
+    case BT_E_FUEL_BOOMS: return "fuel interpolation: tables differ in boom count, length or attachment";
+    case BT_E_FUEL_DUPLICATE: return "fuel interpolation: two tables at the same fuel fraction";
+    case BT_E_FUEL_RANGE: return "fuel outside the tables' fuel range (no extrapolation)";
     case BT_E_LOCATE_TABLES: return "locate: no table, too many, one not loaded, or tables of different spacecraft";
     case BT_E_LOCATE_FUEL: return "locate: fuel fraction outside [0, 1], negative fuel sigma, or two tables at the same fuel";
     case BT_E_LOCATE_PRIOR: return "locate: no-break prior outside (0, 1) or negative model sigma";

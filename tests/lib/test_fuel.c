@@ -1,0 +1,121 @@
+/* bt_eval_fuel / bt_fuel_select on fixture tables: the stencil reproduces a
+ * cubic in fuel exactly, and every refusal has its own status code and
+ * names the table that caused it. */
+#include "bt_test.h"
+#include "boomtab.h"
+#include "fixture.h"
+
+#define NT 5
+static unsigned char buf[NT + 2][FX_CAP];
+static size_t len[NT + 2];
+static bt_table tab[NT + 2];
+static const double fuels[NT] = {0.1, 0.2, 0.3, 0.45, 0.6}; /* uneven on purpose */
+
+/* Intact CM x made a cubic in fuel, so the 4-table stencil must return it
+ * exactly (to rounding). */
+static double cubic(double f) { return 0.01 + 0.02 * f - 0.03 * f * f + 0.05 * f * f * f; }
+
+static void make(int i, double fuel, const fx_spec *s, uint64_t hash) {
+  len[i] = fx_build(buf[i], FX_CAP, s);
+  fx_f64(buf[i] + 40, fuel);
+  fx_u64(buf[i] + 32, hash);
+  fx_f64(buf[i] + 96, cubic(fuel));
+  fx_fix_crc(buf[i], len[i]);
+  assert_int_equal(bt_table_load(&tab[i], buf[i], len[i]), BT_OK);
+}
+
+static int setup(void **state) {
+  int i;
+  fx_spec three = fx_default;
+  (void)state;
+  three.n_booms = 3;
+  for (i = 0; i < NT; i++) make(i, fuels[i], &fx_default, 0x0123456789ABCDEFull);
+  make(NT, 0.25, &fx_default, 0x1111111111111111ull); /* other spacecraft */
+  make(NT + 1, 0.25, &three, 0x0123456789ABCDEFull);  /* other boom count */
+  return 0;
+}
+
+static void cubic_reproduced_any_order(void **state) {
+  const bt_table *t[NT] = {&tab[3], &tab[0], &tab[4], &tab[2], &tab[1]};
+  bt_state s;
+  bt_eval_result r;
+  unsigned idx[BT_FUEL_MAX_NODES], n = 0, i;
+  double w[BT_FUEL_MAX_NODES], sum = 0;
+  int bad = 7;
+  (void)state;
+  bt_state_init(&s, 4);
+  assert_int_equal(bt_fuel_select(t, NT, 0.25, idx, w, &n, &bad), BT_OK);
+  assert_int_equal(bad, -1);
+  assert_int_equal(n, 4);
+  for (i = 0; i < n; i++) sum += w[i];
+  assert_near(sum, 1.0, 1e-14);
+  for (i = 1; i < n; i++) assert_true(t[idx[i - 1]]->fuel_fraction < t[idx[i]]->fuel_fraction);
+  assert_int_equal(bt_eval_fuel(t, NT, 0.25, &s, &r), BT_OK);
+  assert_near(r.cm_m[0], cubic(0.25), 1e-15);
+  assert_int_equal(bt_eval_fuel(t, NT, 0.55, &s, &r), BT_OK); /* one-sided */
+  assert_near(r.cm_m[0], cubic(0.55), 1e-15);
+  assert_int_equal(bt_eval_fuel(t, NT, 0.3, &s, &r), BT_OK); /* on a table */
+  assert_near(r.cm_m[0], cubic(0.3), 0.0);
+  /* Two tables: linear. */
+  assert_int_equal(bt_fuel_select(t + 3, 2, 0.25, idx, w, &n, NULL), BT_OK);
+  assert_int_equal(n, 2);
+  assert_near(w[0], 0.5, 1e-15);
+  /* A shortened boom goes through bt_eval of each table. */
+  s.boom[2].fraction = 0.5;
+  assert_int_equal(bt_eval_fuel(t, NT, 0.25, &s, &r), BT_OK);
+  assert_int_equal(r.n_shortened, 1);
+  assert_finite(r.phi1_deg);
+}
+
+static void refusals(void **state) {
+  const bt_table *ok[NT] = {&tab[0], &tab[1], &tab[2], &tab[3], &tab[4]};
+  const bt_table *hash[3] = {&tab[0], &tab[NT], &tab[1]};
+  const bt_table *booms[3] = {&tab[0], &tab[1], &tab[NT + 1]};
+  const bt_table *dup[3] = {&tab[0], &tab[1], &tab[0]};
+  const bt_table *null1[2] = {&tab[0], NULL};
+  const bt_table *many[BT_FUEL_MAX_TABLES + 1];
+  bt_table unloaded;
+  const bt_table *notl[2] = {&tab[0], &unloaded};
+  bt_state s;
+  bt_eval_result r;
+  unsigned idx[BT_FUEL_MAX_NODES], n, i;
+  double w[BT_FUEL_MAX_NODES];
+  int bad = 99;
+  (void)state;
+  memset(&unloaded, 0, sizeof unloaded);
+  for (i = 0; i <= BT_FUEL_MAX_TABLES; i++) many[i] = &tab[0];
+  bt_state_init(&s, 4);
+  assert_int_equal(bt_eval_fuel(NULL, 1, 0.2, &s, &r), BT_E_NULL);
+  assert_int_equal(bt_eval_fuel(ok, NT, 0.2, NULL, &r), BT_E_NULL);
+  assert_int_equal(bt_eval_fuel(ok, NT, 0.2, &s, NULL), BT_E_NULL);
+  assert_int_equal(bt_fuel_select(null1, 2, 0.2, idx, w, &n, &bad), BT_E_NULL);
+  assert_int_equal(bad, 1);
+  assert_int_equal(bt_eval_fuel(ok, 0, 0.2, &s, &r), BT_E_FUEL_COUNT);
+  assert_int_equal(bt_eval_fuel(many, BT_FUEL_MAX_TABLES + 1, 0.2, &s, &r), BT_E_FUEL_COUNT);
+  assert_int_equal(bt_fuel_select(notl, 2, 0.2, idx, w, &n, &bad), BT_E_NOT_LOADED);
+  assert_int_equal(bad, 1);
+  assert_int_equal(bt_fuel_select(hash, 3, 0.2, idx, w, &n, &bad), BT_E_FUEL_SPACECRAFT);
+  assert_int_equal(bad, 1);
+  assert_int_equal(bt_fuel_select(booms, 3, 0.2, idx, w, &n, &bad), BT_E_FUEL_BOOMS);
+  assert_int_equal(bad, 2);
+  assert_int_equal(bt_fuel_select(dup, 3, 0.15, idx, w, &n, &bad), BT_E_FUEL_DUPLICATE);
+  assert_int_equal(bad, 2);
+  assert_int_equal(bt_eval_fuel(ok, NT, 0.0999, &s, &r), BT_E_FUEL_RANGE);
+  assert_int_equal(bt_eval_fuel(ok, NT, 0.61, &s, &r), BT_E_FUEL_RANGE);
+  assert_int_equal(bt_eval_fuel(ok, NT, NAN, &s, &r), BT_E_INPUT_NONFINITE);
+  assert_int_equal(bt_eval_fuel(ok, 1, 0.15, &s, &r), BT_E_FUEL_RANGE);
+  assert_int_equal(bt_eval_fuel(ok, 1, 0.1, &s, &r), BT_OK); /* one table, its fuel */
+  s.n_booms = 3; /* bt_eval's own checks pass through */
+  assert_int_equal(bt_eval_fuel(ok, NT, 0.2, &s, &r), BT_E_BOOM_COUNT);
+  /* Texts exist and are distinct from the unknown-code text. */
+  for (i = BT_E_FUEL_COUNT; i <= BT_E_FUEL_RANGE; i++)
+    assert_string_not_equal(bt_strerror((int)i), bt_strerror(-12345));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(cubic_reproduced_any_order),
+      cmocka_unit_test(refusals),
+  };
+  return cmocka_run_group_tests(tests, setup, NULL);
+}
