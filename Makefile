@@ -24,7 +24,7 @@ CMOCKA     := $(shell pkg-config --cflags --libs cmocka 2>/dev/null || echo -lcm
 # Debian packages the project needs (build, tests, plots, checks).
 DEB_PKGS := g++ gcc clang make pkg-config libeigen3-dev liblapacke-dev libopenblas-dev \
             libceres-dev libcmocka-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
-            libgsl-dev cppcheck valgrind libclang-rt-14-dev
+            libgsl-dev cppcheck valgrind libclang-rt-14-dev jq
 
 LIB_SRC  := $(wildcard lib/*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -122,7 +122,7 @@ $(BUILD)/tests/gen/%: tests/gen/%.cpp $(GEN_CORE) $(LIB_A) $(wildcard tests/*.h)
 # Runs every test binary; the last line is the overall count.
 # Test suites: every cmocka binary, then the quality checks (cppcheck,
 # valgrind, a bounded fuzz run, API documentation) and the install check.
-CHECKS := check-lib-heap quality install-check
+CHECKS := check-lib-heap quality install-check examples-check
 test: deps
 	@$(MAKE) --no-print-directory all
 	@pass=0; fail=0; failed=""; \

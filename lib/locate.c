@@ -141,7 +141,7 @@ static double var_max(const loc_ctx *c, double a, double b) {
  * put every cell below the minimum. */
 static double cell_bound(const loc_ctx *c, const double d0[2], const double d1[2], double a, double b) {
   const double gmin = 0.25 * (a < b ? a : b);
-  return chord_bound(c, d0, d1, var_max(c, a, b)) + log(1.0 + c->vf * gmin / c->s2);
+  return chord_bound(c, d0, d1, var_max(c, a, b)) + log1p(c->vf * gmin / c->s2);
 }
 
 typedef struct loc_out {
@@ -183,17 +183,17 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
     }
   }
   xprev = 0.0;
-  fprev = neg2ll_g(c, 0.0, NULL, dprev, &ggp);
+  (void)neg2ll_g(c, 0.0, NULL, dprev, &ggp);
   for (i = 0; i + 1u < n; i++) {
     const double a = knot(t, c->boom, i), h = (knot(t, c->boom, i + 1u) - a) / BT_LOCATE_SUB;
     for (j = 1; j <= BT_LOCATE_SUB; j++) {
       const double x = j == BT_LOCATE_SUB ? knot(t, c->boom, i + 1u) : a + h * j;
-      const double f = neg2ll_g(c, x, NULL, d, &gg);
+      (void)neg2ll_g(c, x, NULL, d, &gg);
       if (cell_bound(c, dprev, d, ggp, gg) < fbest) {
         double fm, xm = golden(c, xprev, x, &fm);
         if (fm < fbest) { fbest = fm; xbest = xm; }
       }
-      dprev[0] = d[0]; dprev[1] = d[1]; xprev = x; fprev = f; ggp = gg;
+      dprev[0] = d[0]; dprev[1] = d[1]; xprev = x; ggp = gg;
     }
   }
   o->fmin = fbest;
