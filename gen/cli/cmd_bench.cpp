@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli/common.hpp"
+#include "cli/bench_lib.hpp"
 #include "cli/commands.hpp"
 #include "model/sample_states.hpp"
 
@@ -308,6 +309,8 @@ void add_bench(CLI::App& app) {
   b->add_option("--spacecraft", *sc_path, "Spacecraft description (default: built-in)");
   b->add_option("--states", *n, "Number of random boom states")->check(CLI::Range(1, 1000000));
   b->add_option("--seed", *seed, "Seed of the random states");
+  auto table = std::make_shared<std::string>("tables/mms-like-f0.30.btab");
+  b->add_option("--table", *table, "Table for the C library timings");
   b->add_option("--repeats", *repeats, "Timed repeats of each solve (the median is kept)")->check(CLI::Range(1, 1000));
   b->callback([=] {
     const Spacecraft sc = load(*sc_path);
@@ -320,6 +323,7 @@ void add_bench(CLI::App& app) {
     for (int i = 0; i < std::min<int>(50, (int)rnd.size()); ++i) sub.push_back(rnd[i]);
     std::printf("\n");
     cross_check_reference(sc, sub);
+    bench_library(sc, *table);
   });
 
   auto* r = app.add_subcommand("sweep-robustness", "Run the three outer solvers over the robustness grid of boom states");

@@ -1,0 +1,93 @@
+// The C library's share of `boomtab bench`: forward and inverse table
+// evaluation against the full model solve, and table generation time,
+// measured in the same run (absolute times on a shared machine mean little;
+// the ratios are the result).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <vector>
+
+#include "boomtab.h"
+#include "cli/bench_lib.hpp"
+#include "fit/build_table.hpp"
+
+namespace boomtab::cli {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double median_ns_per_op(F&& f, int ops, int runs = 7) {
+  std::vector<double> t;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / ops);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+volatile double g_sink;
+}  // namespace
+
+void bench_library(const Spacecraft& sc, const std::string& table_path) {
+  std::ifstream in(table_path, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
+  bt_table t;
+  const int rc = bt_table_load(&t, bytes.data(), bytes.size());
+  if (rc != BT_OK) {
+    std::printf("library bench: %s: %s\n", table_path.c_str(), bt_strerror(rc));
+    return;
+  }
+  const int n = 2000;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<bt_state> states(n);
+  std::vector<State> model_states(n);
+  std::vector<double> phis(n);
+  for (int i = 0; i < n; ++i) {
+    bt_state_init(&states[i], t.boom_count);
+    const unsigned k = unsigned(i % t.boom_count);
+    states[i].boom[k].fraction = u(rng);
+    states[i].boom[k].mode = (i / 4) % 2;
+    model_states[i] = intact_state(sc, t.fuel_fraction);
+    model_states[i].booms[k] = {states[i].boom[k].fraction, states[i].boom[k].mode ? BoomMode::Undeployed : BoomMode::Severed};
+    double y = 0, dy = 0;
+    bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, u(rng) * t.boom[0].length_m, &y, &dy);
+    phis[i] = y;
+  }
+  bt_eval_result r;
+  bt_invert_result ir;
+  const double eval_ns = median_ns_per_op([&] {
+    for (int i = 0; i < n; ++i) { bt_eval(&t, &states[i], &r); g_sink = r.mpa[0]; }
+  }, n);
+  const double sigma = 2 * 0.003 / 3 * M_PI / 180;
+  const double inv_ns = median_ns_per_op([&] {
+    for (int i = 0; i < n; ++i) { bt_invert(&t, 0, BT_MODE_SEVERED, phis[i], sigma, &ir); g_sink = ir.x_m; }
+  }, n);
+  const double load_ns = median_ns_per_op([&] {
+    for (int i = 0; i < 50; ++i) { bt_table tt; g_sink = bt_table_load(&tt, bytes.data(), bytes.size()); }
+  }, 50);
+  const int m = 300;
+  const double solve_ns = median_ns_per_op([&] {
+    for (int i = 0; i < m; ++i) g_sink = solve(sc, model_states[i]).mpa[0];
+  }, m, 5);
+  const auto g0 = Clock::now();
+  GenReport rep;
+  build_table(sc, t.fuel_fraction, GenOptions{}, &rep);
+  const double gen_s = std::chrono::duration<double>(Clock::now() - g0).count();
+
+  std::printf("\nC library on %s (%zu bytes), same run:\n", table_path.c_str(), bytes.size());
+  std::printf("  %-34s %10s %14s\n", "operation", "ns/op", "ratio to solve");
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_eval (one boom shortened)", eval_ns, eval_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_invert (PHI -> X, interval)", inv_ns, inv_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_table_load (validate, CRC)", load_ns, load_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "full model solve (fast solver)", solve_ns, 1.0);
+  std::printf("  table generation for one fuel state: %.2f s (%d model solves; goal < 1 s)\n", gen_s, rep.solves);
+}
+
+}  // namespace boomtab::cli
