@@ -37,7 +37,7 @@ std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, co
   const std::string gp = dir + "/diagnosis_plots.gp";
   {
     std::ofstream g(gp);
-    g << "set terminal pngcairo size 900,560 font 'sans,10'\n"
+    g << "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\n"
       << "set grid\nset key top left\nset ylabel 'residual angle (deg)'\n"
       << "floor = " << d.noise_floor_deg * std::sqrt(2.0) << "\n"
       << "set output '" << png_fuel << "'\n"
