@@ -19,6 +19,5 @@ void add_invert(CLI::App& app);     // cmd_invert.cpp    Phi -> break location (
 void add_locate(CLI::App& app);     // cmd_locate.cpp    which boom, where, how sure
 void add_synth(CLI::App& app);      // cmd_synth.cpp     synthetic observations
 void add_diagnose(CLI::App& app);   // cmd_diagnose.cpp  sim-to-real gap diagnosis
-void add_validate(CLI::App& app);   // cmd_validate.cpp  Monte-Carlo validation runs
 
 }  // namespace boomtab::cli

@@ -21,7 +21,6 @@ int main(int argc, char** argv) {
   boomtab::cli::add_locate(app);
   boomtab::cli::add_synth(app);
   boomtab::cli::add_diagnose(app);
-  boomtab::cli::add_validate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
