@@ -7,6 +7,7 @@
 #include <random>
 
 #include "fit/calibrate.hpp"
+#include "model/sample_states.hpp"
 #include "model/solver.hpp"
 
 // cmocka (through bt_test.h) after the C++ headers: its fail() macro would
@@ -138,24 +139,9 @@ static void test_eq21_rotation_matches_closed_form(void**) {
   }
 }
 
-static std::vector<State> random_states(const Spacecraft& sc, int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<State> out;
-  for (int k = 0; k < n; ++k) {
-    State st = intact_state(sc, u(rng));
-    for (auto& b : st.booms) {
-      b.fraction = u(rng) < 0.4 ? 1.0 : u(rng);
-      b.mode = u(rng) < 0.3 ? BoomMode::Undeployed : BoomMode::Severed;
-    }
-    out.push_back(st);
-  }
-  return out;
-}
-
 static void test_inertia_spd_and_triangle(void**) {
   const Spacecraft sc = default_spacecraft();
-  for (const State& st : random_states(sc, 100, 7)) {
+  for (const State& st : random_boom_states(sc, 100, 7)) {
     const MassProps mp = solve(sc, st);
     assert_near((mp.inertia - mp.inertia.transpose()).cwiseAbs().maxCoeff(), 0.0, 1e-9);
     const Vector3d ev = mp.moments;
@@ -281,7 +267,7 @@ static void test_solvers_agree_and_iteration_bounds(void**) {
     st.booms[0].fraction = r.f;
     states.push_back(st);
   }
-  for (const State& st : random_states(sc, 40, 11)) states.push_back(st);
+  for (const State& st : random_boom_states(sc, 40, 11)) states.push_back(st);
   long inner[3] = {0, 0, 0};
   double worst_fast = 0;
   std::vector<double> ratio_plain, ratio_aitken;
