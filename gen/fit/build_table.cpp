@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 
 #include "fit/hermite_fit.hpp"
 
@@ -98,6 +99,126 @@ std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt, const
   return k;
 }
 
+namespace {
+
+using PairVec = std::array<double, PQ_COUNT>;
+
+PairVec pair_vec(const MassProps& mp) {
+  PairVec v{};
+  v[PQ_TX] = mp.mpa.x() / mp.mpa.z();
+  v[PQ_TY] = mp.mpa.y() / mp.mpa.z();
+  for (int c = 0; c < 3; ++c) v[PQ_CMX + c] = mp.cm[c];
+  const Matrix3d& J = mp.inertia;
+  v[PQ_JXX] = J(0, 0); v[PQ_JYY] = J(1, 1); v[PQ_JZZ] = J(2, 2);
+  v[PQ_JXY] = J(0, 1); v[PQ_JXZ] = J(0, 2); v[PQ_JYZ] = J(1, 2);
+  return v;
+}
+
+// Model pair quantities with booms i and j (severed) cut at xi, xj.
+PairVec pair_model(const Spacecraft& sc, double fuel, int i, int j, double xi, double xj) {
+  State st = intact_state(sc, fuel);
+  st.booms[i].fraction = std::clamp(xi / sc.booms[i].parts.length(), 0.0, 1.0);
+  st.booms[j].fraction = std::clamp(xj / sc.booms[j].parts.length(), 0.0, 1.0);
+  return pair_vec(solve(sc, st, table_solve()));
+}
+
+// The interaction term D = v(xi, xj) - v(xi, L) - v(L, xj) + v(L, L).
+PairVec interaction(const Spacecraft& sc, double fuel, int i, int j, double xi, double xj, const PairVec& v0) {
+  const double Li = sc.booms[i].parts.length(), Lj = sc.booms[j].parts.length();
+  const PairVec a = pair_model(sc, fuel, i, j, xi, xj), b = pair_model(sc, fuel, i, j, xi, Lj),
+                c = pair_model(sc, fuel, i, j, Li, xj);
+  PairVec d{};
+  for (int q = 0; q < PQ_COUNT; ++q) d[q] = a[q] - b[q] - c[q] + v0[q];
+  return d;
+}
+
+// One-sided difference direction and step at node a: into the larger
+// neighbouring interval (nodes doubled at hardware boundaries have a tiny
+// interval on one side, across which the slope jumps).
+void fd_side(const std::vector<double>& x, size_t a, double& dir, double& h) {
+  const double left = a > 0 ? x[a] - x[a - 1] : 0, right = a + 1 < x.size() ? x[a + 1] - x[a] : 0;
+  dir = right >= left ? 1.0 : -1.0;
+  h = std::min(1e-3, 0.05 * std::max(left, right));
+}
+
+double bicubic(const PairGrid& g, int q, double xi, double xj) {
+  auto seg = [](const std::vector<double>& x, double v, size_t& k, double& t, double& h) {
+    v = std::clamp(v, x.front(), x.back());
+    k = std::min(size_t(std::upper_bound(x.begin(), x.end(), v) - x.begin()), x.size() - 1) - 1;
+    h = x[k + 1] - x[k];
+    t = (v - x[k]) / h;
+  };
+  size_t ki, kj;
+  double ti, hi, tj, hj;
+  seg(g.xi_m, xi, ki, ti, hi);
+  seg(g.xj_m, xj, kj, tj, hj);
+  auto basis = [](double t, double h, double v[2], double d[2]) {
+    const double t2 = t * t, t3 = t2 * t;
+    v[0] = 2 * t3 - 3 * t2 + 1; v[1] = -2 * t3 + 3 * t2;
+    d[0] = (t3 - 2 * t2 + t) * h; d[1] = (t3 - t2) * h;
+  };
+  double vi[2], di[2], vj[2], dj[2], sum = 0;
+  basis(ti, hi, vi, di);
+  basis(tj, hj, vj, dj);
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      const double* c = &g.d[q][4 * ((ki + a) * g.xj_m.size() + kj + b)];
+      sum += vi[a] * vj[b] * c[0] + di[a] * vj[b] * c[1] + vi[a] * dj[b] * c[2] + di[a] * dj[b] * c[3];
+    }
+  return sum;
+}
+
+// Single-boom curves of the table in pair-quantity order (OCS tilt).
+PairVec single_from_table(const BoomSection& b, double x) {
+  PairVec v{};
+  auto H = [&](int q) { return hermite_eval(b.knots_m, b.mode[TM_SEVERED].q[q], x); };
+  const Vector3d A(b.attachment_m[0], b.attachment_m[1], 0);
+  const Vector3d u = A.normalized(), w = Vector3d::UnitZ().cross(u);
+  const double t1 = H(TQ_TAU1), t2 = H(TQ_TAU2);
+  v[PQ_TX] = t1 * u.x() + t2 * w.x();
+  v[PQ_TY] = t1 * u.y() + t2 * w.y();
+  for (int c = 0; c < 9; ++c) v[PQ_CMX + c] = H(TQ_CMX + c);
+  return v;
+}
+
+PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOptions& opt, const PairVec& v0,
+                    const std::vector<int>& steep_i, const std::vector<int>& steep_j, int& solves) {
+  GenOptions g = opt;
+  g.knots_main_wire = opt.pair_nodes;
+  g.knots_sphere = 2;
+  PairGrid pg;
+  pg.boom_i = i;
+  pg.boom_j = j;
+  pg.xi_m = boom_knots(sc.booms[i].parts, g, steep_i);
+  pg.xj_m = boom_knots(sc.booms[j].parts, g, steep_j);
+  const size_t ni = pg.xi_m.size(), nj = pg.xj_m.size();
+  for (auto& d : pg.d) d.assign(4 * ni * nj, 0.0);
+  for (size_t a = 0; a < ni; ++a) {
+    double si, hi;
+    fd_side(pg.xi_m, a, si, hi);
+    for (size_t b = 0; b < nj; ++b) {
+      double sj, hj;
+      fd_side(pg.xj_m, b, sj, hj);
+      const double xi = pg.xi_m[a], xj = pg.xj_m[b];
+      const PairVec d00 = interaction(sc, fuel, i, j, xi, xj, v0);
+      const PairVec d10 = interaction(sc, fuel, i, j, xi + si * hi, xj, v0);
+      const PairVec d01 = interaction(sc, fuel, i, j, xi, xj + sj * hj, v0);
+      const PairVec d11 = interaction(sc, fuel, i, j, xi + si * hi, xj + sj * hj, v0);
+      solves += 12;
+      for (int q = 0; q < PQ_COUNT; ++q) {
+        double* c = &pg.d[q][4 * (a * nj + b)];
+        c[0] = d00[q];
+        c[1] = (d10[q] - d00[q]) / (si * hi);
+        c[2] = (d01[q] - d00[q]) / (sj * hj);
+        c[3] = (d11[q] - d10[q] - d01[q] + d00[q]) / (si * hi * sj * hj);
+      }
+    }
+  }
+  return pg;
+}
+
+}  // namespace
+
 TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt, GenReport* report) {
   const auto t0 = std::chrono::steady_clock::now();
   TableImage img;
@@ -117,6 +238,7 @@ TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
   const double jscale = J0.cwiseAbs().maxCoeff();
 
   ErrorBudget& bud = img.budget;
+  std::vector<std::vector<int>> steep_all;
   for (size_t k = 0; k < sc.booms.size(); ++k) {
     const BoomParts& bp = sc.booms[k].parts;
     BoomSection sec;
@@ -128,6 +250,7 @@ TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
     for (size_t i = 1; i < bp.parts.size(); ++i)
       steep_right[i] = edge_density(bp.parts[i], true) > edge_density(bp.parts[i - 1], false);
     sec.knots_m = boom_knots(bp, opt, steep_right);
+    steep_all.push_back(steep_right);
     const std::vector<double>& kn = sec.knots_m;
 
     for (int m = 0; m < TM_COUNT; ++m) {
@@ -186,6 +309,30 @@ TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
       }
     }
     img.booms.push_back(std::move(sec));
+  }
+  if (opt.pairs) {
+    // Two booms shortened at once (severed, severed): interaction grids,
+    // checked at random points inside the grid cells.
+    const PairVec v0 = pair_vec(intact);
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(0.05, 0.95);
+    for (int i = 0; i < (int)sc.booms.size(); ++i)
+      for (int j = i + 1; j < (int)sc.booms.size(); ++j) {
+        PairGrid pg = build_pair(sc, fuel, i, j, opt, v0, steep_all[i], steep_all[j], solves);
+        for (size_t a = 0; a + 1 < pg.xi_m.size(); ++a)
+          for (size_t b = 0; b + 1 < pg.xj_m.size(); ++b) {
+            const double xi = pg.xi_m[a] + (pg.xi_m[a + 1] - pg.xi_m[a]) * u(rng);
+            const double xj = pg.xj_m[b] + (pg.xj_m[b + 1] - pg.xj_m[b]) * u(rng);
+            const PairVec m = pair_model(sc, fuel, i, j, xi, xj);
+            const PairVec vi = single_from_table(img.booms[i], xi), vj = single_from_table(img.booms[j], xj);
+            const double tx = vi[PQ_TX] + vj[PQ_TX] - v0[PQ_TX] + bicubic(pg, PQ_TX, xi, xj);
+            const double ty = vi[PQ_TY] + vj[PQ_TY] - v0[PQ_TY] + bicubic(pg, PQ_TY, xi, xj);
+            const double err = angle_between(Vector3d(tx, ty, 1), Vector3d(m[PQ_TX], m[PQ_TY], 1)) * kRad2Deg;
+            bud.pair_tilt_deg = std::max(bud.pair_tilt_deg, err);
+            ++solves;
+          }
+        img.pairs.push_back(std::move(pg));
+      }
   }
   if (report) {
     report->budget = bud;

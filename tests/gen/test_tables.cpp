@@ -111,12 +111,47 @@ static void test_inverse_reproduces_paper_uncertainties(void**) {
   }
 }
 
+// Two booms shortened at once: the optional pair section, through the
+// library, against the full model at random points inside the grid cells.
+static void test_pair_section(void**) {
+  const Spacecraft sc = default_spacecraft();
+  GenOptions opt;
+  opt.pairs = true;
+  const TableImage img = build_table(sc, 0.3, opt);
+  assert_int_equal(img.pairs.size(), 6);
+  print_message("pair budget: %.2e deg\n", img.budget.pair_tilt_deg);
+  assert_true(img.budget.pair_tilt_deg <= 1e-3);
+  const std::vector<uint8_t> bytes = table_bytes(img);
+  bt_table t;
+  assert_int_equal(bt_table_load(&t, bytes.data(), bytes.size()), BT_OK);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0;
+  for (int n = 0; n < 120; ++n) {
+    const int i = n % 4, j = (i + 1 + (n / 4) % 3) % 4;
+    State st = intact_state(sc, 0.3);
+    st.booms[i].fraction = u(rng);
+    st.booms[j].fraction = u(rng);
+    const MassProps mp = solve(sc, st);
+    bt_state s;
+    bt_state_init(&s, 4);
+    s.boom[i].fraction = st.booms[i].fraction;
+    s.boom[j].fraction = st.booms[j].fraction;
+    bt_eval_result r;
+    assert_int_equal(bt_eval(&t, &s, &r), BT_OK);
+    worst = std::max(worst, angle_between(Vector3d(r.mpa[0], r.mpa[1], r.mpa[2]), mp.mpa) * 180 / M_PI);
+  }
+  print_message("two booms shortened, library vs model: worst MPA error %.2e deg\n", worst);
+  assert_true(worst <= 1e-3);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_shipped_table_regenerates_identically),
       cmocka_unit_test(test_budget_within_goals),
       cmocka_unit_test(test_library_matches_model_between_knots),
       cmocka_unit_test(test_inverse_reproduces_paper_uncertainties),
+      cmocka_unit_test(test_pair_section),
   };
   return cmocka_run_group_tests_name("tables", tests, NULL, NULL);
 }
