@@ -124,7 +124,7 @@ $(BUILD)/tests/gen/%: tests/gen/%.cpp $(GEN_CORE) $(LIB_A) $(wildcard tests/*.h)
 # valgrind, a bounded fuzz run, API documentation) and the install check.
 CHECKS := check-lib-heap quality install-check examples-check
 test: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory -j$(shell nproc 2>/dev/null || echo 2) all
 	@pass=0; fail=0; failed=""; \
 	for t in $(TEST_LIB_BIN) $(TEST_GEN_BIN); do \
 	  echo "== $$t"; \
