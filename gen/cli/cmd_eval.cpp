@@ -14,6 +14,7 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
+#include "cli/table_file.hpp"
 
 namespace boomtab::cli {
 namespace {
@@ -44,13 +45,10 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 void run(const Args& a) {
-  std::ifstream in(a.table, std::ios::binary);
-  if (!in) fail(a.table + ": cannot open the file");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.empty()) fail(a.table + ": empty file, not a table");
+  std::vector<unsigned char> bytes;
   bt_table t;
-  int rc = bt_table_load(&t, bytes.data(), bytes.size());
-  if (rc != BT_OK) fail(a.table + ": " + bt_strerror(rc) + " (at byte " + std::to_string(t.fail_offset) + ")");
+  load_table_file("eval", a.table, bytes, &t);
+  int rc = BT_OK;
 
   bt_state s;
   bt_state_init(&s, t.boom_count);

@@ -19,6 +19,7 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
+#include "cli/table_file.hpp"
 
 namespace boomtab::cli {
 namespace {
@@ -34,27 +35,13 @@ struct Args {
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("invert: " + what); }
 
-std::vector<double> vec3(const std::string& s, const std::string& field) {
-  std::vector<double> v;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x)) fail(field + ": '" + item + "' is not a finite number");
-    v.push_back(x);
-  }
-  if (v.size() != 3) fail(field + ": needs three components x,y,z, got '" + s + "'");
-  return v;
-}
+std::vector<double> vec3(const std::string& s, const std::string& field) { return parse_vec3("invert", s, field); }
 
 void run(const Args& a, bool have_phi) {
-  std::ifstream in(a.table, std::ios::binary);
-  if (!in) fail(a.table + ": cannot open the file");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.empty()) fail(a.table + ": empty file, not a table");
+  std::vector<unsigned char> bytes;
   bt_table t;
-  int rc = bt_table_load(&t, bytes.data(), bytes.size());
-  if (rc != BT_OK) fail(a.table + ": " + bt_strerror(rc) + " (at byte " + std::to_string(t.fail_offset) + ")");
+  load_table_file("invert", a.table, bytes, &t);
+  int rc = BT_OK;
   if (a.boom < 1 || static_cast<uint32_t>(a.boom) > t.boom_count)
     fail("--boom: " + std::to_string(a.boom) + " is not a boom index 1.." + std::to_string(t.boom_count));
   if (!(a.sigma_deg > 0) || !std::isfinite(a.sigma_deg)) fail("--sigma-deg: must be a finite value > 0");

@@ -25,6 +25,7 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
+#include "cli/table_file.hpp"
 #include "model/solver.hpp"
 
 namespace boomtab::cli {
@@ -43,29 +44,11 @@ struct Loaded {  // table bytes and views; views point into the bytes
 void load(Loaded& L, const std::vector<std::string>& files) {
   L.bytes.resize(files.size());
   L.t.resize(files.size());
-  for (size_t i = 0; i < files.size(); i++) {
-    std::ifstream in(files[i], std::ios::binary);
-    if (!in) fail(files[i] + ": cannot open the file");
-    L.bytes[i].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (L.bytes[i].empty()) fail(files[i] + ": empty file, not a table");
-    const int rc = bt_table_load(&L.t[i], L.bytes[i].data(), L.bytes[i].size());
-    if (rc != BT_OK) fail(files[i] + ": " + bt_strerror(rc));
-  }
+  for (size_t i = 0; i < files.size(); i++) load_table_file("locate", files[i], L.bytes[i], &L.t[i]);
   for (auto& t : L.t) L.ptr.push_back(&t);
 }
 
-std::vector<double> vec3(const std::string& s, const std::string& field) {
-  std::vector<double> v;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x)) fail(field + ": '" + item + "' is not a finite number");
-    v.push_back(x);
-  }
-  if (v.size() != 3) fail(field + ": needs three components x,y,z, got '" + s + "'");
-  return v;
-}
+std::vector<double> vec3(const std::string& s, const std::string& field) { return parse_vec3("locate", s, field); }
 
 double budget_sigma(const Loaded& L) {
   double m = 0;

@@ -1,0 +1,20 @@
+// Reading table files and vector arguments for the subcommands that call the
+// C library (eval, invert, locate), so they report errors the same way.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "boomtab.h"
+
+namespace boomtab::cli {
+
+// Reads `path` into `bytes` and loads it into `t` as a view of those bytes
+// (keep `bytes` alive as long as `t`). Throws std::runtime_error
+// "<cmd>: <path>: <rule>" for a missing or empty file or an invalid table.
+void load_table_file(const std::string& cmd, const std::string& path, std::vector<unsigned char>& bytes,
+                     bt_table* t);
+
+// "x,y,z" -> three finite numbers; throws "<cmd>: <field>: ...".
+std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field);
+
+}  // namespace boomtab::cli
