@@ -101,9 +101,13 @@ $(BUILD)/gen/default_spacecraft.inc: $(DEFAULT_SC)
 
 $(BUILD)/gen/model/spacecraft.o: $(BUILD)/gen/default_spacecraft.inc
 
-$(BUILD)/gen/%.o: gen/%.cpp $(wildcard gen/*/*.hpp) $(wildcard include/*.h)
+# Header dependencies come from the compiler (-MMD): Eigen and Ceres make
+# every translation unit slow, so a header edit rebuilds only its users.
+$(BUILD)/gen/%.o: gen/%.cpp
 	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) $(if $(filter $(LAPACKE_DIRS),$(patsubst %/,%,$(dir $<))),-DEIGEN_USE_LAPACKE) -c $< -o $@
+	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) -MMD -MP $(if $(filter $(LAPACKE_DIRS),$(patsubst %/,%,$(dir $<))),-DEIGEN_USE_LAPACKE) -c $< -o $@
+
+-include $(GEN_OBJ:.o=.d)
 
 $(BOOMTAB): $(GEN_OBJ) $(LIB_A)
 	$(CXX) $(CXXFLAGS) -o $@ $(GEN_OBJ) $(LIB_A) $(GEN_LIBS)

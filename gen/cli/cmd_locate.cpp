@@ -6,7 +6,9 @@
 // --sigma-deg S is the MPA 1-sigma per axis of ONE observation (unlike
 // `invert`, whose S is a 3-sigma): the library uses 2 S^2 per axis for the
 // difference.  Several --table: the library picks/interpolates by fuel.
-// Two-boom answers (`pairs`) are not implemented: the key is always [].
+// Two booms (`pairs`): gen/locate/two_boom with the full model, run with
+// --two-boom, with a sequence (--after twice) or when no single-boom
+// hypothesis fits; the spacecraft must be the one the tables were made of.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -26,6 +28,9 @@
 #include "boomtab.h"
 #include "cli/commands.hpp"
 #include "cli/table_file.hpp"
+#include "cli/common.hpp"
+#include "locate/two_boom.hpp"
+#include "locate/validate_pairs.hpp"
 #include "model/solver.hpp"
 
 namespace boomtab::cli {
@@ -78,15 +83,61 @@ nlohmann::json result_json(const bt_locate_result& r, double min_prob) {
     cj["segments_merged"] = c.merged != 0;
     j["candidates"].push_back(cj);
   }
-  j["pairs"] = nlohmann::json::array();  // two-boom estimation: not implemented
+  j["pairs"] = nlohmann::json::array();
   return j;
+}
+
+const char* mode_name(BoomMode m) { return m == BoomMode::Severed ? "severed" : "undeployed"; }
+
+nlohmann::json pair_json(const PairResult& r) {
+  auto v2 = [](const Vector2d& v) { return nlohmann::json::array({v(0), v(1)}); };
+  auto fin = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  nlohmann::json p;
+  p["booms"] = {r.h.first + 1, r.h.second + 1};
+  p["modes"] = {mode_name(r.h.mode_first), mode_name(r.h.mode_second)};
+  p["probability"] = r.probability;
+  p["x_m"] = v2(r.x_m);
+  p["f_b"] = v2(r.f_b);
+  p["chi2_min"] = r.chi2_min;
+  p["identifiable"] = r.identifiable;
+  p["fisher"] = {{"rank", r.rank},
+                 {"condition", fin(r.condition)},
+                 {"eigenvalues_per_m2", v2(r.eigenvalues)},
+                 {"sigma_m", {fin(r.sigma_m(0)), fin(r.sigma_m(1))}},
+                 {"correlation", r.correlation},
+                 {"weak_extent_3sigma_m", fin(r.weak_extent_m)}};
+  nlohmann::json sols = nlohmann::json::array();
+  for (const auto& s : r.solutions) sols.push_back(v2(s.x_m));
+  p["solutions"] = sols;
+  if (r.identifiable) {
+    p["interval_m"] = {{r.interval_m(0, 0), r.interval_m(0, 1)}, {r.interval_m(1, 0), r.interval_m(1, 1)}};
+  } else {
+    nlohmann::json c = nlohmann::json::array();
+    for (const auto& q : r.curve) c.push_back({q.xi, q.xj});
+    p["consistent_curve"] = c;
+  }
+  return p;
+}
+
+// ln of the single-boom mixture (no break + every candidate, with their
+// priors), in bt_locate's constant: comparable with PairResult::log_evidence
+// for one observation.
+double log_single_evidence(const bt_locate_result& r, double prior_no_break) {
+  std::vector<double> t{std::log(prior_no_break) - 0.5 * r.chi2_no_break};
+  for (uint32_t i = 0; i < r.n_candidates; i++)
+    t.push_back(std::log((1 - prior_no_break) / r.n_candidates) + r.candidate[i].log_evidence);
+  double m = *std::max_element(t.begin(), t.end()), s = 0;
+  for (double x : t) s += std::exp(x - m);
+  return m + std::log(s);
 }
 
 struct Args {
   std::vector<std::string> tables;
-  std::string before, after;
+  std::string before, spacecraft, pair;
+  std::vector<std::string> after;
   double sigma_deg = 0.001, fuel = NAN, fuel_sigma = 0, prior = 0.5, model_sigma_deg = NAN, min_prob = 1e-4;
-  bool json = false;
+  double prior_two = 0.05;
+  bool json = false, two_boom = false;
 };
 
 void run(const Args& a) {
@@ -99,11 +150,56 @@ void run(const Args& a) {
   o.fuel_sigma = a.fuel_sigma;
   o.prior_no_break = a.prior;
   o.model_sigma_rad = std::isnan(a.model_sigma_deg) ? budget_sigma(L) : a.model_sigma_deg * kRadPerDeg;
-  const auto b = vec3(a.before, "--before"), f = vec3(a.after, "--after");
+  if (a.after.empty() || a.after.size() > 2) fail("--after: give it once (one event) or twice (a sequence of two)");
+  if (!(a.prior_two > 0 && a.prior_two < 1)) fail("--prior-two-boom: must be in (0, 1)");
+  const auto b = vec3(a.before, "--before"), f = vec3(a.after[0], "--after");
   bt_locate_result r;
   const int rc = bt_locate(L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), b.data(), f.data(), &o, &r);
-  if (rc != BT_OK) fail(bt_strerror(rc));
-  const auto j = result_json(r, a.min_prob);
+  if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) fail(bt_strerror(rc));
+  const bool sequence = a.after.size() == 2;
+  if (rc == BT_E_LOCATE_NO_FIT && !sequence && !a.two_boom)
+    std::fprintf(stderr, "locate: %s; trying two booms\n", bt_strerror(rc));
+  auto j = result_json(r, a.min_prob);
+  if (sequence || a.two_boom || rc == BT_E_LOCATE_NO_FIT) {
+    const Spacecraft sc = a.spacecraft.empty() ? default_spacecraft() : load_spacecraft(a.spacecraft);
+    if (spacecraft_hash(sc) != L.t[0].spacecraft_hash)
+      fail("--spacecraft: " + (a.spacecraft.empty() ? std::string("the built-in default") : a.spacecraft) +
+           " is not the spacecraft of " + a.tables[0] + " (hash differs); pass the one the tables were made from");
+    TwoBoomObservation obs;
+    obs.before = Vector3d(b[0], b[1], b[2]);
+    for (size_t k = 0; k < a.after.size(); k++) {
+      const auto v = vec3(a.after[k], "--after");
+      obs.after.push_back(Vector3d(v[0], v[1], v[2]));
+    }
+    TwoBoomOptions to;
+    to.sigma_rad = o.sigma_rad;
+    to.model_sigma_rad = o.model_sigma_rad;
+    to.fuel = o.fuel_fraction;
+    to.fuel_sigma = a.fuel_sigma;
+    int pi = -1, pj = -1;
+    if (!a.pair.empty()) {
+      const auto ij = parse_int_list({a.pair}, "--pair");
+      const int nb = static_cast<int>(sc.booms.size());
+      if (ij.size() != 2 || ij[0] < 1 || ij[1] < 1 || ij[0] > nb || ij[1] > nb || ij[0] == ij[1])
+        fail("--pair: two different booms 1.." + std::to_string(nb) + " as i,j");
+      pi = ij[0] - 1;
+      pj = ij[1] - 1;
+    }
+    const auto pairs = locate_pairs(sc, obs, to, pair_hypotheses(static_cast<int>(sc.booms.size()), sequence, pi, pj));
+    for (const auto& p : pairs)
+      if (p.probability >= a.min_prob || j["pairs"].empty()) j["pairs"].push_back(pair_json(p));
+    j["sequence"] = sequence;
+    if (!sequence) {  // two booms against no break / one boom, with the prior
+      std::vector<double> le;
+      for (const auto& p : pairs) le.push_back(p.log_evidence);
+      const double m = *std::max_element(le.begin(), le.end());
+      double s2 = 0;
+      for (double x : le) s2 += std::exp(x - m);
+      const double l2 = std::log(a.prior_two) + m + std::log(s2 / le.size());
+      const double l1 = std::log(1 - a.prior_two) + log_single_evidence(r, a.prior);
+      j["two_boom_probability"] = 1 / (1 + std::exp(l1 - l2));
+    }
+  }
   if (a.json) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
@@ -114,13 +210,25 @@ void run(const Args& a) {
                 c["mode"].get<std::string>().c_str(), c["probability"].get<double>(), c["x_m"].get<double>(),
                 c["f_b"].get<double>(), c["interval_m"].dump().c_str());
   }
-  std::printf("pairs         (two-boom estimation not implemented)\n");
+  if (j.contains("two_boom_probability"))
+    std::printf("two booms     p = %.4g  (prior %.3g)\n", j["two_boom_probability"].get<double>(), a.prior_two);
+  for (const auto& p : j["pairs"]) {
+    std::printf("pair %d+%d %s/%s p = %.4g  x = (%.4f, %.4f) m  chi2 %.3g  Fisher rank %d cond %s  %s\n",
+                p["booms"][0].get<int>(), p["booms"][1].get<int>(), p["modes"][0].get<std::string>().c_str(),
+                p["modes"][1].get<std::string>().c_str(), p["probability"].get<double>(), p["x_m"][0].get<double>(),
+                p["x_m"][1].get<double>(), p["chi2_min"].get<double>(), p["fisher"]["rank"].get<int>(),
+                p["fisher"]["condition"].dump().c_str(),
+                p["identifiable"].get<bool>() ? ("3-sigma " + p["interval_m"].dump()).c_str()
+                                              : ("not identifiable: consistent curve of " +
+                                                 std::to_string(p["consistent_curve"].size()) + " points (--json)")
+                                                    .c_str());
+  }
 }
 
 // ---------------------------------------------------------------- validation
 struct VArgs {
   std::vector<std::string> tables;
-  int trials = 15000, noise_trials = 2000, threads = 2;
+  int trials = 15000, noise_trials = 2000, threads = 2, pair_trials = 400;
   double fuel = 0.3, fuel_sigma = 0.01, sigma_deg = 0.001;
   unsigned seed = 20240611;
 };
@@ -305,6 +413,17 @@ void validate(const VArgs& a) {
       if (t.ok && t.x >= x0 && t.x < x0 + 8) { w.push_back(t.width); c1.push_back(t.crb); c0.push_back(t.crb_nofuel); }
     std::printf("%8.1f %10.4g %10.4g %10.4g\n", x0 + 4, median(w), median(c1), median(c0));
   }
+  if (a.pair_trials > 0) {
+    PairValidationOptions po;
+    po.trials = a.pair_trials;
+    po.threads = a.threads;
+    po.fuel = a.fuel;
+    po.fuel_sigma = a.fuel_sigma;
+    po.sigma_rad = sig;
+    po.model_sigma_rad = msig;
+    po.seed = a.seed + 1;
+    print_pair_validation(validate_pairs(sc, po), po);
+  }
 }
 
 }  // namespace
@@ -315,7 +434,10 @@ void add_locate(CLI::App& app) {
     auto a = std::make_shared<Args>();
     sub->add_option("--table", a->tables, "table file(s) (.btab); several: interpolated by fuel")->required();
     sub->add_option("--before", a->before, "MPA before, x,y,z (need not be unit)")->required();
-    sub->add_option("--after", a->after, "MPA after, x,y,z (need not be unit)")->required();
+    sub->add_option("--after", a->after, "MPA after, x,y,z (need not be unit); twice: after each of two events")
+        ->required()
+        ->take_all()
+        ->expected(1);
     sub->add_option("--sigma-deg", a->sigma_deg, "MPA 1-sigma per axis of each observation, deg")->capture_default_str();
     sub->add_option("--fuel", a->fuel, "nominal fill fraction (default: the first table's)");
     sub->add_option("--fuel-sigma", a->fuel_sigma, "1-sigma of the fill fraction, absolute")->capture_default_str();
@@ -323,6 +445,10 @@ void add_locate(CLI::App& app) {
     sub->add_option("--model-sigma-deg", a->model_sigma_deg, "table fit 1-sigma per axis, deg (default: budget)");
     sub->add_option("--min-probability", a->min_prob, "list candidates above this")->capture_default_str();
     sub->add_flag("--json", a->json, "print JSON");
+    sub->add_flag("--two-boom", a->two_boom, "also estimate two booms at once (full model, generator)");
+    sub->add_option("--pair", a->pair, "two-boom search for this pair only, i,j (1-based)");
+    sub->add_option("--prior-two-boom", a->prior_two, "prior probability of two booms at once")->capture_default_str();
+    sub->add_option("--spacecraft", a->spacecraft, "spacecraft of the tables (two-boom model); default: built-in");
     sub->callback([a] { run(*a); });
   }
   {
@@ -331,6 +457,7 @@ void add_locate(CLI::App& app) {
     sub->add_option("--table", a->tables, "table files (default: tables/mms-like-f*.btab)");
     sub->add_option("--trials", a->trials, "break trials (stratified over 5 regions)")->capture_default_str();
     sub->add_option("--noise-trials", a->noise_trials, "pure-noise trials")->capture_default_str();
+    sub->add_option("--pair-trials", a->pair_trials, "two-boom trials (0: none)")->capture_default_str();
     sub->add_option("--threads", a->threads, "worker threads")->capture_default_str();
     sub->add_option("--fuel", a->fuel, "nominal fill fraction")->capture_default_str();
     sub->add_option("--fuel-sigma", a->fuel_sigma, "fuel 1-sigma, absolute")->capture_default_str();

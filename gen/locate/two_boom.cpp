@@ -1,0 +1,453 @@
+// Two-boom break location (two_boom.hpp): coarse grid of -2 ln L over
+// (X_i, X_j), Ceres refinement of its minima, Fisher information at the
+// best, and -- when one direction is not constrained -- the consistent set
+// traced as a profile curve.
+#include "locate/two_boom.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <thread>
+
+namespace boomtab {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTwoPi = 6.283185307179586;
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InputError("two-boom locate: " + what);
+}
+
+// Coarse nodes along a boom: each part cut into cells (the main wire, the
+// first part, into main_cells; the hardware into part_cells).
+std::vector<double> nodes(const BoomParts& bp, int main_cells, int part_cells) {
+  const std::vector<double> b = bp.boundaries();
+  std::vector<double> x;
+  for (size_t p = 0; p + 1 < b.size(); ++p) {
+    const int n = p == 0 ? main_cells : part_cells;
+    for (int k = 0; k < n; ++k) x.push_back(b[p] + (b[p + 1] - b[p]) * k / n);
+  }
+  x.push_back(b.back());
+  return x;
+}
+
+std::vector<double> refine(const std::vector<double>& x, int per_cell) {
+  std::vector<double> r;
+  for (size_t k = 0; k + 1 < x.size(); ++k)
+    for (int m = 0; m < per_cell; ++m) r.push_back(x[k] + (x[k + 1] - x[k]) * m / per_cell);
+  r.push_back(x.back());
+  return r;
+}
+
+// Whitened residual for Ceres at a fixed covariance (set from the fuel
+// slope at the start point; the fit is repeated once with it updated).
+struct PairCost {
+  const PairLikelihood* like;
+  Eigen::MatrixXd w;  // L^-1, C = L L^T
+  bool operator()(double const* const* p, double* r) const {
+    Eigen::VectorXd d;
+    if (!like->predict(p[0][0], p[0][1], d, nullptr)) return false;
+    Eigen::Map<Eigen::VectorXd>(r, d.size()) = w * (like->shift() - d);
+    return true;
+  }
+};
+
+Eigen::MatrixXd whitening(const PairLikelihood& like, double xi, double xj) {
+  Eigen::VectorXd d, g;
+  if (!like.predict(xi, xj, d, &g)) g = Eigen::VectorXd::Zero(like.size());
+  const Eigen::MatrixXd c = like.covariance(g);
+  Eigen::LLT<Eigen::MatrixXd> llt(c);
+  return llt.matrixL().solve(Eigen::MatrixXd::Identity(c.rows(), c.cols()));
+}
+
+Vector2d fit(const PairLikelihood& like, Vector2d x) {
+  for (int round = 0; round < 2; ++round) {
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<PairCost, ceres::CENTRAL>(
+        new PairCost{&like, whitening(like, x(0), x(1))});
+    cost->AddParameterBlock(2);
+    cost->SetNumResiduals(like.size());
+    ceres::Problem problem;
+    problem.AddResidualBlock(cost, nullptr, x.data());
+    for (int a = 0; a < 2; ++a) {
+      problem.SetParameterLowerBound(x.data(), a, 0.0);
+      problem.SetParameterUpperBound(x.data(), a, like.length(a));
+    }
+    ceres::Solver::Options o;
+    o.max_num_iterations = 60;
+    o.function_tolerance = 1e-14;
+    o.parameter_tolerance = 1e-12;
+    o.gradient_tolerance = 1e-16;
+    o.logging_type = ceres::SILENT;
+    ceres::Solver::Summary sum;
+    ceres::Solve(o, &problem, &sum);
+  }
+  return x;
+}
+
+// Golden-section minimum of f on [a, b].
+template <class F>
+double golden(F f, double a, double b, double& fmin) {
+  const double r = 0.6180339887498949;
+  double x1 = b - r * (b - a), x2 = a + r * (b - a), f1 = f(x1), f2 = f(x2);
+  for (int i = 0; i < 48 && b - a > 1e-6; ++i) {
+    if (f1 < f2) { b = x2; x2 = x1; f2 = f1; x1 = b - r * (b - a); f1 = f(x1); }
+    else { a = x1; x1 = x2; f1 = f2; x2 = a + r * (b - a); f2 = f(x2); }
+  }
+  fmin = std::min(f1, f2);
+  return f1 < f2 ? x1 : x2;
+}
+
+double log_sum_exp(const std::vector<double>& v) {
+  double m = -kInf;
+  for (double x : v) m = std::max(m, x);
+  if (!std::isfinite(m)) return m;
+  double s = 0;
+  for (double x : v) s += std::exp(x - m);
+  return m + std::log(s);
+}
+
+void fisher_summary(PairResult& r, double dchi2, double li, double lj) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(r.fisher);
+  r.eigenvalues = es.eigenvalues();
+  r.eigenvectors = es.eigenvectors();
+  const double lmax = std::max(r.eigenvalues(1), 0.0), lmin = r.eigenvalues(0);
+  r.rank = lmax <= 0 ? 0 : (lmin > 1e-12 * lmax ? 2 : 1);
+  r.condition = r.rank == 2 ? lmax / lmin : kInf;
+  const double len[2] = {li, lj};
+  if (r.rank == 2) {
+    const Eigen::Matrix2d inv = r.fisher.inverse();
+    r.sigma_m = Vector2d(std::sqrt(inv(0, 0)), std::sqrt(inv(1, 1)));
+    r.correlation = inv(0, 1) / (r.sigma_m(0) * r.sigma_m(1));
+    r.weak_extent_m = std::sqrt(dchi2 / lmin);
+    for (int a = 0; a < 2; ++a) {
+      const double h = std::sqrt(dchi2 * inv(a, a));
+      r.interval_m(a, 0) = std::max(0.0, r.x_m(a) - h);
+      r.interval_m(a, 1) = std::min(len[a], r.x_m(a) + h);
+    }
+  } else {
+    r.sigma_m = Vector2d(kInf, kInf);
+    r.weak_extent_m = kInf;
+    for (int a = 0; a < 2; ++a) r.interval_m.row(a) << 0.0, len[a];
+  }
+}
+
+}  // namespace
+
+std::vector<PairHypothesis> pair_hypotheses(int n_booms, bool sequence, int only_i, int only_j) {
+  std::vector<PairHypothesis> hs;
+  const BoomMode modes[2] = {BoomMode::Severed, BoomMode::Undeployed};
+  for (int i = 0; i < n_booms; ++i)
+    for (int j = 0; j < n_booms; ++j) {
+      if (i == j || (!sequence && j < i)) continue;
+      if (only_i >= 0 && !((i == only_i && j == only_j) || (!sequence && i == only_j && j == only_i))) continue;
+      for (BoomMode mi : modes)
+        for (BoomMode mj : modes) hs.push_back({i, j, mi, mj});
+    }
+  return hs;
+}
+
+Eigen::Vector2d ocs_tilt(const Vector3d& m, const char* what) {
+  require(m.allFinite(), std::string(what) + ": not finite");
+  const double s = m.cwiseAbs().maxCoeff();
+  require(s > 0, std::string(what) + ": zero vector");
+  require(m.z() / s > 0, std::string(what) + ": m_z <= 0 (tilt undefined)");
+  return Eigen::Vector2d(m.x() / m.z(), m.y() / m.z());
+}
+
+PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
+                               const PairHypothesis& h)
+    : sc_(&sc), opt_(opt), h_(h) {
+  const int nb = static_cast<int>(sc.booms.size());
+  require(h.first >= 0 && h.first < nb && h.second >= 0 && h.second < nb, "boom index outside 1.." + std::to_string(nb));
+  require(h.first != h.second, "the two booms must differ");
+  require(obs.after.size() == 1 || obs.after.size() == 2, "after: give one MPA (one event) or two (a sequence)");
+  require(std::isfinite(opt.sigma_rad) && opt.sigma_rad > 0, "sigma must be > 0 and finite");
+  require(std::isfinite(opt.model_sigma_rad) && opt.model_sigma_rad >= 0, "model sigma must be >= 0");
+  require(std::isfinite(opt.fuel) && opt.fuel >= 0 && opt.fuel <= 1, "fuel must be in [0, 1]");
+  require(std::isfinite(opt.fuel_sigma) && opt.fuel_sigma >= 0, "fuel sigma must be >= 0");
+  require(std::isfinite(opt.fuel_step) && opt.fuel_step > 0 && opt.fuel_step <= 0.2, "fuel step must be in (0, 0.2]");
+  const Eigen::Vector2d tb = ocs_tilt(obs.before, "before");
+  const int n = static_cast<int>(obs.after.size());
+  s_.resize(2 * n);
+  for (int k = 0; k < n; ++k) s_.segment<2>(2 * k) = ocs_tilt(obs.after[k], k ? "second after" : "after") - tb;
+  const double v = opt.sigma_rad * opt.sigma_rad, s2 = 2 * v + opt.model_sigma_rad * opt.model_sigma_rad;
+  c0_ = Eigen::MatrixXd::Identity(2 * n, 2 * n) * s2;
+  if (n == 2) {  // both shifts share the "before" observation
+    c0_.block<2, 2>(0, 2) = Eigen::Matrix2d::Identity() * v;
+    c0_.block<2, 2>(2, 0) = Eigen::Matrix2d::Identity() * v;
+  }
+  ln_det_c0_ = std::log(c0_.determinant());
+  len_[0] = sc.booms[h.first].parts.length();
+  len_[1] = sc.booms[h.second].parts.length();
+  fuel_lo_ = std::max(0.0, opt.fuel - opt.fuel_step);
+  fuel_hi_ = std::min(1.0, opt.fuel + opt.fuel_step);
+  auto intact = [&](double f) {
+    const MassProps p = solve(sc, intact_state(sc, f));
+    return Eigen::Vector2d(p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z());
+  };
+  t0_mid_ = intact(opt.fuel);
+  t0_lo_ = intact(fuel_lo_);
+  t0_hi_ = intact(fuel_hi_);
+}
+
+Eigen::VectorXd PairLikelihood::tilts(double xi, double xj, double fuel) const {
+  SolveOptions so;
+  so.tol_rad = 1e-11;  // below the noise by 1e-6: smooth enough for differences
+  State st = intact_state(*sc_, fuel);
+  auto tilt = [&](const State& s) {
+    const MassProps p = solve(*sc_, s, so);
+    return Eigen::Vector2d(p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z());
+  };
+  st.booms[h_.first] = {std::clamp(xi / len_[0], 0.0, 1.0), h_.mode_first};
+  Eigen::VectorXd t(s_.size());
+  if (s_.size() == 4) t.head<2>() = tilt(st);
+  st.booms[h_.second] = {std::clamp(xj / len_[1], 0.0, 1.0), h_.mode_second};
+  t.tail<2>() = tilt(st);
+  return t;
+}
+
+bool PairLikelihood::predict(double xi, double xj, Eigen::VectorXd& d, Eigen::VectorXd* g) const {
+  const int m = size();
+  auto minus = [m](const Eigen::Vector2d& t0) { return t0.replicate(m / 2, 1); };
+  try {
+    d = tilts(xi, xj, opt_.fuel) - minus(t0_mid_);
+    if (g) {
+      if (opt_.fuel_sigma > 0 && fuel_hi_ > fuel_lo_)
+        *g = ((tilts(xi, xj, fuel_hi_) - minus(t0_hi_)) - (tilts(xi, xj, fuel_lo_) - minus(t0_lo_))) /
+             (fuel_hi_ - fuel_lo_);
+      else
+        *g = Eigen::VectorXd::Zero(m);
+    }
+  } catch (const std::exception&) {  // ConvergenceError: no prediction here
+    return false;
+  }
+  return d.allFinite();
+}
+
+Eigen::MatrixXd PairLikelihood::covariance(const Eigen::VectorXd& g) const {
+  return c0_ + opt_.fuel_sigma * opt_.fuel_sigma * g * g.transpose();
+}
+
+double PairLikelihood::neg2ll(double xi, double xj, double* chi2) const {
+  Eigen::VectorXd d, g;
+  if (!predict(xi, xj, d, &g)) return kInf;
+  const Eigen::LLT<Eigen::MatrixXd> llt(covariance(g));
+  const Eigen::VectorXd r = s_ - d;
+  const double q = r.dot(llt.solve(r));
+  const double ln_det = 2 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+  if (chi2) *chi2 = q;
+  return q + ln_det - ln_det_c0_;
+}
+
+Eigen::MatrixXd PairLikelihood::jacobian(double xi, double xj) const {
+  Eigen::MatrixXd J(size(), 2);
+  const double x[2] = {xi, xj};
+  for (int a = 0; a < 2; ++a) {
+    const double h = 1e-3, lo = std::max(0.0, x[a] - h), hi = std::min(len_[a], x[a] + h);
+    Eigen::VectorXd dp, dm;
+    const bool ok = a == 0 ? predict(hi, xj, dp, nullptr) && predict(lo, xj, dm, nullptr)
+                           : predict(xi, hi, dp, nullptr) && predict(xi, lo, dm, nullptr);
+    J.col(a) = ok ? Eigen::VectorXd((dp - dm) / (hi - lo)) : Eigen::VectorXd::Zero(size());
+  }
+  return J;
+}
+
+Eigen::Matrix2d PairLikelihood::fisher(double xi, double xj) const {
+  Eigen::VectorXd d, g;
+  if (!predict(xi, xj, d, &g)) g = Eigen::VectorXd::Zero(size());
+  const Eigen::MatrixXd J = jacobian(xi, xj);
+  const Eigen::LLT<Eigen::MatrixXd> llt(covariance(g));
+  return J.transpose() * llt.solve(J);
+}
+
+PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
+                       const PairHypothesis& h) {
+  require(opt.main_cells >= 2 && opt.part_cells >= 1 && opt.curve_refine >= 1 && opt.max_starts >= 1,
+          "grid sizes must be positive");
+  require(std::isfinite(opt.dchi2) && opt.dchi2 > 0, "dchi2 must be > 0");
+  const PairLikelihood like(sc, obs, opt, h);
+  PairResult r;
+  r.h = h;
+  int evals = 0;
+  auto f = [&](double xi, double xj) { ++evals; return like.neg2ll(xi, xj); };
+  const std::vector<double> gi = nodes(sc.booms[h.first].parts, opt.main_cells, opt.part_cells);
+  const std::vector<double> gj = nodes(sc.booms[h.second].parts, opt.main_cells, opt.part_cells);
+  const int ni = static_cast<int>(gi.size()), nj = static_cast<int>(gj.size());
+  Eigen::MatrixXd grid(ni, nj);
+  for (int a = 0; a < ni; ++a)
+    for (int b = 0; b < nj; ++b) grid(a, b) = f(gi[a], gj[b]);
+
+  // Starts: the grid's local minima (8-neighbourhood), best first.
+  std::vector<std::pair<double, Vector2d>> starts;
+  for (int a = 0; a < ni; ++a)
+    for (int b = 0; b < nj; ++b) {
+      bool low = std::isfinite(grid(a, b));
+      for (int da = -1; da <= 1 && low; ++da)
+        for (int db = -1; db <= 1 && low; ++db) {
+          const int aa = a + da, bb = b + db;
+          if ((da || db) && aa >= 0 && aa < ni && bb >= 0 && bb < nj && grid(aa, bb) < grid(a, b)) low = false;
+        }
+      if (low) starts.push_back({grid(a, b), Vector2d(gi[a], gj[b])});
+    }
+  require(!starts.empty(), "the model did not converge anywhere on the grid");
+  std::sort(starts.begin(), starts.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  if (static_cast<int>(starts.size()) > opt.max_starts) starts.resize(opt.max_starts);
+
+  for (const auto& s : starts) {
+    const Vector2d x = fit(like, s.second);
+    PairSolution sol;
+    sol.x_m = x;
+    sol.neg2ll = like.neg2ll(x(0), x(1), &sol.chi2);
+    ++evals;
+    if (!(sol.neg2ll <= s.first)) {  // the fit did not improve on its start: keep the start
+      sol.x_m = s.second;
+      sol.neg2ll = like.neg2ll(s.second(0), s.second(1), &sol.chi2);
+    }
+    bool dup = false;
+    for (const auto& o : r.solutions)
+      if ((o.x_m - sol.x_m).cwiseAbs().maxCoeff() < 1e-3) dup = true;
+    if (!dup) r.solutions.push_back(sol);
+  }
+  std::sort(r.solutions.begin(), r.solutions.end(), [](const auto& p, const auto& q) { return p.neg2ll < q.neg2ll; });
+
+  auto set_best = [&](const PairSolution& s) {
+    r.x_m = s.x_m;
+    r.neg2ll_min = s.neg2ll;
+    r.chi2_min = s.chi2;
+    r.f_b = Vector2d(s.x_m(0) / like.length(0), s.x_m(1) / like.length(1));
+    r.fisher = like.fisher(s.x_m(0), s.x_m(1));
+    fisher_summary(r, opt.dchi2, like.length(0), like.length(1));
+  };
+  set_best(r.solutions.front());
+  const double shorter = std::min(like.length(0), like.length(1));
+  const double reach = opt.identifiable_extent * shorter;
+
+  // The consistent set, traced as the profile along the weak axis: on the
+  // grid nodes first (the grid row gives each slice's start), then, if the
+  // set is long, between them too.  Local Fisher information alone misses
+  // valleys that bend at the hardware boundaries.
+  const Eigen::Vector2d v = r.eigenvectors.col(0);
+  r.curve_along_first = std::fabs(v(0)) >= std::fabs(v(1));
+  const int ua = r.curve_along_first ? 0 : 1;
+  const std::vector<double>& ug = ua == 0 ? gi : gj;
+  const std::vector<double>& ws = ua == 0 ? gj : gi;
+  std::vector<CurvePoint> prof;
+  std::vector<double> wfisher;
+  auto slice = [&](double u, int node) {
+    auto fw = [&](double w) { return ua == 0 ? f(u, w) : f(w, u); };
+    size_t kb = 0;
+    double fb = kInf;
+    for (size_t k = 0; k < ws.size(); ++k) {
+      const double fk = node >= 0 ? (ua == 0 ? grid(node, k) : grid(k, node)) : fw(ws[k]);
+      if (fk < fb) { fb = fk; kb = k; }
+    }
+    if (!std::isfinite(fb)) return;
+    double fm;
+    const double w = golden(fw, ws[kb > 0 ? kb - 1 : 0], ws[std::min(kb + 1, ws.size() - 1)], fm);
+    CurvePoint p{0, 0, std::min(fm, fb)};
+    const double wb = fm < fb ? w : ws[kb];
+    p.xi = ua == 0 ? u : wb;
+    p.xj = ua == 0 ? wb : u;
+    Eigen::VectorXd d, g;
+    if (!like.predict(p.xi, p.xj, d, &g)) return;
+    const Eigen::VectorXd jw = like.jacobian(p.xi, p.xj).col(1 - ua);
+    prof.push_back(p);
+    wfisher.push_back(jw.dot(Eigen::LLT<Eigen::MatrixXd>(like.covariance(g)).solve(jw)));
+  };
+  auto span = [&]() {
+    double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf}, fmin = r.neg2ll_min;
+    for (const auto& p : prof) fmin = std::min(fmin, p.neg2ll);
+    for (const auto& p : prof)
+      if (p.neg2ll <= fmin + opt.dchi2) {
+        lo[0] = std::min(lo[0], p.xi); hi[0] = std::max(hi[0], p.xi);
+        lo[1] = std::min(lo[1], p.xj); hi[1] = std::max(hi[1], p.xj);
+      }
+    return std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  };
+  for (size_t k = 0; k < ug.size(); ++k) slice(ug[k], static_cast<int>(k));
+  if (span() > 2 * reach || !(r.rank == 2 && r.weak_extent_m <= reach))
+    for (size_t k = 0; k + 1 < ug.size(); ++k)
+      for (int m = 1; m < opt.curve_refine; ++m) slice(ug[k] + (ug[k + 1] - ug[k]) * m / opt.curve_refine, -1);
+  std::vector<size_t> order(prof.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  auto ucoord = [&](const CurvePoint& p) { return ua == 0 ? p.xi : p.xj; };
+  std::sort(order.begin(), order.end(), [&](size_t a2, size_t b2) { return ucoord(prof[a2]) < ucoord(prof[b2]); });
+
+  double fmin = r.neg2ll_min;
+  for (const auto& p : prof) fmin = std::min(fmin, p.neg2ll);
+  if (fmin < r.neg2ll_min) {  // the profile found a lower point than the starts
+    const auto it = std::min_element(prof.begin(), prof.end(), [](auto& p, auto& q) { return p.neg2ll < q.neg2ll; });
+    PairSolution s{Vector2d(it->xi, it->xj), it->neg2ll, 0};
+    like.neg2ll(it->xi, it->xj, &s.chi2);
+    r.solutions.insert(r.solutions.begin(), s);
+    set_best(s);
+  }
+  r.identifiable = r.rank == 2 && r.weak_extent_m <= reach && span() <= 2 * reach;
+
+  if (r.identifiable) {  // Laplace over the distinct minima inside the set
+    std::vector<double> terms;
+    for (const auto& s : r.solutions) {
+      if (s.neg2ll > r.neg2ll_min + opt.dchi2) continue;
+      const double det = like.fisher(s.x_m(0), s.x_m(1)).determinant();
+      if (det > 0) terms.push_back(-0.5 * s.neg2ll + std::log(kTwoPi) - 0.5 * std::log(det));
+    }
+    r.log_evidence = log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
+  } else {  // integrate the slices' Laplace terms along u (trapezoid)
+    std::vector<double> terms;
+    for (size_t n = 0; n < order.size(); ++n) {
+      const size_t k = order[n];
+      const double du_l = n > 0 ? ucoord(prof[k]) - ucoord(prof[order[n - 1]]) : 0.0;
+      const double du_r = n + 1 < order.size() ? ucoord(prof[order[n + 1]]) - ucoord(prof[k]) : 0.0;
+      const double width = 0.5 * (du_l + du_r);
+      const double sl = wfisher[k] > 0 ? 0.5 * std::log(kTwoPi / wfisher[k]) : std::log(ws.back() - ws.front());
+      if (width > 0) terms.push_back(-0.5 * prof[k].neg2ll + sl + std::log(width));
+    }
+    r.log_evidence = log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
+  }
+  for (size_t k : order)
+    if (prof[k].neg2ll <= r.neg2ll_min + opt.dchi2) r.curve.push_back(prof[k]);
+  // keep the minima inside the 3-sigma set only
+  r.solutions.erase(std::remove_if(r.solutions.begin(), r.solutions.end(),
+                                   [&](const PairSolution& s) { return s.neg2ll > r.neg2ll_min + opt.dchi2; }),
+                    r.solutions.end());
+  r.evaluations = evals;
+  return r;
+}
+
+std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
+                                     const std::vector<PairHypothesis>& hyps) {
+  require(!hyps.empty(), "no pair hypotheses");
+  std::vector<PairResult> out(hyps.size());
+  std::vector<std::string> errors(hyps.size());
+  std::atomic<size_t> next{0};
+  auto work = [&]() {
+    for (size_t k; (k = next++) < hyps.size();) {
+      try {
+        out[k] = locate_pair(sc, obs, opt, hyps[k]);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+    }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const size_t nt = std::min<size_t>(hyps.size(), opt.threads > 0 ? opt.threads : std::min(hw, 8u));
+  std::vector<std::thread> pool;
+  for (size_t k = 1; k < nt; ++k) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (!e.empty()) throw InputError(e);
+  std::vector<double> le;
+  for (const auto& r : out) le.push_back(r.log_evidence);
+  const double z = log_sum_exp(le);
+  for (auto& r : out) r.probability = std::isfinite(z) ? std::exp(r.log_evidence - z) : 0.0;
+  std::stable_sort(out.begin(), out.end(), [](const auto& p, const auto& q) { return p.probability > q.probability; });
+  return out;
+}
+
+}  // namespace boomtab

@@ -1,0 +1,130 @@
+// Two-boom Monte-Carlo (validate_pairs.hpp).
+#include "locate/validate_pairs.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+
+namespace boomtab {
+namespace {
+
+struct PairTrial {
+  int cls = 0;
+  bool ok = false, identifiable = false, covered = false;
+  double error = 0, sigma = 0, curve_distance = 0, seconds = 0;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+const char* kClass[4] = {"adjacent, one obs", "opposite, one obs", "adjacent, sequence", "opposite, sequence"};
+
+}  // namespace
+
+std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValidationOptions& opt) {
+  const int nb = static_cast<int>(sc.booms.size());
+  const MassProps p_nom = solve(sc, intact_state(sc, opt.fuel));
+  std::vector<PairTrial> trials(std::max(opt.trials, 0));
+  std::atomic<int> next{0};
+  auto work = [&]() {
+    for (int t; (t = next++) < opt.trials;) {
+      PairTrial& tr = trials[t];
+      tr.cls = t % 4;
+      const bool opposite = tr.cls % 2 == 1, sequence = tr.cls >= 2;
+      std::mt19937_64 rng(opt.seed * 1000003ull + static_cast<unsigned long long>(t));
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      std::normal_distribution<double> nf(0.0, opt.fuel_sigma), nm(0.0, opt.sigma_rad);
+      PairHypothesis h;
+      h.first = static_cast<int>(u(rng) * nb) % nb;
+      std::vector<int> partners;
+      for (int k = 0; k < nb; ++k)
+        if (k != h.first && (p_nom.boom_dirs[k].dot(p_nom.boom_dirs[h.first]) < -0.5) == opposite) partners.push_back(k);
+      if (partners.empty()) continue;
+      h.second = partners[static_cast<size_t>(u(rng) * partners.size()) % partners.size()];
+      h.mode_first = u(rng) < 0.5 ? BoomMode::Severed : BoomMode::Undeployed;
+      h.mode_second = u(rng) < 0.5 ? BoomMode::Severed : BoomMode::Undeployed;
+      const double xi = u(rng) * sc.booms[h.first].parts.length(), xj = u(rng) * sc.booms[h.second].parts.length();
+      const double ftrue = std::clamp(opt.fuel + nf(rng), 0.0, 1.0);
+      auto noisy = [&](const Vector3d& m) { return Vector3d(m.x() / m.z() + nm(rng), m.y() / m.z() + nm(rng), 1.0); };
+      try {
+        State st = intact_state(sc, ftrue);
+        TwoBoomObservation obs;
+        obs.before = noisy(solve(sc, st).mpa);
+        st.booms[h.first] = {xi / sc.booms[h.first].parts.length(), h.mode_first};
+        if (sequence) obs.after.push_back(noisy(solve(sc, st).mpa));
+        st.booms[h.second] = {xj / sc.booms[h.second].parts.length(), h.mode_second};
+        obs.after.push_back(noisy(solve(sc, st).mpa));
+        TwoBoomOptions to;
+        to.sigma_rad = opt.sigma_rad;
+        to.model_sigma_rad = opt.model_sigma_rad;
+        to.fuel = opt.fuel;
+        to.fuel_sigma = opt.fuel_sigma;
+        const auto t0 = std::chrono::steady_clock::now();
+        const PairResult r = locate_pair(sc, obs, to, h);
+        tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double f_true = PairLikelihood(sc, obs, to, h).neg2ll(xi, xj);
+        tr.identifiable = r.identifiable;
+        tr.covered = f_true <= r.neg2ll_min + to.dchi2;
+        tr.error = std::max(std::fabs(r.x_m(0) - xi), std::fabs(r.x_m(1) - xj));
+        tr.sigma = r.sigma_m.maxCoeff();
+        tr.curve_distance = INFINITY;
+        for (const auto& c : r.curve) tr.curve_distance = std::min(tr.curve_distance, std::hypot(c.xi - xi, c.xj - xj));
+        tr.ok = true;
+      } catch (const std::exception&) {
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < std::max(1, opt.threads); ++k) pool.emplace_back(work);
+  for (auto& th : pool) th.join();
+
+  std::vector<PairClassStats> out(4);
+  for (int c = 0; c < 4; ++c) {
+    PairClassStats& s = out[c];
+    s.name = kClass[c];
+    std::vector<double> err, sig, dist, sec;
+    for (const auto& t : trials) {
+      if (t.cls != c) continue;
+      if (!t.ok) { s.failed++; continue; }
+      s.n++;
+      s.covered += t.covered;
+      sec.push_back(t.seconds);
+      if (t.identifiable) {
+        s.identifiable++;
+        s.covered_identifiable += t.covered;
+        err.push_back(t.error);
+        sig.push_back(t.sigma);
+      } else {
+        dist.push_back(t.curve_distance);
+      }
+    }
+    s.median_error_m = median(err);
+    s.median_sigma_m = median(sig);
+    s.median_curve_distance_m = median(dist);
+    s.median_seconds = median(sec);
+  }
+  return out;
+}
+
+void print_pair_validation(const std::vector<PairClassStats>& s, const PairValidationOptions& opt) {
+  std::printf("\ntwo booms at once: %d trials (pair and modes given; X uniform on each boom; fuel ~ N(%.2f, %.3f))\n",
+              opt.trials, opt.fuel, opt.fuel_sigma);
+  std::printf("%-20s %5s %7s %8s %9s %9s %10s %11s %8s\n", "class", "n", "ident%", "cover%", "cov_id%", "med_err_m",
+              "med_sig_m", "curve_d_m", "med_s");
+  for (const auto& c : s)
+    std::printf("%-20s %5d %7.1f %8.2f %9.2f %9.4g %10.4g %11.4g %8.3f\n", c.name.c_str(), c.n,
+                100.0 * c.identifiable / std::max(c.n, 1), 100.0 * c.covered / std::max(c.n, 1),
+                100.0 * c.covered_identifiable / std::max(c.identifiable, 1), c.median_error_m, c.median_sigma_m,
+                c.median_curve_distance_m, c.median_seconds);
+  std::printf("(cover: truth inside the 99.73 %% likelihood-ratio set, 2 dof; curve_d: truth to the nearest sample of\n"
+              " the consistent curve, for the non-identifiable ones; failed trials are not counted)\n");
+}
+
+}  // namespace boomtab
