@@ -458,6 +458,20 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
               const double before[3], const double after[3],
               const bt_locate_options *opt, bt_locate_result *out);
 
+/* The likelihood bt_locate scans, for plots and checks: -2 ln L(X) of
+ * hypothesis (boom, mode) at the n_x locations x_m[] (each in [0, L]), in
+ * bt_locate's constant (the no-break hypothesis has chi2_no_break), so
+ * {X : neg2ll <= chi2_min-point value + BT_LOCATE_DCHI2} is the candidate's
+ * interval.  Same inputs and checks as bt_locate.
+ * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_ZERO_VECTOR,
+ * BT_E_SIGMA, BT_E_LOCATE_TABLES..BT_E_LOCATE_DIRECTION, BT_E_BOOM_INDEX,
+ * BT_E_MODE, BT_E_FRACTION (an X outside [0, L]).
+ * Loops: n_x evaluations (4 curve look-ups each).  Stack: < 1 KiB. */
+int bt_locate_neg2ll(const bt_table *const *tables, uint32_t n_tables,
+                     const double before[3], const double after[3],
+                     const bt_locate_options *opt, unsigned boom, int mode,
+                     uint32_t n_x, const double *x_m, double *neg2ll);
+
 #ifdef __cplusplus
 }
 #endif

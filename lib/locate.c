@@ -269,19 +269,18 @@ static int tilt_of(const double m[3], double t[2]) {
   return BT_OK;
 }
 
-int bt_locate(const bt_table *const *tables, uint32_t n_tables,
-              const double before[3], const double after[3],
-              const bt_locate_options *opt, bt_locate_result *out) {
+/* Checks the inputs and fills the hypothesis-independent part of *c (the
+ * fuel tables and weights, the shift, the noise); lo/hi: tables used. */
+static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
+                     const double before[3], const double after[3],
+                     const bt_locate_options *opt, loc_ctx *c, uint32_t *lo_out, uint32_t *hi_out) {
   const bt_table *t0;
-  double tb[2], ta[2], f0, logp[BT_MAX_BOOMS * BT_MODE_COUNT + 1u], lmax, sum;
-  double smin;
-  loc_ctx c;
-  uint32_t i, j, lo = 0, hi = 0, gl = 0, gh = 0, nb, nc;
+  double tb[2], ta[2], f0;
+  uint32_t i, j, lo = 0, hi = 0, gl = 0, gh = 0, nb;
   int on_table = 0;
   int rc;
-  bt_locate_result r;
 
-  if (!tables || !before || !after || !opt || !out) return BT_E_NULL;
+  if (!tables || !before || !after || !opt) return BT_E_NULL;
   if (n_tables == 0u || n_tables > BT_LOCATE_MAX_TABLES) return BT_E_LOCATE_TABLES;
   for (i = 0; i < n_tables; i++) {
     if (!tables[i]) return BT_E_NULL;
@@ -348,25 +347,45 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
     }
   }
   if (!on_table) { gl = lo; gh = hi; }
-  c.ta = tables[lo];
-  c.tb = tables[hi];
-  c.ga = tables[gl];
-  c.gb = tables[gh];
-  if (c.ta == c.tb) { c.wa = 1.0; c.wb = 0.0; }
+  c->ta = tables[lo];
+  c->tb = tables[hi];
+  c->ga = tables[gl];
+  c->gb = tables[gh];
+  if (c->ta == c->tb) { c->wa = 1.0; c->wb = 0.0; }
   else {
-    const double fa = c.ta->fuel_fraction, fb = c.tb->fuel_fraction;
-    c.wb = (f0 - fa) / (fb - fa);
-    c.wa = 1.0 - c.wb;
+    const double fa = c->ta->fuel_fraction, fb = c->tb->fuel_fraction;
+    c->wb = (f0 - fa) / (fb - fa);
+    c->wa = 1.0 - c->wb;
   }
-  if (c.ga == c.gb) { c.inv_df = 0.0; c.vf = 0.0; }
+  if (c->ga == c->gb) { c->inv_df = 0.0; c->vf = 0.0; }
   else {
-    c.inv_df = 1.0 / (c.gb->fuel_fraction - c.ga->fuel_fraction);
-    c.vf = opt->fuel_sigma * opt->fuel_sigma;
+    c->inv_df = 1.0 / (c->gb->fuel_fraction - c->ga->fuel_fraction);
+    c->vf = opt->fuel_sigma * opt->fuel_sigma;
   }
-  c.s[0] = ta[0] - tb[0];
-  c.s[1] = ta[1] - tb[1];
-  c.s2 = 2.0 * opt->sigma_rad * opt->sigma_rad + opt->model_sigma_rad * opt->model_sigma_rad;
+  c->s[0] = ta[0] - tb[0];
+  c->s[1] = ta[1] - tb[1];
+  c->s2 = 2.0 * opt->sigma_rad * opt->sigma_rad + opt->model_sigma_rad * opt->model_sigma_rad;
+  *lo_out = lo;
+  *hi_out = hi;
+  return BT_OK;
+}
 
+int bt_locate(const bt_table *const *tables, uint32_t n_tables,
+              const double before[3], const double after[3],
+              const bt_locate_options *opt, bt_locate_result *out) {
+  const bt_table *t0;
+  double logp[BT_MAX_BOOMS * BT_MODE_COUNT + 1u], lmax, sum;
+  double smin;
+  loc_ctx c;
+  uint32_t i, j, lo = 0, hi = 0, nb, nc;
+  int rc;
+  bt_locate_result r;
+
+  if (!out) return BT_E_NULL;
+  rc = loc_setup(tables, n_tables, before, after, opt, &c, &lo, &hi);
+  if (rc != BT_OK) return rc;
+  t0 = tables[0];
+  nb = t0->boom_count;
   r.shift[0] = c.s[0];
   r.shift[1] = c.s[1];
   r.table_lo = lo;
@@ -412,4 +431,28 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
   }
   *out = r;
   return smin > BT_LOCATE_FIT_CHI2 ? BT_E_LOCATE_NO_FIT : BT_OK;
+}
+
+int bt_locate_neg2ll(const bt_table *const *tables, uint32_t n_tables,
+                     const double before[3], const double after[3],
+                     const bt_locate_options *opt, unsigned boom, int mode,
+                     uint32_t n_x, const double *x_m, double *neg2ll) {
+  loc_ctx c;
+  uint32_t lo, hi, i;
+  int rc;
+  double L;
+  if (!x_m || !neg2ll) return BT_E_NULL;
+  rc = loc_setup(tables, n_tables, before, after, opt, &c, &lo, &hi);
+  if (rc != BT_OK) return rc;
+  if (boom >= tables[0]->boom_count) return BT_E_BOOM_INDEX;
+  if (mode != BT_MODE_SEVERED && mode != BT_MODE_UNDEPLOYED) return BT_E_MODE;
+  L = tables[0]->boom[boom].length_m;
+  for (i = 0; i < n_x; i++) {
+    if (!isfinite(x_m[i])) return BT_E_INPUT_NONFINITE;
+    if (x_m[i] < 0.0 || x_m[i] > L) return BT_E_FRACTION;
+  }
+  c.boom = boom;
+  c.mode = mode;
+  for (i = 0; i < n_x; i++) neg2ll[i] = f_at(&c, x_m[i]);
+  return BT_OK;
 }

@@ -162,8 +162,51 @@ static void input_rules(void **state) {
   assert_true(bt_strerror(BT_E_LOCATE_TABLES)[0] != 'u');
 }
 
+/* bt_locate_neg2ll is the likelihood bt_locate scans: on a dense grid its
+ * minimum sits at the candidate's ML X (within a grid step), and the
+ * interval ends it reported are where it crosses min + 9. */
+static void likelihood_profile(void **state) {
+  double before[3] = {0, 0, 1}, after[3], x[2001], f[2001], fml, fend[2];
+  const double xt = 44.0;
+  bt_locate_options o;
+  bt_locate_result r;
+  const bt_locate_candidate *c;
+  const double L = tab[1].boom[2].length_m;
+  uint32_t i, ibest = 0;
+  (void)state;
+  opts(&o);
+  after_mpa(2, BT_MODE_SEVERED, xt, after);
+  before[0] = tab[1].intact_tilt[0];
+  before[1] = tab[1].intact_tilt[1];
+  after[0] += 1e-5; /* a little off the curve, so chi2_min > 0 */
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_OK);
+  c = find(&r, 2, BT_MODE_SEVERED);
+  assert_non_null(c);
+  for (i = 0; i <= 2000; i++) x[i] = L * i / 2000.0;
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 2001, x, f), BT_OK);
+  for (i = 1; i <= 2000; i++) if (f[i] < f[ibest]) ibest = i;
+  assert_near(x[ibest], c->x_m, L / 2000.0);
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 1, &c->x_m, &fml), BT_OK);
+  assert_true(fml <= f[ibest] + 1e-9);
+  assert_true(c->n_segments == 1u && c->segment_m[0][0] > 0.0 && c->segment_m[0][1] < L);
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 2, c->segment_m[0], fend), BT_OK);
+  assert_near(fend[0] - fml, BT_LOCATE_DCHI2, 1e-3);
+  assert_near(fend[1] - fml, BT_LOCATE_DCHI2, 1e-3);
+  /* errors */
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 4, 0, 1, x, f), BT_E_BOOM_INDEX);
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 7, 1, x, f), BT_E_MODE);
+  x[0] = L + 1e-6;
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, x, f), BT_E_FRACTION);
+  x[0] = NAN;
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, x, f), BT_E_INPUT_NONFINITE);
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, NULL, f), BT_E_NULL);
+  o.sigma_rad = 0.0;
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, &c->x_m, f), BT_E_SIGMA);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(likelihood_profile),
       cmocka_unit_test(known_answers),
       cmocka_unit_test(mode_ambiguity),
       cmocka_unit_test(no_break_and_scale),
