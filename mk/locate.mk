@@ -1,9 +1,21 @@
 # Monte-Carlo validation of `boomtab locate` (bt_locate) with the full model
 # as truth: boom identification, 99.73 % set coverage per region, widths vs
-# the Cramer-Rao bound, mode identification, false break calls.
-#   make validate-locate [LOCATE_TRIALS=15000 LOCATE_NOISE_TRIALS=2000]
+# the Cramer-Rao bound, mode identification, false break calls, and the
+# two-boom estimate (identifiability, 2-dof set coverage, curve distance).
+#   make validate-locate [LOCATE_TRIALS=15000 LOCATE_NOISE_TRIALS=2000 LOCATE_PAIR_TRIALS=2000]
+# Figures (docs/plots/locate_*.png; the width plot adds the Monte-Carlo
+# medians when validate-locate has written them):
+#   make locate-plots
 LOCATE_TRIALS       ?= 15000
 LOCATE_NOISE_TRIALS ?= 2000
-.PHONY: validate-locate
+LOCATE_PAIR_TRIALS  ?= 2000
+.PHONY: validate-locate locate-plots
 validate-locate: gen
-	$(BOOMTAB) validate-locate --trials $(LOCATE_TRIALS) --noise-trials $(LOCATE_NOISE_TRIALS)
+	@mkdir -p docs/plots
+	$(BOOMTAB) validate-locate --trials $(LOCATE_TRIALS) --noise-trials $(LOCATE_NOISE_TRIALS) \
+	  --pair-trials $(LOCATE_PAIR_TRIALS) --width-csv docs/plots/locate_width_mc.csv
+
+locate-plots: deps
+	@$(MAKE) --no-print-directory gen
+	@mkdir -p docs/plots
+	$(BOOMTAB) locate-plots --dir docs/plots

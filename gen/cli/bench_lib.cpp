@@ -14,6 +14,7 @@
 #include "boomtab.h"
 #include "cli/bench_lib.hpp"
 #include "fit/build_table.hpp"
+#include "locate/two_boom.hpp"
 
 namespace boomtab::cli {
 
@@ -76,6 +77,30 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   const double solve_ns = median_ns_per_op([&] {
     for (int i = 0; i < m; ++i) g_sink = solve(sc, model_states[i]).mpa[0];
   }, m, 5);
+  // break location: one bt_locate call (16 hypotheses scanned) on a
+  // mid-boom break, and one two-boom hypothesis on the full model
+  const State st0 = intact_state(sc, t.fuel_fraction);
+  State st1 = st0;
+  st1.booms[0].fraction = 0.5;
+  const Vector3d mb = solve(sc, st0).mpa, ma = solve(sc, st1).mpa;
+  bt_locate_options lo;
+  bt_locate_options_init(&lo);
+  lo.fuel_fraction = t.fuel_fraction;
+  const bt_table* tp = &t;
+  bt_locate_result lr;
+  const double loc_ns = median_ns_per_op([&] {
+    for (int i = 0; i < 20; ++i) { bt_locate(&tp, 1, mb.data(), ma.data(), &lo, &lr); g_sink = lr.candidate[0].x_m; }
+  }, 20, 5);
+  st1.booms[2].fraction = 0.7;
+  TwoBoomObservation obs;
+  obs.before = mb;
+  obs.after = {solve(sc, st1).mpa};
+  TwoBoomOptions to;
+  to.fuel = t.fuel_fraction;
+  to.fuel_sigma = 0.01;
+  const double pair_ns = median_ns_per_op([&] {
+    g_sink = locate_pair(sc, obs, to, {0, 2, BoomMode::Severed, BoomMode::Severed}).x_m(0);
+  }, 1, 3);
   const auto g0 = Clock::now();
   GenReport rep;
   build_table(sc, t.fuel_fraction, GenOptions{}, &rep);
@@ -86,6 +111,8 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   std::printf("  %-34s %10.0f %14.4f\n", "bt_eval (one boom shortened)", eval_ns, eval_ns / solve_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "bt_invert (PHI -> X, interval)", inv_ns, inv_ns / solve_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "bt_table_load (validate, CRC)", load_ns, load_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_locate (16 hypotheses, 1 table)", loc_ns, loc_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "two-boom, one pair+modes (model)", pair_ns, pair_ns / solve_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "full model solve (fast solver)", solve_ns, 1.0);
   std::printf("  table generation for one fuel state: %.2f s (%d model solves; goal < 1 s)\n", gen_s, rep.solves);
 }

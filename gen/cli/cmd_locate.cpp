@@ -29,6 +29,7 @@
 #include "cli/commands.hpp"
 #include "cli/table_file.hpp"
 #include "cli/common.hpp"
+#include "cli/locate_tables.hpp"
 #include "locate/two_boom.hpp"
 #include "locate/validate_pairs.hpp"
 #include "model/solver.hpp"
@@ -40,26 +41,7 @@ constexpr double kRadPerDeg = 0.017453292519943295;
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("locate: " + what); }
 
-struct Loaded {  // table bytes and views; views point into the bytes
-  std::vector<std::vector<unsigned char>> bytes;
-  std::vector<bt_table> t;
-  std::vector<const bt_table*> ptr;
-};
-
-void load(Loaded& L, const std::vector<std::string>& files) {
-  L.bytes.resize(files.size());
-  L.t.resize(files.size());
-  for (size_t i = 0; i < files.size(); i++) load_table_file("locate", files[i], L.bytes[i], &L.t[i]);
-  for (auto& t : L.t) L.ptr.push_back(&t);
-}
-
 std::vector<double> vec3(const std::string& s, const std::string& field) { return parse_vec3("locate", s, field); }
-
-double budget_sigma(const Loaded& L) {
-  double m = 0;
-  for (const auto& t : L.t) m = std::max(m, t.budget.tilt_deg);
-  return m * kRadPerDeg;
-}
 
 nlohmann::json result_json(const bt_locate_result& r, double min_prob) {
   nlohmann::json j;
@@ -157,10 +139,10 @@ void run(const Args& a) {
   const int rc = bt_locate(L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), b.data(), f.data(), &o, &r);
   if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) fail(bt_strerror(rc));
   const bool sequence = a.after.size() == 2;
-  if (rc == BT_E_LOCATE_NO_FIT && !sequence && !a.two_boom)
+  if (rc == BT_E_LOCATE_NO_FIT && !sequence && !a.two_boom && a.pair.empty())
     std::fprintf(stderr, "locate: %s; trying two booms\n", bt_strerror(rc));
   auto j = result_json(r, a.min_prob);
-  if (sequence || a.two_boom || rc == BT_E_LOCATE_NO_FIT) {
+  if (sequence || a.two_boom || !a.pair.empty() || rc == BT_E_LOCATE_NO_FIT) {
     const Spacecraft sc = a.spacecraft.empty() ? default_spacecraft() : load_spacecraft(a.spacecraft);
     if (spacecraft_hash(sc) != L.t[0].spacecraft_hash)
       fail("--spacecraft: " + (a.spacecraft.empty() ? std::string("the built-in default") : a.spacecraft) +
@@ -213,15 +195,19 @@ void run(const Args& a) {
   if (j.contains("two_boom_probability"))
     std::printf("two booms     p = %.4g  (prior %.3g)\n", j["two_boom_probability"].get<double>(), a.prior_two);
   for (const auto& p : j["pairs"]) {
-    std::printf("pair %d+%d %s/%s p = %.4g  x = (%.4f, %.4f) m  chi2 %.3g  Fisher rank %d cond %s  %s\n",
-                p["booms"][0].get<int>(), p["booms"][1].get<int>(), p["modes"][0].get<std::string>().c_str(),
+    std::printf("pair %d+%d %s/%s p = %.4g  x = (%.4f, %.4f) m  chi2 %.3g  Fisher rank %d", p["booms"][0].get<int>(),
+                p["booms"][1].get<int>(), p["modes"][0].get<std::string>().c_str(),
                 p["modes"][1].get<std::string>().c_str(), p["probability"].get<double>(), p["x_m"][0].get<double>(),
-                p["x_m"][1].get<double>(), p["chi2_min"].get<double>(), p["fisher"]["rank"].get<int>(),
-                p["fisher"]["condition"].dump().c_str(),
-                p["identifiable"].get<bool>() ? ("3-sigma " + p["interval_m"].dump()).c_str()
-                                              : ("not identifiable: consistent curve of " +
-                                                 std::to_string(p["consistent_curve"].size()) + " points (--json)")
-                                                    .c_str());
+                p["x_m"][1].get<double>(), p["chi2_min"].get<double>(), p["fisher"]["rank"].get<int>());
+    const auto& c = p["fisher"]["condition"];
+    if (c.is_number()) std::printf(" cond %.3g", c.get<double>());
+    if (p["identifiable"].get<bool>()) {
+      const auto& iv = p["interval_m"];
+      std::printf("  3-sigma [%.3f, %.3f] x [%.3f, %.3f] m\n", iv[0][0].get<double>(), iv[0][1].get<double>(),
+                  iv[1][0].get<double>(), iv[1][1].get<double>());
+    } else {
+      std::printf("  not identifiable: consistent curve of %zu points (--json)\n", p["consistent_curve"].size());
+    }
   }
 }
 
@@ -231,6 +217,7 @@ struct VArgs {
   int trials = 15000, noise_trials = 2000, threads = 2, pair_trials = 400;
   double fuel = 0.3, fuel_sigma = 0.01, sigma_deg = 0.001;
   unsigned seed = 20240611;
+  std::string width_csv;  // write the width-vs-position medians here
 };
 
 struct Trial {
@@ -241,34 +228,6 @@ struct Trial {
 };
 
 const char* kRegion[5] = {"X < 2 m", "2-56 m", "56 m-preamp end", "thin wire", "sphere"};
-
-// Cramer-Rao 3-sigma full width of X from the tables at the nominal fuel:
-// I = d'^T C^-1 d', C = 2 s^2 + fuel term (g from the bracketing tables).
-void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2, double vf,
-         double& w_fuel, double& w_nofuel) {
-  auto tilt_d = [&](const bt_table& t, double xx, double d[2], double dd[2]) {
-    double t1, t2, d1, d2;
-    bt_curve_eval(&t, k, m, BT_Q_TAU1, xx, &t1, &d1);
-    bt_curve_eval(&t, k, m, BT_Q_TAU2, xx, &t2, &d2);
-    const auto& b = t.boom[k];
-    d[0] = t1 * b.u[0] + t2 * b.v[0] - t.intact_tilt[0];
-    d[1] = t1 * b.u[1] + t2 * b.v[1] - t.intact_tilt[1];
-    dd[0] = d1 * b.u[0] + d2 * b.v[0];
-    dd[1] = d1 * b.u[1] + d2 * b.v[1];
-  };
-  double d[2], dd[2], da[2], db[2], tmp[2];
-  tilt_d(L.t[on], x, d, dd);
-  tilt_d(L.t[lo], x, da, tmp);
-  tilt_d(L.t[hi], x, db, tmp);
-  const double df = L.t[hi].fuel_fraction - L.t[lo].fuel_fraction;
-  const double g0 = (db[0] - da[0]) / df, g1 = (db[1] - da[1]) / df;
-  const double i0 = (dd[0] * dd[0] + dd[1] * dd[1]) / s2;
-  const double gg = g0 * g0 + g1 * g1, gd = g0 * dd[0] + g1 * dd[1];
-  const double i1 = i0 - vf * gd * gd / (s2 * (s2 + vf * gg));
-  const double L0 = L.t[on].boom[k].length_m;
-  w_nofuel = i0 > 0 ? std::min(6.0 / std::sqrt(i0), L0) : L0;
-  w_fuel = i1 > 0 ? std::min(6.0 / std::sqrt(i1), L0) : L0;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -285,14 +244,7 @@ void validate(const VArgs& a) {
   const double edges[6] = {0.0, 2.0, 56.0, pre_end, wire_end, Lb};
   const double sig = a.sigma_deg * kRadPerDeg, msig = budget_sigma(L);
   size_t on = 0, lo = 0, hi = 0;
-  for (size_t i = 0; i < L.t.size(); i++)
-    if (std::fabs(L.t[i].fuel_fraction - a.fuel) < std::fabs(L.t[on].fuel_fraction - a.fuel)) on = i;
-  lo = hi = on;
-  for (size_t i = 0; i < L.t.size(); i++) {
-    const double f = L.t[i].fuel_fraction;
-    if (f < L.t[on].fuel_fraction && (lo == on || f > L.t[lo].fuel_fraction)) lo = i;
-    if (f > L.t[on].fuel_fraction && (hi == on || f < L.t[hi].fuel_fraction)) hi = i;
-  }
+  fuel_neighbours(L, a.fuel, on, lo, hi);
   std::vector<Trial> trials(a.trials);
   std::vector<int> noise_false(a.noise_trials, -1);
   std::atomic<int> next{0};
@@ -407,11 +359,19 @@ void validate(const VArgs& a) {
   std::printf("false break calls on pure noise: %.3f %% of %d (goal <= 0.3)\n", 100.0 * nf / std::max(nn, 1), nn);
   std::printf("\nwidth vs position (median over 8 m bins, 0-56 m; crb3s_f: Cramer-Rao 3-sigma full width with fuel uncertainty, crb3s: without):\n%8s %10s %10s %10s\n", "X_m", "med_w_m",
               "crb3s_f_m", "crb3s_m");
+  std::ofstream wcsv;
+  if (!a.width_csv.empty()) {
+    wcsv.open(a.width_csv);
+    if (!wcsv) fail("--width-csv: cannot write " + a.width_csv);
+    wcsv << "# x_bin_centre_m median_width_m median_crb3s_fuel_m median_crb3s_m (validate-locate, "
+         << a.trials << " trials)\n";
+  }
   for (double x0 = 0; x0 < 56; x0 += 8) {
     std::vector<double> w, c1, c0;
     for (const auto& t : trials)
       if (t.ok && t.x >= x0 && t.x < x0 + 8) { w.push_back(t.width); c1.push_back(t.crb); c0.push_back(t.crb_nofuel); }
     std::printf("%8.1f %10.4g %10.4g %10.4g\n", x0 + 4, median(w), median(c1), median(c0));
+    if (wcsv && !w.empty()) wcsv << x0 + 4 << " " << median(w) << " " << median(c1) << " " << median(c0) << "\n";
   }
   if (a.pair_trials > 0) {
     PairValidationOptions po;
@@ -446,7 +406,7 @@ void add_locate(CLI::App& app) {
     sub->add_option("--min-probability", a->min_prob, "list candidates above this")->capture_default_str();
     sub->add_flag("--json", a->json, "print JSON");
     sub->add_flag("--two-boom", a->two_boom, "also estimate two booms at once (full model, generator)");
-    sub->add_option("--pair", a->pair, "two-boom search for this pair only, i,j (1-based)");
+    sub->add_option("--pair", a->pair, "two-boom search for this pair only, i,j (1-based; implies --two-boom)");
     sub->add_option("--prior-two-boom", a->prior_two, "prior probability of two booms at once")->capture_default_str();
     sub->add_option("--spacecraft", a->spacecraft, "spacecraft of the tables (two-boom model); default: built-in");
     sub->callback([a] { run(*a); });
@@ -458,18 +418,14 @@ void add_locate(CLI::App& app) {
     sub->add_option("--trials", a->trials, "break trials (stratified over 5 regions)")->capture_default_str();
     sub->add_option("--noise-trials", a->noise_trials, "pure-noise trials")->capture_default_str();
     sub->add_option("--pair-trials", a->pair_trials, "two-boom trials (0: none)")->capture_default_str();
+    sub->add_option("--width-csv", a->width_csv, "write the width-vs-position medians (for locate-plots)");
     sub->add_option("--threads", a->threads, "worker threads")->capture_default_str();
     sub->add_option("--fuel", a->fuel, "nominal fill fraction")->capture_default_str();
     sub->add_option("--fuel-sigma", a->fuel_sigma, "fuel 1-sigma, absolute")->capture_default_str();
     sub->add_option("--sigma-deg", a->sigma_deg, "MPA 1-sigma per axis, deg")->capture_default_str();
     sub->add_option("--seed", a->seed, "random seed")->capture_default_str();
     sub->callback([a] {
-      if (a->tables.empty())
-        for (int k = 1; k <= 10; k++) {
-          char name[64];
-          std::snprintf(name, sizeof name, "tables/mms-like-f%.2f.btab", k / 10.0);
-          a->tables.push_back(name);
-        }
+      if (a->tables.empty()) a->tables = shipped_tables();
       validate(*a);
     });
   }

@@ -5,16 +5,11 @@
 #include <fstream>
 
 #include "cli/commands.hpp"
+#include "cli/common.hpp"
 #include "fit/sweep.hpp"
 
 namespace boomtab::cli {
 
-namespace {
-void run_gnuplot(const std::string& script_path) {
-  const std::string cmd = "gnuplot " + script_path;
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plots: gnuplot failed on " + script_path);
-}
-}  // namespace
 
 void add_plots(CLI::App& app) {
   auto* sub = app.add_subcommand("plots", "Draw Figures 3 and 7 of the paper as PNG (gnuplot)");
@@ -61,7 +56,7 @@ void add_plots(CLI::App& app) {
       << "set ylabel '3-sigma {/Symbol D}X (m)'\n"
       << "plot '" << d << "/fig7.csv' using 1:4 with lines lw 2\n";
     g.close();
-    run_gnuplot(d + "/figs.gp");
+    run_gnuplot("plots", d + "/figs.gp");
     std::printf("wrote %s/fig3_boom_mass_cm.png, %s/fig7_mpa_change.png, %s/fig7_dx_3sigma.png\n", d.c_str(), d.c_str(),
                 d.c_str());
   });

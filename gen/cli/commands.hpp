@@ -17,6 +17,7 @@ void add_inspect(CLI::App& app);    // cmd_inspect.cpp   table header, sizes, bu
 void add_eval(CLI::App& app);       // cmd_eval.cpp      table forward evaluation (C library)
 void add_invert(CLI::App& app);     // cmd_invert.cpp    Phi -> break location (C library)
 void add_locate(CLI::App& app);     // cmd_locate.cpp    which boom, where, how sure
+void add_locate_plots(CLI::App& app);  // cmd_locate_plots.cpp likelihood and two-boom figures
 void add_synth(CLI::App& app);      // cmd_synth.cpp     synthetic observations
 void add_diagnose(CLI::App& app);   // cmd_diagnose.cpp  sim-to-real gap diagnosis
 

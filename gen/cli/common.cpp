@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace boomtab::cli {
@@ -120,6 +121,11 @@ void print_massprops_text(const nlohmann::json& j) {
   std::printf("phi1, phi2 (deg)          %.6f, %.6f\n", j["phi1_deg"].get<double>(), j["phi2_deg"].get<double>());
   for (const char* k : {"outer_iterations", "inner_iterations", "error_estimate_mas", "inner_contraction", "eq16_factor"})
     if (j.contains(k)) std::printf("%-26s%s\n", k, j[k].dump().c_str());
+}
+
+void run_gnuplot(const std::string& cmd, const std::string& script_path) {
+  const std::string line = "gnuplot " + script_path;
+  if (std::system(line.c_str()) != 0) throw std::runtime_error(cmd + ": gnuplot failed on " + script_path);
 }
 
 }  // namespace boomtab::cli

@@ -36,4 +36,7 @@ nlohmann::json mat_json(const Matrix3d& m);
 nlohmann::json massprops_json(const MassProps& mp, const Tilt& t);
 void print_massprops_text(const nlohmann::json& j);
 
+// Runs gnuplot on a script; throws "<cmd>: gnuplot failed on <script>".
+void run_gnuplot(const std::string& cmd, const std::string& script_path);
+
 }  // namespace boomtab::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   boomtab::cli::add_eval(app);
   boomtab::cli::add_invert(app);
   boomtab::cli::add_locate(app);
+  boomtab::cli::add_locate_plots(app);
   boomtab::cli::add_synth(app);
   boomtab::cli::add_diagnose(app);
   try {

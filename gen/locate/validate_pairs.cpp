@@ -14,7 +14,7 @@ namespace {
 
 struct PairTrial {
   int cls = 0;
-  bool ok = false, identifiable = false, covered = false;
+  bool ok = false, identifiable = false, covered = false, flat = false;
   double error = 0, sigma = 0, curve_distance = 0, seconds = 0;
 };
 
@@ -51,6 +51,11 @@ std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValid
       h.mode_first = u(rng) < 0.5 ? BoomMode::Severed : BoomMode::Undeployed;
       h.mode_second = u(rng) < 0.5 ? BoomMode::Severed : BoomMode::Undeployed;
       const double xi = u(rng) * sc.booms[h.first].parts.length(), xj = u(rng) * sc.booms[h.second].parts.length();
+      auto flat = [&](int b, double x) {
+        const BoomParts& bp = sc.booms[b].parts;
+        return x < 12.0 || (bp.parts.size() > 3 && x >= bp.part_start(2) && x <= bp.part_start(3));
+      };
+      tr.flat = flat(h.first, xi) || flat(h.second, xj);
       const double ftrue = std::clamp(opt.fuel + nf(rng), 0.0, 1.0);
       auto noisy = [&](const Vector3d& m) { return Vector3d(m.x() / m.z() + nm(rng), m.y() / m.z() + nm(rng), 1.0); };
       try {
@@ -103,6 +108,7 @@ std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValid
         sig.push_back(t.sigma);
       } else {
         dist.push_back(t.curve_distance);
+        s.flat_unidentified += t.flat;
       }
     }
     s.median_error_m = median(err);
@@ -116,15 +122,17 @@ std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValid
 void print_pair_validation(const std::vector<PairClassStats>& s, const PairValidationOptions& opt) {
   std::printf("\ntwo booms at once: %d trials (pair and modes given; X uniform on each boom; fuel ~ N(%.2f, %.3f))\n",
               opt.trials, opt.fuel, opt.fuel_sigma);
-  std::printf("%-20s %5s %7s %8s %9s %9s %10s %11s %8s\n", "class", "n", "ident%", "cover%", "cov_id%", "med_err_m",
-              "med_sig_m", "curve_d_m", "med_s");
+  std::printf("%-20s %5s %7s %8s %9s %9s %10s %11s %7s %8s\n", "class", "n", "ident%", "cover%", "cov_id%",
+              "med_err_m", "med_sig_m", "curve_d_m", "flat%", "med_s");
   for (const auto& c : s)
-    std::printf("%-20s %5d %7.1f %8.2f %9.2f %9.4g %10.4g %11.4g %8.3f\n", c.name.c_str(), c.n,
+    std::printf("%-20s %5d %7.1f %8.2f %9.2f %9.4g %10.4g %11.4g %7.1f %8.3f\n", c.name.c_str(), c.n,
                 100.0 * c.identifiable / std::max(c.n, 1), 100.0 * c.covered / std::max(c.n, 1),
                 100.0 * c.covered_identifiable / std::max(c.identifiable, 1), c.median_error_m, c.median_sigma_m,
-                c.median_curve_distance_m, c.median_seconds);
+                c.median_curve_distance_m, 100.0 * c.flat_unidentified / std::max(c.n - c.identifiable, 1),
+                c.median_seconds);
   std::printf("(cover: truth inside the 99.73 %% likelihood-ratio set, 2 dof; curve_d: truth to the nearest sample of\n"
-              " the consistent curve, for the non-identifiable ones; failed trials are not counted)\n");
+              " the consistent curve, for the non-identifiable ones; flat: share of the non-identifiable with a break where\n"
+              " dPhi/dX is flat, X < 12 m or on the thin wire; failed trials are not counted)\n");
 }
 
 }  // namespace boomtab

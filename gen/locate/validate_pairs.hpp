@@ -21,6 +21,8 @@ struct PairValidationOptions {
 struct PairClassStats {
   std::string name;
   int n = 0, identifiable = 0, covered = 0, covered_identifiable = 0, failed = 0;
+  int flat_unidentified = 0;         // not identifiable with a break where dPhi/dX is flat
+                                     // (X < 12 m or on the thin wire)
   double median_error_m = 0;         // identifiable: max |X_ml - X_true| over the two booms
   double median_sigma_m = 0;         // identifiable: max Fisher 1-sigma
   double median_curve_distance_m = 0;  // not identifiable: truth to the nearest curve sample
