@@ -126,7 +126,7 @@ $(BUILD)/tests/gen/%: tests/gen/%.cpp $(GEN_CORE) $(LIB_A) $(wildcard tests/*.h)
 # Runs every test binary; the last line is the overall count.
 # Test suites: every cmocka binary, then the quality checks (cppcheck,
 # valgrind, a bounded fuzz run, API documentation) and the install check.
-CHECKS := check-lib-heap quality install-check examples-check
+CHECKS := check-lib-heap quality install-check examples-check locate-cli-check
 test: deps
 	@$(MAKE) --no-print-directory -j$(shell nproc 2>/dev/null || echo 2) all
 	@pass=0; fail=0; failed=""; \

@@ -377,7 +377,7 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
   double logp[BT_MAX_BOOMS * BT_MODE_COUNT + 1u], lmax, sum;
   double smin;
   loc_ctx c;
-  uint32_t i, j, lo = 0, hi = 0, nb, nc;
+  uint32_t i, lo = 0, hi = 0, nb, nc;
   int rc;
   bt_locate_result r;
 
@@ -422,7 +422,7 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
   /* insertion sort, descending probability (nc <= 16) */
   for (i = 1; i < nc; i++) {
     bt_locate_candidate key = r.candidate[i];
-    j = i;
+    uint32_t j = i;
     while (j > 0u && r.candidate[j - 1u].probability < key.probability) {
       r.candidate[j] = r.candidate[j - 1u];
       j--;

@@ -19,3 +19,9 @@ locate-plots: deps
 	@$(MAKE) --no-print-directory gen
 	@mkdir -p docs/plots
 	$(BOOMTAB) locate-plots --dir docs/plots
+
+# `boomtab locate` end to end (part of `make test`): keys, a sequence, an
+# opposite pair, refusals naming the option.
+.PHONY: locate-cli-check
+locate-cli-check: $(BOOMTAB)
+	@bash tests/cli/locate.sh $(BOOMTAB)

@@ -203,6 +203,12 @@ static void input_rules(void** state) {
   bad.before = Vector3d::Zero();
   assert_true(refused(bad, options(), h));
   assert_false(refused(good, options(), h));
+  // a shift no pair can explain (the MPA tipped by 20 degrees): an answer
+  // with a huge chi2, no crash, no made-up fit
+  TwoBoomObservation far = good;
+  far.after[0] = Vector3d(std::sin(0.35), 0, std::cos(0.35));
+  const PairResult rf = locate_pair(sc(), far, options(), h);
+  assert_true(std::isfinite(rf.chi2_min) && rf.chi2_min > 1e4);
   // non-unit vectors: the same answer
   TwoBoomObservation scaled = good;
   scaled.before *= 3.0;
