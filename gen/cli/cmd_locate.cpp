@@ -214,7 +214,7 @@ void run(const Args& a) {
 // ---------------------------------------------------------------- validation
 struct VArgs {
   std::vector<std::string> tables;
-  int trials = 15000, noise_trials = 2000, threads = 2, pair_trials = 400;
+  int trials = 15000, noise_trials = 2000, threads = 2, pair_trials = 400, pair_search_trials = 80;
   double fuel = 0.3, fuel_sigma = 0.01, sigma_deg = 0.001;
   unsigned seed = 20240611;
   std::string width_csv;  // write the width-vs-position medians here
@@ -373,17 +373,17 @@ void validate(const VArgs& a) {
     std::printf("%8.1f %10.4g %10.4g %10.4g\n", x0 + 4, median(w), median(c1), median(c0));
     if (wcsv && !w.empty()) wcsv << x0 + 4 << " " << median(w) << " " << median(c1) << " " << median(c0) << "\n";
   }
-  if (a.pair_trials > 0) {
-    PairValidationOptions po;
-    po.trials = a.pair_trials;
-    po.threads = a.threads;
-    po.fuel = a.fuel;
-    po.fuel_sigma = a.fuel_sigma;
-    po.sigma_rad = sig;
-    po.model_sigma_rad = msig;
-    po.seed = a.seed + 1;
-    print_pair_validation(validate_pairs(sc, po), po);
-  }
+  PairValidationOptions po;
+  po.trials = a.pair_trials;
+  po.search_trials = a.pair_search_trials;
+  po.threads = a.threads;
+  po.fuel = a.fuel;
+  po.fuel_sigma = a.fuel_sigma;
+  po.sigma_rad = sig;
+  po.model_sigma_rad = msig;
+  po.seed = a.seed + 1;
+  if (po.trials > 0) print_pair_validation(validate_pairs(sc, po), po);
+  if (po.search_trials > 0) print_pair_search(validate_pair_search(sc, po), po);
 }
 
 }  // namespace
@@ -418,6 +418,8 @@ void add_locate(CLI::App& app) {
     sub->add_option("--trials", a->trials, "break trials (stratified over 5 regions)")->capture_default_str();
     sub->add_option("--noise-trials", a->noise_trials, "pure-noise trials")->capture_default_str();
     sub->add_option("--pair-trials", a->pair_trials, "two-boom trials (0: none)")->capture_default_str();
+    sub->add_option("--pair-search-trials", a->pair_search_trials, "two-boom trials searching every pair (0: none)")
+        ->capture_default_str();
     sub->add_option("--width-csv", a->width_csv, "write the width-vs-position medians (for locate-plots)");
     sub->add_option("--threads", a->threads, "worker threads")->capture_default_str();
     sub->add_option("--fuel", a->fuel, "nominal fill fraction")->capture_default_str();

@@ -13,6 +13,7 @@ namespace boomtab {
 
 struct PairValidationOptions {
   int trials = 400;  // spread evenly over the four classes
+  int search_trials = 80;  // the same draws, every pair and mode searched (slow: 24 or 48 hypotheses)
   int threads = 2;
   double fuel = 0.3, fuel_sigma = 0.01, sigma_rad = 1.7453292519943295e-5, model_sigma_rad = 0;
   unsigned seed = 20240612;
@@ -34,5 +35,14 @@ struct PairClassStats {
 std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValidationOptions& opt);
 
 void print_pair_validation(const std::vector<PairClassStats>& s, const PairValidationOptions& opt);
+
+// Which pair: the most probable pair (modes summed) against the truth.
+struct PairSearchStats {
+  std::string name;
+  int n = 0, right = 0;
+  double median_p_true = 0;  // probability of the true pair
+};
+std::vector<PairSearchStats> validate_pair_search(const Spacecraft& sc, const PairValidationOptions& opt);
+void print_pair_search(const std::vector<PairSearchStats>& s, const PairValidationOptions& opt);
 
 }  // namespace boomtab
