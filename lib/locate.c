@@ -379,26 +379,27 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
   loc_ctx c;
   uint32_t i, lo = 0, hi = 0, nb, nc;
   int rc;
-  bt_locate_result r;
+  bt_locate_result *r; /* written in place: a local copy would double the stack */
 
   if (!out) return BT_E_NULL;
+  r = out;
   rc = loc_setup(tables, n_tables, before, after, opt, &c, &lo, &hi);
   if (rc != BT_OK) return rc;
   t0 = tables[0];
   nb = t0->boom_count;
-  r.shift[0] = c.s[0];
-  r.shift[1] = c.s[1];
-  r.table_lo = lo;
-  r.table_hi = hi;
-  r.fuel_weight = c.wb;
-  r.chi2_no_break = (c.s[0] * c.s[0] + c.s[1] * c.s[1]) / c.s2;
+  r->shift[0] = c.s[0];
+  r->shift[1] = c.s[1];
+  r->table_lo = lo;
+  r->table_hi = hi;
+  r->fuel_weight = c.wb;
+  r->chi2_no_break = (c.s[0] * c.s[0] + c.s[1] * c.s[1]) / c.s2;
   nc = nb * BT_MODE_COUNT;
-  r.n_candidates = nc;
-  smin = r.chi2_no_break;
+  r->n_candidates = nc;
+  smin = r->chi2_no_break;
   /* log posterior weights, up to one constant: no-break first */
-  logp[nc] = log(opt->prior_no_break) - 0.5 * r.chi2_no_break;
+  logp[nc] = log(opt->prior_no_break) - 0.5 * r->chi2_no_break;
   for (i = 0; i < nc; i++) {
-    bt_locate_candidate *cd = &r.candidate[i];
+    bt_locate_candidate *cd = &r->candidate[i];
     loc_out o;
     const double L = t0->boom[i / BT_MODE_COUNT].length_m;
     c.boom = i / BT_MODE_COUNT;
@@ -417,19 +418,18 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
   for (i = 0; i < nc; i++) if (logp[i] > lmax) lmax = logp[i];
   sum = 0.0;
   for (i = 0; i <= nc; i++) sum += exp(logp[i] - lmax);
-  r.no_break_probability = exp(logp[nc] - lmax) / sum;
-  for (i = 0; i < nc; i++) r.candidate[i].probability = exp(logp[i] - lmax) / sum;
+  r->no_break_probability = exp(logp[nc] - lmax) / sum;
+  for (i = 0; i < nc; i++) r->candidate[i].probability = exp(logp[i] - lmax) / sum;
   /* insertion sort, descending probability (nc <= 16) */
   for (i = 1; i < nc; i++) {
-    bt_locate_candidate key = r.candidate[i];
+    bt_locate_candidate key = r->candidate[i];
     uint32_t j = i;
-    while (j > 0u && r.candidate[j - 1u].probability < key.probability) {
-      r.candidate[j] = r.candidate[j - 1u];
+    while (j > 0u && r->candidate[j - 1u].probability < key.probability) {
+      r->candidate[j] = r->candidate[j - 1u];
       j--;
     }
-    r.candidate[j] = key;
+    r->candidate[j] = key;
   }
-  *out = r;
   return smin > BT_LOCATE_FIT_CHI2 ? BT_E_LOCATE_NO_FIT : BT_OK;
 }
 

@@ -21,7 +21,8 @@ TARGET_REL     ?= 1e-12
 TARGET_TIMEOUT ?= 120
 # Functions whose stack bound target-check prints (all of the API).
 TARGET_STACK_FNS := bt_eval bt_invert bt_table_load bt_curve_eval bt_eigen_sym3 \
-                    bt_phi_from_mpa bt_crc32 bt_strerror bt_state_init
+                    bt_phi_from_mpa bt_crc32 bt_strerror bt_state_init bt_locate \
+                    bt_locate_neg2ll bt_eval_fuel bt_fuel_select
 
 ARM_CC    := arm-none-eabi-gcc
 ARM_CPU   := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16

@@ -1,6 +1,6 @@
-// Tail probabilities for the detection tests (regularised incomplete gamma).
-// Written here because GSL is not on the tool's link line and Eigen/Ceres
-// have no distribution functions.
+// Tail probabilities for the detection tests: chi-square from Eigen's
+// regularised incomplete gamma (unsupported/SpecialFunctions), normal from
+// erfc.
 #pragma once
 
 namespace boomtab::diag {

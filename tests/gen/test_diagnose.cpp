@@ -5,6 +5,7 @@
 #include <string>
 
 #include "diagnose/diagnose.hpp"
+#include "diagnose/stats.hpp"
 #include "diagnose/synth.hpp"
 
 #include <stdarg.h>
@@ -93,6 +94,22 @@ static void report_shape(void** s) {
   for (const char* k : {"effect", "evidence", "confused_with", "added"}) assert_true(j["verdict"].contains(k));
 }
 
+// The tail probabilities against closed forms: chi2(2) is exp(-x/2),
+// chi2(1) is erfc(sqrt(x/2)), chi2(4) is (1 + x/2) exp(-x/2).
+static void tail_probabilities(void** state) {
+  (void)state;
+  const double xs[] = {1e-6, 0.5, 3.0, 11.83, 40.0, 200.0};
+  for (double x : xs) {
+    assert_rel_near(diag::chi2_sf(x, 2), std::exp(-x / 2), 1e-12, 1e-300);
+    assert_rel_near(diag::chi2_sf(x, 1), std::erfc(std::sqrt(x / 2)), 1e-10, 1e-300);
+    assert_rel_near(diag::chi2_sf(x, 4), (1 + x / 2) * std::exp(-x / 2), 1e-10, 1e-300);
+  }
+  assert_near(diag::chi2_sf(0.0, 3), 1.0, 0.0);
+  assert_near(diag::chi2_sf(-1.0, 3), 1.0, 0.0);
+  assert_near(diag::normal_sf(0.0), 0.5, 1e-15);
+  assert_rel_near(diag::normal_sf(3.0), 1.3498980316300946e-3, 1e-12, 1e-300);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(fuel_asymmetry),     cmocka_unit_test(body_cm_offset),
@@ -100,7 +117,7 @@ int main(void) {
       cmocka_unit_test(boom_density_scale), cmocka_unit_test(tip_mass_scale),
       cmocka_unit_test(attachment_height),  cmocka_unit_test(undeployed_on_spool),
       cmocka_unit_test(lumped_hardware),    cmocka_unit_test(pure_noise),
-      cmocka_unit_test(report_shape),
+      cmocka_unit_test(report_shape),       cmocka_unit_test(tail_probabilities),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
