@@ -78,8 +78,11 @@ nlohmann::json pair_json(const PairResult& r) {
   p["booms"] = {r.h.first + 1, r.h.second + 1};
   p["modes"] = {mode_name(r.h.mode_first), mode_name(r.h.mode_second)};
   p["probability"] = r.probability;
-  p["x_m"] = v2(r.x_m);
-  p["f_b"] = v2(r.f_b);
+  // No point answer where the data cannot tell: the curve is the answer,
+  // its best sample is given apart so that nobody reads it as the location.
+  p["x_m"] = r.identifiable ? v2(r.x_m) : nlohmann::json(nullptr);
+  p["f_b"] = r.identifiable ? v2(r.f_b) : nlohmann::json(nullptr);
+  if (!r.identifiable) p["best_on_curve_m"] = v2(r.x_m);
   p["chi2_min"] = r.chi2_min;
   p["identifiable"] = r.identifiable;
   p["fisher"] = {{"rank", r.rank},
@@ -195,13 +198,16 @@ void run(const Args& a) {
   if (j.contains("two_boom_probability"))
     std::printf("two booms     p = %.4g  (prior %.3g)\n", j["two_boom_probability"].get<double>(), a.prior_two);
   for (const auto& p : j["pairs"]) {
-    std::printf("pair %d+%d %s/%s p = %.4g  x = (%.4f, %.4f) m  chi2 %.3g  Fisher rank %d", p["booms"][0].get<int>(),
+    const bool ident = p["identifiable"].get<bool>();
+    const auto& xm = ident ? p["x_m"] : p["best_on_curve_m"];
+    std::printf("pair %d+%d %s/%s p = %.4g  %s (%.4f, %.4f) m  chi2 %.3g  Fisher rank %d", p["booms"][0].get<int>(),
                 p["booms"][1].get<int>(), p["modes"][0].get<std::string>().c_str(),
-                p["modes"][1].get<std::string>().c_str(), p["probability"].get<double>(), p["x_m"][0].get<double>(),
-                p["x_m"][1].get<double>(), p["chi2_min"].get<double>(), p["fisher"]["rank"].get<int>());
+                p["modes"][1].get<std::string>().c_str(), p["probability"].get<double>(),
+                ident ? "x =" : "best on curve", xm[0].get<double>(), xm[1].get<double>(), p["chi2_min"].get<double>(),
+                p["fisher"]["rank"].get<int>());
     const auto& c = p["fisher"]["condition"];
     if (c.is_number()) std::printf(" cond %.3g", c.get<double>());
-    if (p["identifiable"].get<bool>()) {
+    if (ident) {
       const auto& iv = p["interval_m"];
       std::printf("  3-sigma [%.3f, %.3f] x [%.3f, %.3f] m\n", iv[0][0].get<double>(), iv[0][1].get<double>(),
                   iv[1][0].get<double>(), iv[1][1].get<double>());

@@ -35,9 +35,10 @@ if jq -e --argjson L "$L" '.sequence and ([.pairs[] | select(.booms == [1,2] and
 else bad "sequence: $(jq -c '.pairs[0]' "$tmp/seq.json" | head -c 400)"; fi
 
 "$B" locate "${T[@]}" --before "$M0" --after "$M2" --pair 2,1 --json > "$tmp/opp.json" || bad "opposite pair failed"
-if jq -e '(.pairs | length) == 4 and all(.pairs[]; .identifiable == false and (.consistent_curve | length) >= 20)
+if jq -e '(.pairs | length) == 4 and all(.pairs[]; .identifiable == false and (.consistent_curve | length) >= 20
+          and .x_m == null and (.best_on_curve_m | length) == 2)
           and .two_boom_probability > 0.5' "$tmp/opp.json" >/dev/null; then
-  ok "opposite pair, one observation: consistent curves, two booms preferred"
+  ok "opposite pair, one observation: consistent curves (no point answer), two booms preferred"
 else bad "opposite pair: $(jq -c '{p: .two_boom_probability, i: [.pairs[].identifiable]}' "$tmp/opp.json")"; fi
 
 refuse() { # what expected-substring args...
