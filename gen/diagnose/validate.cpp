@@ -184,6 +184,22 @@ struct SetResult {
   std::string error;
 };
 
+// Diagnoses one set, single-threaded (the sets run in parallel).  Reading
+// or diagnosing may throw; that is the set's result ("error"), not the end
+// of the run.
+template <class ReadObs>
+void diagnose_set(const Spacecraft& sc, ReadObs read, SetResult& r) {
+  try {
+    const ObsSet obs = read();
+    DiagnoseOptions opt;
+    opt.threads = 1;
+    r.d = diagnose(sc, obs, opt);
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    r.d.verdict = "error";
+  }
+}
+
 nlohmann::json truth_json(const Spacecraft& sc, const std::vector<Effect>& truth) {
   nlohmann::json t = nlohmann::json::array();
   for (const Effect& e : truth) {
@@ -232,15 +248,7 @@ SetResult make_and_diagnose(const Spacecraft& sc, const std::string& kind, const
     std::ofstream(dump + ".truth.json") << nlohmann::json{{"effects", truth_json(sc, r.truth)}, {"noise_deg", kSigmaDeg},
                                                           {"gap_chi2", r.gap}}.dump(2) << "\n";
   }
-  try {
-    const ObsSet obs = read_obs_text(text, "validation.csv", sc.booms.size());
-    DiagnoseOptions opt;
-    opt.threads = 1;
-    r.d = diagnose(sc, obs, opt);
-  } catch (const std::exception& e) {
-    r.error = e.what();
-    r.d.verdict = "error";
-  }
+  diagnose_set(sc, [&] { return read_obs_text(text, "validation.csv", sc.booms.size()); }, r);
   return r;
 }
 
@@ -279,14 +287,7 @@ SetResult load_and_diagnose(const Spacecraft& sc, const std::string& csv) {
   const double s2 = std::pow(obs.rows[0].sigma_deg / kSigmaDeg, 2);
   r.gap = gap_chi2(sc, r.truth, obs.rows) / s2;
   for (const auto& e : r.truth) r.gap_each.push_back(gap_chi2(sc, {e}, obs.rows) / s2);
-  try {
-    DiagnoseOptions opt;
-    opt.threads = 1;
-    r.d = diagnose(sc, obs, opt);
-  } catch (const std::exception& e) {
-    r.error = e.what();
-    r.d.verdict = "error";
-  }
+  diagnose_set(sc, [&] { return obs; }, r);
   return r;
 }
 
