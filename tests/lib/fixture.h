@@ -224,4 +224,11 @@ static inline size_t fx_build(unsigned char *buf, size_t cap, const fx_spec *s) 
   return total;
 }
 
+/* The default fixture built into `buf` and loaded into `t`, for a cmocka
+ * group set-up: returns 0 on success (cmocka's convention). */
+static inline int fx_load_default(bt_table *t, unsigned char *buf, size_t cap) {
+  const size_t n = fx_build(buf, cap, &fx_default);
+  return n == 0 || bt_table_load(t, buf, n) != BT_OK;
+}
+
 #endif

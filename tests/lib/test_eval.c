@@ -13,9 +13,8 @@ static unsigned char buf[FX_CAP];
 static bt_table tab;
 
 static int setup(void **state) {
-  size_t n = fx_build(buf, sizeof buf, &fx_default);
   (void)state;
-  return n == 0 || bt_table_load(&tab, buf, n) != BT_OK;
+  return fx_load_default(&tab, buf, sizeof buf);
 }
 
 /* Expected values in pair-grid order (tx, ty, cm, J) for one boom at X. */

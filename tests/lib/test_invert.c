@@ -12,9 +12,8 @@ static unsigned char buf[FX_CAP];
 static bt_table tab;
 
 static int setup(void **state) {
-  size_t n = fx_build(buf, sizeof buf, &fx_default);
   (void)state;
-  return n == 0 || bt_table_load(&tab, buf, n) != BT_OK;
+  return fx_load_default(&tab, buf, sizeof buf);
 }
 
 static double phi_at(unsigned b, int m, double x) {
