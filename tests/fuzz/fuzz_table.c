@@ -30,12 +30,53 @@ static void check_eval(const bt_table *t, const bt_state *s) {
   CHECK(isfinite(r.phi1_deg) && isfinite(r.phi2_deg));
 }
 
+/* Break location on any valid table: probabilities in [0, 1] summing to 1,
+ * ML X and every segment inside [0, L], the likelihood finite there. */
+static void check_locate(const bt_table *t, const uint8_t *d, size_t n) {
+  const bt_table *tp[1];
+  double before[3], after[3], f;
+  bt_locate_options o;
+  bt_locate_result r;
+  uint32_t i, k;
+  double sum;
+  int rc;
+  tp[0] = t;
+  before[0] = t->intact_tilt[0];
+  before[1] = t->intact_tilt[1];
+  before[2] = 1.0;
+  after[0] = before[0] + (pick(d, n, 3) - 0.5) * 2e-3;
+  after[1] = before[1] + (pick(d, n, 5) - 0.5) * 2e-3;
+  after[2] = 1.0;
+  bt_locate_options_init(&o);
+  o.fuel_fraction = t->fuel_fraction;
+  o.sigma_rad = 1e-6 + pick(d, n, 11) * 1e-4;
+  rc = bt_locate(tp, 1, before, after, &o, &r);
+  if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) return;
+  CHECK(r.no_break_probability >= 0.0 && r.no_break_probability <= 1.0);
+  sum = r.no_break_probability;
+  for (i = 0; i < r.n_candidates; i++) {
+    const bt_locate_candidate *c = &r.candidate[i];
+    const double L = t->boom[c->boom].length_m;
+    CHECK(c->probability >= 0.0 && c->probability <= 1.0);
+    CHECK(c->x_m >= 0.0 && c->x_m <= L);
+    CHECK(c->n_segments >= 1u && c->n_segments <= BT_LOCATE_MAX_SEGMENTS);
+    for (k = 0; k < c->n_segments; k++)
+      CHECK(c->segment_m[k][0] >= 0.0 && c->segment_m[k][0] <= c->segment_m[k][1] && c->segment_m[k][1] <= L);
+    sum += c->probability;
+    CHECK(bt_locate_neg2ll(tp, 1, before, after, &o, c->boom, c->mode, 1, &c->x_m, &f) == BT_OK);
+    CHECK(!isnan(f));
+  }
+  CHECK(fabs(sum - 1.0) < 1e-9);
+}
+
 static void exercise(const bt_table *t, const uint8_t *d, size_t n) {
   bt_state s;
   uint32_t b, c;
   int m;
   bt_state_init(&s, t->boom_count);
   check_eval(t, &s);
+  /* ~1 ms each: a quarter of the tables, chosen by the CRC's last byte */
+  if (n > 0 && d[n - 1] < 64u) check_locate(t, d, n);
   for (b = 0; b < t->boom_count; b++)
     for (m = 0; m < BT_MODE_COUNT; m++) {
       bt_invert_result r;
