@@ -8,6 +8,7 @@
 
 #define LOC_GOLDEN_STEPS 60
 #define LOC_BISECT_STEPS 40
+#define LOC_PASSES 2 /* pass 2 once more if its steps found a lower minimum */
 #define LOC_ACTIVE 40.0 /* cells whose chord bound is this far above the
                            minimum carry < e^-20 of the mass: skipped */
 
@@ -164,8 +165,8 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
   const uint32_t n = t->boom[c->boom].n_knots;
   const double L = t->boom[c->boom].length_m;
   double fbest, xbest, dprev[2], xprev, fprev, d[2], ggp, gg;
-  double mass = 0.0, level, seg_lo = 0.0;
-  int in = 0;
+  double mass = 0.0, seg_lo = 0.0;
+  int in = 0, pass;
   uint32_t i, j;
 
   /* Pass 1: sampled minimum, then refinement of every cell whose chord
@@ -196,49 +197,59 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
       dprev[0] = d[0]; dprev[1] = d[1]; xprev = x; ggp = gg;
     }
   }
+  /* Pass 2: mass (trapezoid on steps set by the local likelihood width)
+   * and the likelihood-ratio set.  Cells far above the minimum only
+   * close an open segment.  Its steps are finer than pass 1's samples; if
+   * they find a lower minimum (a dip the chord bounds missed, as on
+   * adversarial tables), the pass is repeated once from it.  The weights
+   * are capped at 1 so a stale minimum can never overflow the mass. */
+  for (pass = 0; pass < LOC_PASSES; pass++) {
+    double flow = fbest, xlow = xbest;
+    const double level = fbest + BT_LOCATE_DCHI2;
+    cd->n_segments = 0;
+    cd->merged = 0;
+    mass = 0.0;
+    in = 0;
+    xprev = 0.0;
+    fprev = neg2ll_g(c, 0.0, NULL, dprev, &ggp);
+    if (fprev <= level) { in = 1; seg_lo = 0.0; }
+    for (i = 0; i + 1u < n; i++) {
+      const double a = knot(t, c->boom, i), h = (knot(t, c->boom, i + 1u) - a) / BT_LOCATE_SUB;
+      for (j = 1; j <= BT_LOCATE_SUB; j++) {
+        const double x = j == BT_LOCATE_SUB ? knot(t, c->boom, i + 1u) : a + h * j;
+        double f = neg2ll_g(c, x, NULL, d, &gg);
+        const double cb = cell_bound(c, dprev, d, ggp, gg);
+        if (cb <= fbest + LOC_ACTIVE || fprev <= fbest + LOC_ACTIVE || f <= fbest + LOC_ACTIVE) {
+          /* step: a quarter of the width over which the predicted shift
+           * moves by one noise sigma, from the chord slope */
+          const double e0 = d[0] - dprev[0], e1 = d[1] - dprev[1];
+          const double moved = sqrt((e0 * e0 + e1 * e1) / c->s2);
+          double steps = ceil(4.0 * moved) + 2.0, xa = xprev, fa = fprev;
+          uint32_t m, ns;
+          if (!(steps <= BT_LOCATE_MAX_STEPS)) steps = BT_LOCATE_MAX_STEPS;
+          ns = (uint32_t)steps;
+          for (m = 1; m <= ns; m++) {
+            const double xb = m == ns ? x : xprev + (x - xprev) * m / ns;
+            const double fb = m == ns ? f : f_at(c, xb);
+            mass += 0.5 * (xb - xa) * (exp(-0.5 * fmax(fa - fbest, 0.0)) + exp(-0.5 * fmax(fb - fbest, 0.0)));
+            if (fb < flow) { flow = fb; xlow = xb; }
+            if (!in && fb <= level) { in = 1; seg_lo = crossing(c, xa, fa, xb, level); }
+            else if (in && fb > level) { in = 0; add_segment(cd, seg_lo, crossing(c, xa, fa, xb, level)); }
+            xa = xb; fa = fb;
+          }
+        } else if (in) {
+          in = 0;
+          add_segment(cd, seg_lo, xprev);
+        }
+        dprev[0] = d[0]; dprev[1] = d[1]; xprev = x; fprev = f; ggp = gg;
+      }
+    }
+    if (!(flow < fbest - 1e-9 * (1.0 + fabs(fbest)))) break;
+    if (pass + 1 < LOC_PASSES) { fbest = flow; xbest = xlow; }
+  }
   o->fmin = fbest;
   o->xml = xbest;
   (void)neg2ll(c, xbest, &o->chi2, d);
-
-  /* Pass 2: mass (trapezoid on steps set by the local likelihood width)
-   * and the likelihood-ratio set.  Cells far above the minimum only
-   * close an open segment. */
-  level = fbest + BT_LOCATE_DCHI2;
-  cd->n_segments = 0;
-  cd->merged = 0;
-  xprev = 0.0;
-  fprev = neg2ll_g(c, 0.0, NULL, dprev, &ggp);
-  if (fprev <= level) { in = 1; seg_lo = 0.0; }
-  for (i = 0; i + 1u < n; i++) {
-    const double a = knot(t, c->boom, i), h = (knot(t, c->boom, i + 1u) - a) / BT_LOCATE_SUB;
-    for (j = 1; j <= BT_LOCATE_SUB; j++) {
-      const double x = j == BT_LOCATE_SUB ? knot(t, c->boom, i + 1u) : a + h * j;
-      double f = neg2ll_g(c, x, NULL, d, &gg);
-      const double cb = cell_bound(c, dprev, d, ggp, gg);
-      if (cb <= fbest + LOC_ACTIVE || fprev <= fbest + LOC_ACTIVE || f <= fbest + LOC_ACTIVE) {
-        /* step: a quarter of the width over which the predicted shift moves
-         * by one noise sigma, from the chord slope */
-        const double e0 = d[0] - dprev[0], e1 = d[1] - dprev[1];
-        const double moved = sqrt((e0 * e0 + e1 * e1) / c->s2);
-        double steps = ceil(4.0 * moved) + 2.0, xa = xprev, fa = fprev;
-        uint32_t m, ns;
-        if (steps > BT_LOCATE_MAX_STEPS) steps = BT_LOCATE_MAX_STEPS;
-        ns = (uint32_t)steps;
-        for (m = 1; m <= ns; m++) {
-          const double xb = m == ns ? x : xprev + (x - xprev) * m / ns;
-          const double fb = m == ns ? f : f_at(c, xb);
-          mass += 0.5 * (xb - xa) * (exp(-0.5 * (fa - fbest)) + exp(-0.5 * (fb - fbest)));
-          if (!in && fb <= level) { in = 1; seg_lo = crossing(c, xa, fa, xb, level); }
-          else if (in && fb > level) { in = 0; add_segment(cd, seg_lo, crossing(c, xa, fa, xb, level)); }
-          xa = xb; fa = fb;
-        }
-      } else if (in) {
-        in = 0;
-        add_segment(cd, seg_lo, xprev);
-      }
-      dprev[0] = d[0]; dprev[1] = d[1]; xprev = x; fprev = f; ggp = gg;
-    }
-  }
   if (in) add_segment(cd, seg_lo, L);
   if (cd->n_segments == 0u) add_segment(cd, xbest, xbest); /* ML off the samples */
   /* the ML point itself is always inside (it may sit between two steps) */

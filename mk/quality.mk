@@ -54,6 +54,6 @@ quality:
 	  t1=$$(date +%s.%N); \
 	  if [ $$r = ok ]; then grep -E '^(cppcheck|valgrind|api-check):|^Done [0-9]+ runs' $(BUILD)/$$step.log | sed 's/^/   /'; \
 	  else tail -40 $(BUILD)/$$step.log; fi; \
-	  printf 'quality: %-18s %-6s %5.1f s\n' $$step $$r $$(echo "$$t1 - $$t0" | bc); \
+	  printf 'quality: %-18s %-6s %5.1f s\n' $$step $$r $$(awk -v a=$$t0 -v b=$$t1 'BEGIN { print b - a }'); \
 	done; \
 	if [ -z "$$failed" ]; then echo "quality: all checks passed"; else echo "quality: failed:$$failed"; exit 1; fi

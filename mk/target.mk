@@ -147,6 +147,7 @@ target-check: target-deps
 	$(TGT_COMPARE) $(TGT)/host.txt $(TGT)/ppc.txt $(TARGET_REL) ppc-be || fail=1; \
 	sed 's/^/   /' $(TGT)/ppc.err; \
 	printf 'target-check: build %.1f s, host run %.2f s, cortex-m4 run %.2f s, ppc run %.2f s\n' \
-	  $$(echo "$$t1 - $$t0" | bc) $$(echo "$$a0 - $$h0" | bc) $$(echo "$$p0 - $$a0" | bc) $$(echo "$$p1 - $$p0" | bc); \
+	  $$(awk -v a=$$t0 -v b=$$t1 'BEGIN { print b - a }') $$(awk -v a=$$h0 -v b=$$a0 'BEGIN { print b - a }') \
+	  $$(awk -v a=$$a0 -v b=$$p0 'BEGIN { print b - a }') $$(awk -v a=$$p0 -v b=$$p1 'BEGIN { print b - a }'); \
 	if [ $$fail = 0 ]; then echo "target-check: $$(grep '^end cases' $(TGT)/host.txt | awk '{print $$3}') cases agree on cortex-m4 and ppc-be: PASS"; \
 	else echo "target-check: FAIL (outputs in $(TGT)/)"; exit 1; fi
