@@ -452,7 +452,10 @@ typedef struct bt_locate_result {
  * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_ZERO_VECTOR,
  * BT_E_SIGMA, BT_E_LOCATE_* (100..104).  On BT_E_LOCATE_NO_FIT out is
  * filled.  Loops: per boom and mode (n_knots - 1) * BT_LOCATE_SUB cells,
- * each <= BT_LOCATE_MAX_STEPS steps plus bounded golden/bisection (<= 80).
+ * each <= BT_LOCATE_MAX_STEPS steps plus bounded golden/bisection (<= 80),
+ * in a scan pass and an integration pass; the integration pass runs once
+ * more if its finer steps find a lower minimum than the scan (tables
+ * adversarial enough for that occur only under fuzzing).
  * Stack: < 2 KiB plus the caller's bt_locate_result (about 3.6 KiB). */
 int bt_locate(const bt_table *const *tables, uint32_t n_tables,
               const double before[3], const double after[3],
