@@ -362,7 +362,7 @@ int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
  * n_shortened is as bt_eval's.  Returns BT_OK, the codes of bt_fuel_select
  * and those of bt_eval.
  * Loops: <= 4 bt_eval + bt_fuel_select + Jacobi bound.
- * Stack: < 1.75 KiB (704 B own + 992 B bt_eval; results are accumulated,
+ * Stack: < 1.75 KiB (592 B own + 992 B bt_eval; results are accumulated,
  * one bt_eval_result at a time). */
 int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
                  double fuel, const bt_state *s, bt_eval_result *out);

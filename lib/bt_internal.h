@@ -4,6 +4,7 @@
 #define BT_INTERNAL_H
 
 #include <float.h>
+#include <math.h>
 #include <string.h>
 
 #include "boomtab.h"
@@ -79,5 +80,37 @@ long bt_check_monotone(const unsigned char *knots, const unsigned char *coef,
 /* Interaction term q of a pair grid at (xi, xj). */
 double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q,
                     const bt_seg *si, const bt_seg *sj);
+
+/* Fills `out` from an OCS tilt (m_x/m_z, m_y/m_z), CM and inertia tensor:
+ * the unit MPA, principal moments and axes, phi1/phi2 (deg) about boom
+ * `ref` and n_shortened.  Shared by bt_eval and bt_eval_fuel; inline so it
+ * folds into their frames (bt_eval's stack is a flight budget).  Returns
+ * BT_OK, BT_E_DEGENERATE (tilt or tensor not finite) or the eigen-solver's
+ * code.  The eigen-solve writes into `out` directly (no stack copy), so on
+ * its failure the principal fields of `out` are undefined. */
+static inline int bt_result_from(const double tilt[2], const double cm[3], const double J[3][3],
+                   const bt_boom_view *ref, uint32_t n_shortened, bt_eval_result *out) {
+  const double n = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1] + 1.0);
+  const double m[3] = {tilt[0] / n, tilt[1] / n, 1.0 / n};
+  int rc, i, j;
+  if (!isfinite(n)) return BT_E_DEGENERATE;
+  /* straight into the caller's result: no second copy on the stack */
+  if ((rc = bt_eigen_sym3(J, out->principal_moments, out->principal_axes)) != BT_OK)
+    return rc == BT_E_INPUT_NONFINITE ? BT_E_DEGENERATE : rc;
+  for (i = 0; i < 3; i++) {
+    out->cm_m[i] = cm[i];
+    out->mpa[i] = m[i];
+    for (j = 0; j < 3; j++) out->inertia[i][j] = J[i][j];
+  }
+  out->phi1_deg = 57.295779513082320876798154814105 * atan2(m[0] * ref->u[0] + m[1] * ref->u[1], m[2]);
+  out->phi2_deg = 57.295779513082320876798154814105 * atan2(m[0] * ref->v[0] + m[1] * ref->v[1], m[2]);
+  out->n_shortened = n_shortened;
+  return BT_OK;
+}
+
+/* Index of the table whose fuel fraction is the largest below x (above = 0)
+ * or the smallest above x (above = 1), strictly; -1 if there is none.
+ * Shared by the fuel interpolation and bt_locate's fuel bracketing. */
+int bt_fuel_neighbour(const bt_table *const tables[], unsigned n, double x, int above);
 
 #endif

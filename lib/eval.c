@@ -6,7 +6,6 @@
 #include "bt_internal.h"
 
 #define NV BT_PQ_COUNT
-static const double rad2deg = 57.295779513082320876798154814105;
 
 static int table_ok(const bt_table *t) {
   return t != NULL && t->loaded == BT_TABLE_LOADED && t->bytes != NULL;
@@ -111,10 +110,9 @@ static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx
 }
 
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out) {
-  double v[NV], m[3], n, J[3][3], w[3], ax[3][3];
+  double v[NV], J[3][3];
   uint32_t idx[2] = {0, 0}, n_short = 0;
-  const bt_boom_view *r;
-  int rc, i;
+  int rc;
   if (!t || !s || !out) return BT_E_NULL;
   if (!table_ok(t)) return BT_E_NOT_LOADED;
   if ((rc = check_state(t, s, idx, &n_short)) != BT_OK) return rc;
@@ -124,28 +122,10 @@ int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out) {
                       s->boom[idx[0]].fraction * t->boom[idx[0]].length_m, v);
   else if ((rc = combine_pair(t, s, idx, v)) != BT_OK) return rc;
 
-  n = sqrt(v[0] * v[0] + v[1] * v[1] + 1.0);
-  if (!isfinite(n)) return BT_E_DEGENERATE;
-  m[0] = v[0] / n; m[1] = v[1] / n; m[2] = 1.0 / n;
   J[0][0] = v[5]; J[1][1] = v[6]; J[2][2] = v[7];
   J[0][1] = J[1][0] = v[8];
   J[0][2] = J[2][0] = v[9];
   J[1][2] = J[2][1] = v[10];
-  if ((rc = bt_eigen_sym3((const double(*)[3])J, w, ax)) != BT_OK)
-    return rc == BT_E_INPUT_NONFINITE ? BT_E_DEGENERATE : rc;
-  r = &t->boom[s->ref_boom];
-  for (i = 0; i < 3; i++) {
-    int j;
-    out->cm_m[i] = v[2 + i];
-    out->mpa[i] = m[i];
-    out->principal_moments[i] = w[i];
-    for (j = 0; j < 3; j++) {
-      out->inertia[i][j] = J[i][j];
-      out->principal_axes[i][j] = ax[i][j];
-    }
-  }
-  out->phi1_deg = rad2deg * atan2(m[0] * r->u[0] + m[1] * r->u[1], m[2]);
-  out->phi2_deg = rad2deg * atan2(m[0] * r->v[0] + m[1] * r->v[1], m[2]);
-  out->n_shortened = n_short;
-  return BT_OK;
+  return bt_result_from(v, v + 2, (const double(*)[3])J, &t->boom[s->ref_boom], n_short, out);
 }
+

@@ -13,8 +13,6 @@
 
 #include "bt_internal.h"
 
-static const double rad2deg = 57.295779513082320876798154814105;
-
 /* Same boom geometry: lengths and attachments of every boom.  One spacecraft
  * hash should imply this; checking it keeps a boom fraction meaning the same
  * break point in every table the result is mixed from. */
@@ -47,9 +45,7 @@ static int check_tables(const bt_table *const tables[], unsigned n, int *bad) {
   return BT_OK;
 }
 
-/* Index of the table with the largest fuel < x (below) or the smallest
- * fuel > x (above); -1 if there is none. */
-static int neighbour(const bt_table *const tables[], unsigned n, double x, int above) {
+int bt_fuel_neighbour(const bt_table *const tables[], unsigned n, double x, int above) {
   unsigned i;
   int best = -1;
   for (i = 0; i < n; i++) {
@@ -83,26 +79,26 @@ int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
       *n_used = 1;
       return BT_OK;
     }
-  lo = neighbour(tables, n_tables, fuel, 0);
-  hi = neighbour(tables, n_tables, fuel, 1);
+  lo = bt_fuel_neighbour(tables, n_tables, fuel, 0);
+  hi = bt_fuel_neighbour(tables, n_tables, fuel, 1);
   if (lo < 0 || hi < 0) return BT_E_FUEL_RANGE;
   sel[n++] = (unsigned)lo;
   sel[n++] = (unsigned)hi;
   /* Grow outward, nearest table first, so the interval used stays around
    * `fuel`; near the ends of the range the stencil becomes one-sided, which
    * is still interpolation inside [lo, hi]. */
-  below = neighbour(tables, n_tables, tables[lo]->fuel_fraction, 0);
-  above = neighbour(tables, n_tables, tables[hi]->fuel_fraction, 1);
+  below = bt_fuel_neighbour(tables, n_tables, tables[lo]->fuel_fraction, 0);
+  above = bt_fuel_neighbour(tables, n_tables, tables[hi]->fuel_fraction, 1);
   while (n < BT_FUEL_MAX_NODES && (below >= 0 || above >= 0)) {
     int take_below = above < 0 ||
         (below >= 0 && fuel - tables[below]->fuel_fraction <=
                            tables[above]->fuel_fraction - fuel);
     if (take_below) {
       sel[n++] = (unsigned)below;
-      below = neighbour(tables, n_tables, tables[below]->fuel_fraction, 0);
+      below = bt_fuel_neighbour(tables, n_tables, tables[below]->fuel_fraction, 0);
     } else {
       sel[n++] = (unsigned)above;
-      above = neighbour(tables, n_tables, tables[above]->fuel_fraction, 1);
+      above = bt_fuel_neighbour(tables, n_tables, tables[above]->fuel_fraction, 1);
     }
   }
   /* Ascending fuel (insertion sort of at most 4). */
@@ -128,8 +124,7 @@ int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
                  double fuel, const bt_state *s, bt_eval_result *out) {
   unsigned idx[BT_FUEL_MAX_NODES], n = 0, i;
   double w[BT_FUEL_MAX_NODES], cm[3] = {0, 0, 0}, J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  double tilt[2] = {0, 0}, vals[3], axes[3][3], m[3], nrm;
-  const bt_boom_view *r;
+  double tilt[2] = {0, 0};
   bt_eval_result e;
   uint32_t n_short = 0;
   int rc, a, b;
@@ -150,25 +145,5 @@ int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
     *out = e;
     return BT_OK;
   }
-  nrm = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1] + 1.0);
-  if (!isfinite(nrm)) return BT_E_DEGENERATE;
-  m[0] = tilt[0] / nrm;
-  m[1] = tilt[1] / nrm;
-  m[2] = 1.0 / nrm;
-  if ((rc = bt_eigen_sym3((const double(*)[3])J, vals, axes)) != BT_OK)
-    return rc == BT_E_INPUT_NONFINITE ? BT_E_DEGENERATE : rc;
-  r = &tables[idx[0]]->boom[s->ref_boom];
-  for (a = 0; a < 3; a++) {
-    out->cm_m[a] = cm[a];
-    out->mpa[a] = m[a];
-    out->principal_moments[a] = vals[a];
-    for (b = 0; b < 3; b++) {
-      out->inertia[a][b] = J[a][b];
-      out->principal_axes[a][b] = axes[a][b];
-    }
-  }
-  out->phi1_deg = rad2deg * atan2(m[0] * r->u[0] + m[1] * r->u[1], m[2]);
-  out->phi2_deg = rad2deg * atan2(m[0] * r->v[0] + m[1] * r->v[1], m[2]);
-  out->n_shortened = n_short;
-  return BT_OK;
+  return bt_result_from(tilt, cm, (const double(*)[3])J, &tables[idx[0]]->boom[s->ref_boom], n_short, out);
 }

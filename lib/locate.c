@@ -131,6 +131,13 @@ static double knot(const bt_table *t, unsigned k, uint32_t i) {
   return bt_rd_f64(t->bytes + t->boom[k].knots_offset + 8u * i);
 }
 
+/* Right end of scan cell j (1..BT_LOCATE_SUB) of knot interval i: the
+ * knot itself for the last cell, so cells tile the interval exactly. */
+static double cell_end(const bt_table *t, unsigned k, uint32_t i, uint32_t j) {
+  const double a = knot(t, k, i), b = knot(t, k, i + 1u);
+  return j == BT_LOCATE_SUB ? b : a + (b - a) / BT_LOCATE_SUB * j;
+}
+
 /* Widest variance in a cell from |g|^2 at its ends, with room (x4) for
  * the slope to grow inside it (chord bounds). */
 static double var_max(const loc_ctx *c, double a, double b) {
@@ -164,31 +171,26 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
   const bt_table *t = c->ta;
   const uint32_t n = t->boom[c->boom].n_knots;
   const double L = t->boom[c->boom].length_m;
-  double fbest, xbest, dprev[2], xprev, fprev, d[2], ggp, gg;
+  double fbest, xbest, dprev[2], xprev, d[2], ggp, gg;
   double mass = 0.0, seg_lo = 0.0;
   int in = 0, pass;
   uint32_t i, j;
 
   /* Pass 1: sampled minimum, then refinement of every cell whose chord
-   * bound says it could hold a lower value than the best sample. */
-  xprev = 0.0;
-  fprev = neg2ll_g(c, 0.0, NULL, dprev, &ggp);
-  fbest = fprev;
+   * bound says it could hold a lower value than the best sample.  The
+   * samples are recomputed rather than stored (no per-sample memory). */
+  fbest = neg2ll_g(c, 0.0, NULL, dprev, &ggp); /* dprev, ggp: X = 0, for the second loop */
   xbest = 0.0;
-  for (i = 0; i + 1u < n; i++) {
-    const double a = knot(t, c->boom, i), h = (knot(t, c->boom, i + 1u) - a) / BT_LOCATE_SUB;
+  for (i = 0; i + 1u < n; i++)
     for (j = 1; j <= BT_LOCATE_SUB; j++) {
-      const double x = j == BT_LOCATE_SUB ? knot(t, c->boom, i + 1u) : a + h * j;
+      const double x = cell_end(t, c->boom, i, j);
       const double f = neg2ll_g(c, x, NULL, d, &gg);
       if (f < fbest) { fbest = f; xbest = x; }
     }
-  }
   xprev = 0.0;
-  (void)neg2ll_g(c, 0.0, NULL, dprev, &ggp);
   for (i = 0; i + 1u < n; i++) {
-    const double a = knot(t, c->boom, i), h = (knot(t, c->boom, i + 1u) - a) / BT_LOCATE_SUB;
     for (j = 1; j <= BT_LOCATE_SUB; j++) {
-      const double x = j == BT_LOCATE_SUB ? knot(t, c->boom, i + 1u) : a + h * j;
+      const double x = cell_end(t, c->boom, i, j);
       (void)neg2ll_g(c, x, NULL, d, &gg);
       if (cell_bound(c, dprev, d, ggp, gg) < fbest) {
         double fm, xm = golden(c, xprev, x, &fm);
@@ -206,6 +208,7 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
   for (pass = 0; pass < LOC_PASSES; pass++) {
     double flow = fbest, xlow = xbest;
     const double level = fbest + BT_LOCATE_DCHI2;
+    double fprev;
     cd->n_segments = 0;
     cd->merged = 0;
     mass = 0.0;
@@ -214,9 +217,8 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
     fprev = neg2ll_g(c, 0.0, NULL, dprev, &ggp);
     if (fprev <= level) { in = 1; seg_lo = 0.0; }
     for (i = 0; i + 1u < n; i++) {
-      const double a = knot(t, c->boom, i), h = (knot(t, c->boom, i + 1u) - a) / BT_LOCATE_SUB;
       for (j = 1; j <= BT_LOCATE_SUB; j++) {
-        const double x = j == BT_LOCATE_SUB ? knot(t, c->boom, i + 1u) : a + h * j;
+        const double x = cell_end(t, c->boom, i, j);
         double f = neg2ll_g(c, x, NULL, d, &gg);
         const double cb = cell_bound(c, dprev, d, ggp, gg);
         if (cb <= fbest + LOC_ACTIVE || fprev <= fbest + LOC_ACTIVE || f <= fbest + LOC_ACTIVE) {
@@ -287,8 +289,7 @@ static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
                      const bt_locate_options *opt, loc_ctx *c, uint32_t *lo_out, uint32_t *hi_out) {
   const bt_table *t0;
   double tb[2], ta[2], f0;
-  uint32_t i, j, lo = 0, hi = 0, gl = 0, gh = 0, nb;
-  int on_table = 0;
+  uint32_t i, j, lo, hi, gl, gh, nb;
   int rc;
 
   if (!tables || !before || !after || !opt) return BT_E_NULL;
@@ -319,45 +320,33 @@ static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
   rc = tilt_of(after, ta);
   if (rc != BT_OK) return rc;
 
-  /* Fuel: the tables just below and just above the nominal fuel; the
-   * nearest two on one side when it lies outside them. */
+  /* Fuel: the tables just below and just above the nominal fuel.  On a
+   * table: its own curves, its neighbours (if any) for the slope only.
+   * Outside the tables: the nearest one and the next one inward. */
   f0 = opt->fuel_fraction;
   {
-    int has_lo = 0, has_hi = 0;
-    for (i = 0; i < n_tables; i++) {
-      const double f = tables[i]->fuel_fraction;
-      if (f <= f0 && (!has_lo || f > tables[lo]->fuel_fraction)) { lo = i; has_lo = 1; }
-      if (f >= f0 && (!has_hi || f < tables[hi]->fuel_fraction)) { hi = i; has_hi = 1; }
-    }
-    if (has_lo && has_hi && lo == hi) {
-      /* on a table: its own curves, slope from its neighbours if any
-       * (lo/hi are then re-chosen as the neighbours for the slope only) */
-      uint32_t on = lo, nl = on, nh = on;
-      int hl = 0, hh = 0;
-      for (i = 0; i < n_tables; i++) {
-        const double f = tables[i]->fuel_fraction;
-        if (f < f0 && (!hl || f > tables[nl]->fuel_fraction)) { nl = i; hl = 1; }
-        if (f > f0 && (!hh || f < tables[nh]->fuel_fraction)) { nh = i; hh = 1; }
-      }
-      if (!hl) nl = on;
-      if (!hh) nh = on;
-      gl = nl;
-      gh = nh;
-      on_table = 1;
-    } else if (!has_lo || !has_hi) {
-      /* outside the tables: the two nearest on the side it is on */
-      uint32_t a = has_lo ? lo : hi, b = a;
-      int hb = 0;
-      for (i = 0; i < n_tables; i++) {
-        const double f = tables[i]->fuel_fraction, fa = tables[a]->fuel_fraction;
-        if (i == a) continue;
-        if (!hb || fabs(f - fa) < fabs(tables[b]->fuel_fraction - fa)) { b = i; hb = 1; }
-      }
-      lo = a < b && tables[a]->fuel_fraction < tables[b]->fuel_fraction ? a : (tables[a]->fuel_fraction < tables[b]->fuel_fraction ? a : b);
-      hi = lo == a ? b : a;
+    const int below = bt_fuel_neighbour(tables, n_tables, f0, 0);
+    const int above = bt_fuel_neighbour(tables, n_tables, f0, 1);
+    int on = -1;
+    for (i = 0; i < n_tables; i++)
+      if (tables[i]->fuel_fraction == f0) on = (int)i;
+    if (on >= 0) {
+      lo = hi = (uint32_t)on;
+      gl = below >= 0 ? (uint32_t)below : lo;
+      gh = above >= 0 ? (uint32_t)above : lo;
+    } else if (below >= 0 && above >= 0) {
+      gl = lo = (uint32_t)below;
+      gh = hi = (uint32_t)above;
+    } else {
+      const int near = below >= 0 ? below : above;
+      int next = bt_fuel_neighbour(tables, n_tables, tables[near]->fuel_fraction, below >= 0 ? 0 : 1);
+      if (next < 0) next = near; /* one table */
+      lo = (uint32_t)(below >= 0 ? next : near);
+      hi = (uint32_t)(below >= 0 ? near : next);
+      gl = lo;
+      gh = hi;
     }
   }
-  if (!on_table) { gl = lo; gh = hi; }
   c->ta = tables[lo];
   c->tb = tables[hi];
   c->ga = tables[gl];
