@@ -122,16 +122,6 @@ PairVec pair_model(const Spacecraft& sc, double fuel, int i, int j, double xi, d
   return pair_vec(solve(sc, st, table_solve()));
 }
 
-// The interaction term D = v(xi, xj) - v(xi, L) - v(L, xj) + v(L, L).
-PairVec interaction(const Spacecraft& sc, double fuel, int i, int j, double xi, double xj, const PairVec& v0) {
-  const double Li = sc.booms[i].parts.length(), Lj = sc.booms[j].parts.length();
-  const PairVec a = pair_model(sc, fuel, i, j, xi, xj), b = pair_model(sc, fuel, i, j, xi, Lj),
-                c = pair_model(sc, fuel, i, j, Li, xj);
-  PairVec d{};
-  for (int q = 0; q < PQ_COUNT; ++q) d[q] = a[q] - b[q] - c[q] + v0[q];
-  return d;
-}
-
 // One-sided difference direction and step at node a: into the larger
 // neighbouring interval (nodes doubled at hardware boundaries have a tiny
 // interval on one side, across which the slope jumps).
@@ -192,19 +182,36 @@ PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOp
   pg.xi_m = boom_knots(sc.booms[i].parts, g, steep_i);
   pg.xj_m = boom_knots(sc.booms[j].parts, g, steep_j);
   const size_t ni = pg.xi_m.size(), nj = pg.xj_m.size();
+  const double Li = sc.booms[i].parts.length(), Lj = sc.booms[j].parts.length();
+  // The interaction term D = v(xi, xj) - v(xi, L) - v(L, xj) + v(L, L) at
+  // each node and its finite-difference neighbours.  The one-boom terms
+  // depend on one coordinate only, so they are solved once per row/column
+  // (index 0: the node, 1: its difference neighbour).
+  std::vector<double> di(ni), hi_(ni), dj(nj), hj_(nj);
+  std::vector<std::array<PairVec, 2>> row(ni), col(nj);
+  for (size_t a = 0; a < ni; ++a) {
+    fd_side(pg.xi_m, a, di[a], hi_[a]);
+    row[a] = {pair_model(sc, fuel, i, j, pg.xi_m[a], Lj), pair_model(sc, fuel, i, j, pg.xi_m[a] + di[a] * hi_[a], Lj)};
+  }
+  for (size_t b = 0; b < nj; ++b) {
+    fd_side(pg.xj_m, b, dj[b], hj_[b]);
+    col[b] = {pair_model(sc, fuel, i, j, Li, pg.xj_m[b]), pair_model(sc, fuel, i, j, Li, pg.xj_m[b] + dj[b] * hj_[b])};
+  }
+  solves += 2 * static_cast<int>(ni + nj);
+  auto interaction = [&](size_t a, int ea, size_t b, int eb) {
+    const PairVec v = pair_model(sc, fuel, i, j, pg.xi_m[a] + ea * di[a] * hi_[a], pg.xj_m[b] + eb * dj[b] * hj_[b]);
+    PairVec d{};
+    for (int q = 0; q < PQ_COUNT; ++q) d[q] = v[q] - row[a][ea][q] - col[b][eb][q] + v0[q];
+    return d;
+  };
   for (auto& d : pg.d) d.assign(4 * ni * nj, 0.0);
   for (size_t a = 0; a < ni; ++a) {
-    double si, hi;
-    fd_side(pg.xi_m, a, si, hi);
+    const double si = di[a], hi = hi_[a];
     for (size_t b = 0; b < nj; ++b) {
-      double sj, hj;
-      fd_side(pg.xj_m, b, sj, hj);
-      const double xi = pg.xi_m[a], xj = pg.xj_m[b];
-      const PairVec d00 = interaction(sc, fuel, i, j, xi, xj, v0);
-      const PairVec d10 = interaction(sc, fuel, i, j, xi + si * hi, xj, v0);
-      const PairVec d01 = interaction(sc, fuel, i, j, xi, xj + sj * hj, v0);
-      const PairVec d11 = interaction(sc, fuel, i, j, xi + si * hi, xj + sj * hj, v0);
-      solves += 12;
+      const double sj = dj[b], hj = hj_[b];
+      const PairVec d00 = interaction(a, 0, b, 0), d10 = interaction(a, 1, b, 0), d01 = interaction(a, 0, b, 1),
+                    d11 = interaction(a, 1, b, 1);
+      solves += 4;
       for (int q = 0; q < PQ_COUNT; ++q) {
         double* c = &pg.d[q][4 * (a * nj + b)];
         c[0] = d00[q];
