@@ -6,13 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <random>
 #include <vector>
 
 #include "boomtab.h"
 #include "cli/bench_lib.hpp"
+#include "cli/table_file.hpp"
 #include "fit/build_table.hpp"
 #include "locate/two_boom.hpp"
 
@@ -36,12 +35,12 @@ volatile double g_sink;
 }  // namespace
 
 void bench_library(const Spacecraft& sc, const std::string& table_path) {
-  std::ifstream in(table_path, std::ios::binary);
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
+  std::vector<unsigned char> bytes;
   bt_table t;
-  const int rc = bt_table_load(&t, bytes.data(), bytes.size());
-  if (rc != BT_OK) {
-    std::printf("library bench: %s: %s\n", table_path.c_str(), bt_strerror(rc));
+  try {
+    load_table_file("library bench", table_path, bytes, &t);
+  } catch (const std::exception& e) {
+    std::printf("%s\n", e.what());
     return;
   }
   const int n = 2000;

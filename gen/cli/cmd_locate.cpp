@@ -10,19 +10,14 @@
 // --two-boom, with a sequence (--after twice) or when no single-boom
 // hypothesis fits; the spacecraft must be the one the tables were made of.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <iterator>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "boomtab.h"
@@ -30,6 +25,7 @@
 #include "cli/table_file.hpp"
 #include "cli/common.hpp"
 #include "cli/locate_tables.hpp"
+#include "locate/monte_carlo.hpp"
 #include "locate/two_boom.hpp"
 #include "locate/validate_pairs.hpp"
 #include "model/solver.hpp"
@@ -111,9 +107,7 @@ double log_single_evidence(const bt_locate_result& r, double prior_no_break) {
   std::vector<double> t{std::log(prior_no_break) - 0.5 * r.chi2_no_break};
   for (uint32_t i = 0; i < r.n_candidates; i++)
     t.push_back(std::log((1 - prior_no_break) / r.n_candidates) + r.candidate[i].log_evidence);
-  double m = *std::max_element(t.begin(), t.end()), s = 0;
-  for (double x : t) s += std::exp(x - m);
-  return m + std::log(s);
+  return log_sum_exp(t);
 }
 
 struct Args {
@@ -137,9 +131,14 @@ void run(const Args& a) {
   o.model_sigma_rad = std::isnan(a.model_sigma_deg) ? budget_sigma(L) : a.model_sigma_deg * kRadPerDeg;
   if (a.after.empty() || a.after.size() > 2) fail("--after: give it once (one event) or twice (a sequence of two)");
   if (!(a.prior_two > 0 && a.prior_two < 1)) fail("--prior-two-boom: must be in (0, 1)");
-  const auto b = vec3(a.before, "--before"), f = vec3(a.after[0], "--after");
+  std::vector<Vector3d> after;
+  for (const auto& s : a.after) {
+    const auto v = vec3(s, "--after");
+    after.emplace_back(v[0], v[1], v[2]);
+  }
+  const auto b = vec3(a.before, "--before");
   bt_locate_result r;
-  const int rc = bt_locate(L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), b.data(), f.data(), &o, &r);
+  const int rc = bt_locate(L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), b.data(), after[0].data(), &o, &r);
   if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) fail(bt_strerror(rc));
   const bool sequence = a.after.size() == 2;
   if (rc == BT_E_LOCATE_NO_FIT && !sequence && !a.two_boom && a.pair.empty())
@@ -152,10 +151,7 @@ void run(const Args& a) {
            " is not the spacecraft of " + a.tables[0] + " (hash differs); pass the one the tables were made from");
     TwoBoomObservation obs;
     obs.before = Vector3d(b[0], b[1], b[2]);
-    for (size_t k = 0; k < a.after.size(); k++) {
-      const auto v = vec3(a.after[k], "--after");
-      obs.after.push_back(Vector3d(v[0], v[1], v[2]));
-    }
+    obs.after = after;
     TwoBoomOptions to;
     to.sigma_rad = o.sigma_rad;
     to.model_sigma_rad = o.model_sigma_rad;
@@ -177,10 +173,7 @@ void run(const Args& a) {
     if (!sequence) {  // two booms against no break / one boom, with the prior
       std::vector<double> le;
       for (const auto& p : pairs) le.push_back(p.log_evidence);
-      const double m = *std::max_element(le.begin(), le.end());
-      double s2 = 0;
-      for (double x : le) s2 += std::exp(x - m);
-      const double l2 = std::log(a.prior_two) + m + std::log(s2 / le.size());
+      const double l2 = std::log(a.prior_two) + log_sum_exp(le) - std::log(static_cast<double>(le.size()));
       const double l1 = std::log(1 - a.prior_two) + log_single_evidence(r, a.prior);
       j["two_boom_probability"] = 1 / (1 + std::exp(l1 - l2));
     }
@@ -235,12 +228,6 @@ struct Trial {
 
 const char* kRegion[5] = {"X < 2 m", "2-56 m", "56 m-preamp end", "thin wire", "sphere"};
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 void validate(const VArgs& a) {
   Loaded L;
   load(L, a.tables);
@@ -253,16 +240,7 @@ void validate(const VArgs& a) {
   fuel_neighbours(L, a.fuel, on, lo, hi);
   std::vector<Trial> trials(a.trials);
   std::vector<int> noise_false(a.noise_trials, -1);
-  std::atomic<int> next{0};
-  const int total = a.trials + a.noise_trials;
-  auto noisy = [&](const Vector3d& m, std::mt19937_64& rng, double out[3]) {
-    std::normal_distribution<double> n(0.0, sig);
-    out[0] = m.x() / m.z() + n(rng);
-    out[1] = m.y() / m.z() + n(rng);
-    out[2] = 1.0;
-  };
-  auto work = [&]() {
-    for (int i; (i = next++) < total;) {
+  parallel_for(a.trials + a.noise_trials, a.threads, [&](int i) {
       std::mt19937_64 rng(a.seed * 1000003ull + static_cast<unsigned long long>(i));
       std::normal_distribution<double> nf(0.0, a.fuel_sigma);
       std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -276,14 +254,13 @@ void validate(const VArgs& a) {
       try {
         const State st0 = intact_state(sc, ftrue);
         const MassProps p0 = solve(sc, st0);
-        double b[3], f[3];
-        noisy(p0.mpa, rng, b);
+        const Vector3d b = noisy_mpa(p0.mpa, rng, sig);
         bt_locate_result r;
         if (i >= a.trials) {
-          noisy(p0.mpa, rng, f);
-          const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b, f, &o, &r);
+          const Vector3d f = noisy_mpa(p0.mpa, rng, sig);
+          const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b.data(), f.data(), &o, &r);
           noise_false[i - a.trials] = (rc == BT_OK || rc == BT_E_LOCATE_NO_FIT) && r.no_break_probability < 0.5;
-          continue;
+          return;
         }
         Trial& t = trials[i];
         t.region = i % 5;
@@ -294,9 +271,9 @@ void validate(const VArgs& a) {
         st.booms[t.boom].fraction = t.x / Lb;
         st.booms[t.boom].mode = t.mode ? BoomMode::Undeployed : BoomMode::Severed;
         const MassProps p1 = solve(sc, st);
-        noisy(p1.mpa, rng, f);
-        const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b, f, &o, &r);
-        if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) continue;
+        const Vector3d f = noisy_mpa(p1.mpa, rng, sig);
+        const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b.data(), f.data(), &o, &r);
+        if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) return;
         t.ok = true;
         double pb[BT_MAX_BOOMS] = {0};
         for (uint32_t c = 0; c < r.n_candidates; c++) pb[r.candidate[c].boom] += r.candidate[c].probability;
@@ -321,11 +298,7 @@ void validate(const VArgs& a) {
             t.crb_nofuel);
       } catch (const std::exception&) {
       }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < std::max(1, a.threads); k++) pool.emplace_back(work);
-  for (auto& th : pool) th.join();
+  });
 
   std::printf("validate-locate: %d break trials (stratified over 5 regions, 4 booms, 2 modes), %d pure-noise trials\n",
               a.trials, a.noise_trials);
@@ -433,7 +406,7 @@ void add_locate(CLI::App& app) {
     sub->add_option("--sigma-deg", a->sigma_deg, "MPA 1-sigma per axis, deg")->capture_default_str();
     sub->add_option("--seed", a->seed, "random seed")->capture_default_str();
     sub->callback([a] {
-      if (a->tables.empty()) a->tables = shipped_tables();
+      if (a->tables.empty()) a->tables = fuel_table_paths("tables", default_spacecraft().name);
       validate(*a);
     });
   }

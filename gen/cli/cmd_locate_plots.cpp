@@ -26,6 +26,8 @@
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #include "cli/locate_tables.hpp"
+#include "cli/table_file.hpp"
+#include "locate/monte_carlo.hpp"
 #include "locate/two_boom.hpp"
 #include "model/solver.hpp"
 
@@ -39,11 +41,6 @@ struct Setup {
   double fuel = 0.3, fuel_sigma = 0.01, sigma = 0.001 * kRad;
   unsigned seed = 7;
 };
-
-Vector3d noisy(const Vector3d& m, std::mt19937_64& rng, double sigma) {
-  std::normal_distribution<double> n(0.0, sigma);
-  return Vector3d(m.x() / m.z() + n(rng), m.y() / m.z() + n(rng), 1.0);
-}
 
 bt_locate_options lib_options(const Setup& s, const Loaded& L) {
   bt_locate_options o;
@@ -70,9 +67,9 @@ void likelihood_csv(const Setup& s, const Loaded& L, const std::string& path) {
   std::mt19937_64 rng(s.seed);
   for (double xt : xs) {
     State st = intact_state(s.sc, s.fuel);
-    const Vector3d b = noisy(solve(s.sc, st).mpa, rng, s.sigma);
+    const Vector3d b = noisy_mpa(solve(s.sc, st).mpa, rng, s.sigma);
     st.booms[0].fraction = xt / Lb;
-    const Vector3d a = noisy(solve(s.sc, st).mpa, rng, s.sigma);
+    const Vector3d a = noisy_mpa(solve(s.sc, st).mpa, rng, s.sigma);
     const bool end = xt > 56.5;
     const int n = 3000;
     std::vector<double> x(n + 1), fs(n + 1), fu(n + 1);
@@ -180,11 +177,11 @@ void pairs_csv(const Setup& s, const std::string& dir) {
   auto observe = [&](const PairHypothesis& h, bool seq) {
     State st = intact_state(s.sc, s.fuel);
     TwoBoomObservation obs;
-    obs.before = noisy(solve(s.sc, st).mpa, rng, s.sigma);
+    obs.before = noisy_mpa(solve(s.sc, st).mpa, rng, s.sigma);
     st.booms[h.first].fraction = xi / s.sc.booms[h.first].parts.length();
-    if (seq) obs.after.push_back(noisy(solve(s.sc, st).mpa, rng, s.sigma));
+    if (seq) obs.after.push_back(noisy_mpa(solve(s.sc, st).mpa, rng, s.sigma));
     st.booms[h.second].fraction = xj / s.sc.booms[h.second].parts.length();
-    obs.after.push_back(noisy(solve(s.sc, st).mpa, rng, s.sigma));
+    obs.after.push_back(noisy_mpa(solve(s.sc, st).mpa, rng, s.sigma));
     return obs;
   };
   const TwoBoomObservation o1 = observe(opp, false), o2 = observe(opp, true), o3 = observe(adj, false);
@@ -283,8 +280,8 @@ void add_locate_plots(CLI::App& app) {
   sub->add_option("--table", *tables, "tables (default: the shipped tables/mms-like-f*.btab)");
   sub->callback([dir, tables] {
     Loaded L;
-    load(L, tables->empty() ? shipped_tables() : *tables);
     const Setup s;
+    load(L, tables->empty() ? fuel_table_paths("tables", s.sc.name) : *tables);
     likelihood_csv(s, L, *dir + "/locate_likelihood.csv");
     width_csv(s, L, *dir + "/locate_width.csv");
     mode_csv(s, L, *dir + "/locate_mode.csv");

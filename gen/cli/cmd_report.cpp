@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <iterator>
 
 #include "boomtab.h"
 #include "cli/common.hpp"
 #include "cli/commands.hpp"
+#include "cli/table_file.hpp"
 #include "fit/calibrate.hpp"
 #include "fit/sweep.hpp"
 
@@ -80,16 +80,15 @@ void sweep_section(const Spacecraft& sc) {
 void tables_section(const std::string& dir, const Spacecraft& sc) {
   std::printf("Tables in %s (loaded and checked by the C library)\n", dir.c_str());
   int n = 0;
-  for (int i = 1; i <= 10; ++i) {
-    char name[256];
-    std::snprintf(name, sizeof name, "%s/%s-f%.2f.btab", dir.c_str(), sc.name.c_str(), i / 10.0);
-    std::ifstream f(name, std::ios::binary);
-    if (!f) continue;
-    const std::vector<unsigned char> b((std::istreambuf_iterator<char>(f)), {});
+  for (const std::string& path : fuel_table_paths(dir, sc.name)) {
+    if (!std::ifstream(path)) continue;  // not generated: listed as none below
+    const char* name = path.c_str();
+    std::vector<unsigned char> b;
     bt_table t;
-    const int rc = bt_table_load(&t, b.data(), b.size());
-    if (rc != BT_OK) {
-      std::printf("  %s: %s\n", name, bt_strerror(rc));
+    try {
+      load_table_file("report", path, b, &t);
+    } catch (const std::exception& e) {
+      std::printf("  %s\n", e.what());
       continue;
     }
     ++n;

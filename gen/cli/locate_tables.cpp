@@ -16,16 +16,6 @@ void load(Loaded& L, const std::vector<std::string>& files) {
   for (auto& t : L.t) L.ptr.push_back(&t);
 }
 
-std::vector<std::string> shipped_tables() {
-  std::vector<std::string> v;
-  for (int k = 1; k <= 10; k++) {
-    char name[64];
-    std::snprintf(name, sizeof name, "tables/mms-like-f%.2f.btab", k / 10.0);
-    v.push_back(name);
-  }
-  return v;
-}
-
 double budget_sigma(const Loaded& L) {
   double m = 0;
   for (const auto& t : L.t) m = std::max(m, t.budget.tilt_deg);

@@ -17,9 +17,6 @@ struct Loaded {  // table bytes and views; views point into the bytes
 
 void load(Loaded& L, const std::vector<std::string>& files);
 
-// The ten shipped tables tables/mms-like-f0.10 .. f1.00.btab.
-std::vector<std::string> shipped_tables();
-
 // Largest fit budget (tilt) of the tables, rad.
 double budget_sigma(const Loaded& L);
 

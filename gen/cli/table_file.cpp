@@ -1,5 +1,7 @@
 #include "cli/table_file.hpp"
 
+#include "fit/build_table.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -18,6 +20,12 @@ void load_table_file(const std::string& cmd, const std::string& path, std::vecto
   if (bytes.empty()) fail("empty file, not a table");
   const int rc = bt_table_load(t, bytes.data(), bytes.size());
   if (rc != BT_OK) fail(std::string(bt_strerror(rc)) + " (at byte " + std::to_string(t->fail_offset) + ")");
+}
+
+std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name) {
+  std::vector<std::string> v;
+  for (int k = 1; k <= 10; k++) v.push_back(dir + "/" + table_stem(name, k / 10.0) + ".btab");
+  return v;
 }
 
 std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field) {

@@ -14,6 +14,11 @@ namespace boomtab::cli {
 void load_table_file(const std::string& cmd, const std::string& path, std::vector<unsigned char>& bytes,
                      bt_table* t);
 
+// The tables `make tables` writes for spacecraft `name` into `dir`, one per
+// fuel fill fraction 0.1, 0.2, ..., 1.0 (named by fit/build_table's
+// table_stem), in ascending fuel; the files need not exist.
+std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name);
+
 // "x,y,z" -> three finite numbers; throws "<cmd>: <field>: ...".
 std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field);
 

@@ -4,10 +4,11 @@
 // traced as a profile curve.
 #include "locate/two_boom.hpp"
 
+#include "locate/monte_carlo.hpp"
+
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -102,15 +103,6 @@ double golden(F f, double a, double b, double& fmin) {
   return f1 < f2 ? x1 : x2;
 }
 
-double log_sum_exp(const std::vector<double>& v) {
-  double m = -kInf;
-  for (double x : v) m = std::max(m, x);
-  if (!std::isfinite(m)) return m;
-  double s = 0;
-  for (double x : v) s += std::exp(x - m);
-  return m + std::log(s);
-}
-
 void fisher_summary(PairResult& r, double dchi2, double li, double lj) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(r.fisher);
   r.eigenvalues = es.eigenvalues();
@@ -137,6 +129,15 @@ void fisher_summary(PairResult& r, double dchi2, double li, double lj) {
 }
 
 }  // namespace
+
+double log_sum_exp(const std::vector<double>& v) {
+  double m = -kInf;
+  for (double x : v) m = std::max(m, x);
+  if (!std::isfinite(m)) return m;
+  double s = 0;
+  for (double x : v) s += std::exp(x - m);
+  return m + std::log(s);
+}
 
 std::vector<PairHypothesis> pair_hypotheses(int n_booms, bool sequence, int only_i, int only_j) {
   std::vector<PairHypothesis> hs;
@@ -186,28 +187,25 @@ PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& o
   len_[1] = sc.booms[h.second].parts.length();
   fuel_lo_ = std::max(0.0, opt.fuel - opt.fuel_step);
   fuel_hi_ = std::min(1.0, opt.fuel + opt.fuel_step);
-  auto intact = [&](double f) {
-    const MassProps p = solve(sc, intact_state(sc, f));
-    return Eigen::Vector2d(p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z());
-  };
-  t0_mid_ = intact(opt.fuel);
-  t0_lo_ = intact(fuel_lo_);
-  t0_hi_ = intact(fuel_hi_);
+  t0_mid_ = model_tilt(intact_state(sc, opt.fuel));
+  t0_lo_ = model_tilt(intact_state(sc, fuel_lo_));
+  t0_hi_ = model_tilt(intact_state(sc, fuel_hi_));
+}
+
+Eigen::Vector2d PairLikelihood::model_tilt(const State& st) const {
+  SolveOptions so;
+  so.tol_rad = 1e-11;  // below the noise by 1e-6: smooth enough for differences
+  const MassProps p = solve(*sc_, st, so);
+  return Eigen::Vector2d(p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z());
 }
 
 Eigen::VectorXd PairLikelihood::tilts(double xi, double xj, double fuel) const {
-  SolveOptions so;
-  so.tol_rad = 1e-11;  // below the noise by 1e-6: smooth enough for differences
   State st = intact_state(*sc_, fuel);
-  auto tilt = [&](const State& s) {
-    const MassProps p = solve(*sc_, s, so);
-    return Eigen::Vector2d(p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z());
-  };
   st.booms[h_.first] = {std::clamp(xi / len_[0], 0.0, 1.0), h_.mode_first};
   Eigen::VectorXd t(s_.size());
-  if (s_.size() == 4) t.head<2>() = tilt(st);
+  if (s_.size() == 4) t.head<2>() = model_tilt(st);
   st.booms[h_.second] = {std::clamp(xj / len_[1], 0.0, 1.0), h_.mode_second};
-  t.tail<2>() = tilt(st);
+  t.tail<2>() = model_tilt(st);
   return t;
 }
 
@@ -336,8 +334,12 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
   const int ua = r.curve_along_first ? 0 : 1;
   const std::vector<double>& ug = ua == 0 ? gi : gj;
   const std::vector<double>& ws = ua == 0 ? gj : gi;
-  std::vector<CurvePoint> prof;
-  std::vector<double> wfisher;
+  struct Slice {
+    CurvePoint p;
+    double fisher_w;  // Fisher information across the valley (the w axis)
+  };
+  std::vector<Slice> prof;
+  auto ucoord = [&](const CurvePoint& p) { return ua == 0 ? p.xi : p.xj; };
   auto slice = [&](double u, int node) {
     auto fw = [&](double w) { return ua == 0 ? f(u, w) : f(w, u); };
     size_t kb = 0;
@@ -353,19 +355,20 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
     const double wb = fm < fb ? w : ws[kb];
     p.xi = ua == 0 ? u : wb;
     p.xj = ua == 0 ? wb : u;
-    Eigen::VectorXd d, g;
-    if (!like.predict(p.xi, p.xj, d, &g)) return;
-    const Eigen::VectorXd jw = like.jacobian(p.xi, p.xj).col(1 - ua);
-    prof.push_back(p);
-    wfisher.push_back(jw.dot(Eigen::LLT<Eigen::MatrixXd>(like.covariance(g)).solve(jw)));
+    prof.push_back({p, like.fisher(p.xi, p.xj)(1 - ua, 1 - ua)});
+  };
+  auto lowest = [&]() {
+    double fmin = r.neg2ll_min;
+    for (const auto& s : prof) fmin = std::min(fmin, s.p.neg2ll);
+    return fmin;
   };
   auto span = [&]() {
-    double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf}, fmin = r.neg2ll_min;
-    for (const auto& p : prof) fmin = std::min(fmin, p.neg2ll);
-    for (const auto& p : prof)
-      if (p.neg2ll <= fmin + opt.dchi2) {
-        lo[0] = std::min(lo[0], p.xi); hi[0] = std::max(hi[0], p.xi);
-        lo[1] = std::min(lo[1], p.xj); hi[1] = std::max(hi[1], p.xj);
+    double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};
+    const double fmin = lowest();
+    for (const auto& s : prof)
+      if (s.p.neg2ll <= fmin + opt.dchi2) {
+        lo[0] = std::min(lo[0], s.p.xi); hi[0] = std::max(hi[0], s.p.xi);
+        lo[1] = std::min(lo[1], s.p.xj); hi[1] = std::max(hi[1], s.p.xj);
       }
     return std::max(hi[0] - lo[0], hi[1] - lo[1]);
   };
@@ -373,17 +376,13 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
   if (span() > 2 * reach || !(r.rank == 2 && r.weak_extent_m <= reach))
     for (size_t k = 0; k + 1 < ug.size(); ++k)
       for (int m = 1; m < opt.curve_refine; ++m) slice(ug[k] + (ug[k + 1] - ug[k]) * m / opt.curve_refine, -1);
-  std::vector<size_t> order(prof.size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-  auto ucoord = [&](const CurvePoint& p) { return ua == 0 ? p.xi : p.xj; };
-  std::sort(order.begin(), order.end(), [&](size_t a2, size_t b2) { return ucoord(prof[a2]) < ucoord(prof[b2]); });
+  std::sort(prof.begin(), prof.end(), [&](const Slice& a2, const Slice& b2) { return ucoord(a2.p) < ucoord(b2.p); });
 
-  double fmin = r.neg2ll_min;
-  for (const auto& p : prof) fmin = std::min(fmin, p.neg2ll);
-  if (fmin < r.neg2ll_min) {  // the profile found a lower point than the starts
-    const auto it = std::min_element(prof.begin(), prof.end(), [](auto& p, auto& q) { return p.neg2ll < q.neg2ll; });
-    PairSolution s{Vector2d(it->xi, it->xj), it->neg2ll, 0};
-    like.neg2ll(it->xi, it->xj, &s.chi2);
+  if (lowest() < r.neg2ll_min) {  // the profile found a lower point than the starts
+    const auto it = std::min_element(prof.begin(), prof.end(),
+                                     [](const Slice& p, const Slice& q) { return p.p.neg2ll < q.p.neg2ll; });
+    PairSolution s{Vector2d(it->p.xi, it->p.xj), it->p.neg2ll, 0};
+    like.neg2ll(it->p.xi, it->p.xj, &s.chi2);
     r.solutions.insert(r.solutions.begin(), s);
     set_best(s);
   }
@@ -399,18 +398,18 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
     r.log_evidence = log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
   } else {  // integrate the slices' Laplace terms along u (trapezoid)
     std::vector<double> terms;
-    for (size_t n = 0; n < order.size(); ++n) {
-      const size_t k = order[n];
-      const double du_l = n > 0 ? ucoord(prof[k]) - ucoord(prof[order[n - 1]]) : 0.0;
-      const double du_r = n + 1 < order.size() ? ucoord(prof[order[n + 1]]) - ucoord(prof[k]) : 0.0;
+    for (size_t k = 0; k < prof.size(); ++k) {
+      const double du_l = k > 0 ? ucoord(prof[k].p) - ucoord(prof[k - 1].p) : 0.0;
+      const double du_r = k + 1 < prof.size() ? ucoord(prof[k + 1].p) - ucoord(prof[k].p) : 0.0;
       const double width = 0.5 * (du_l + du_r);
-      const double sl = wfisher[k] > 0 ? 0.5 * std::log(kTwoPi / wfisher[k]) : std::log(ws.back() - ws.front());
-      if (width > 0) terms.push_back(-0.5 * prof[k].neg2ll + sl + std::log(width));
+      const double fw = prof[k].fisher_w;
+      const double sl = fw > 0 ? 0.5 * std::log(kTwoPi / fw) : std::log(ws.back() - ws.front());
+      if (width > 0) terms.push_back(-0.5 * prof[k].p.neg2ll + sl + std::log(width));
     }
     r.log_evidence = log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
   }
-  for (size_t k : order)
-    if (prof[k].neg2ll <= r.neg2ll_min + opt.dchi2) r.curve.push_back(prof[k]);
+  for (const auto& sl : prof)
+    if (sl.p.neg2ll <= r.neg2ll_min + opt.dchi2) r.curve.push_back(sl.p);
   // keep the minima inside the 3-sigma set only
   r.solutions.erase(std::remove_if(r.solutions.begin(), r.solutions.end(),
                                    [&](const PairSolution& s) { return s.neg2ll > r.neg2ll_min + opt.dchi2; }),
@@ -424,22 +423,15 @@ std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservat
   require(!hyps.empty(), "no pair hypotheses");
   std::vector<PairResult> out(hyps.size());
   std::vector<std::string> errors(hyps.size());
-  std::atomic<size_t> next{0};
-  auto work = [&]() {
-    for (size_t k; (k = next++) < hyps.size();) {
-      try {
-        out[k] = locate_pair(sc, obs, opt, hyps[k]);
-      } catch (const std::exception& e) {
-        errors[k] = e.what();
-      }
-    }
-  };
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const size_t nt = std::min<size_t>(hyps.size(), opt.threads > 0 ? opt.threads : std::min(hw, 8u));
-  std::vector<std::thread> pool;
-  for (size_t k = 1; k < nt; ++k) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  const int n = static_cast<int>(hyps.size());
+  parallel_for(n, std::min(n, opt.threads > 0 ? opt.threads : static_cast<int>(std::min(hw, 8u))), [&](int k) {
+    try {
+      out[k] = locate_pair(sc, obs, opt, hyps[k]);
+    } catch (const std::exception& e) {
+      errors[k] = e.what();
+    }
+  });
   for (const auto& e : errors)
     if (!e.empty()) throw InputError(e);
   std::vector<double> le;

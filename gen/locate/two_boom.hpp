@@ -100,6 +100,7 @@ class PairLikelihood {
   Eigen::Matrix2d fisher(double xi, double xj) const;
 
  private:
+  Eigen::Vector2d model_tilt(const State& st) const;  // full model, one tolerance for every solve
   Eigen::VectorXd tilts(double xi, double xj, double fuel) const;
   const Spacecraft* sc_;
   TwoBoomOptions opt_;
@@ -111,6 +112,10 @@ class PairLikelihood {
   double fuel_lo_ = 0, fuel_hi_ = 0;
   Eigen::Vector2d t0_lo_, t0_mid_, t0_hi_;  // intact tilts at the three fuels
 };
+
+// ln sum exp(v), without overflow; -inf for an empty v.  Evidences of
+// hypotheses are combined with it (here and in `boomtab locate`).
+double log_sum_exp(const std::vector<double>& v);
 
 // The tilt (m_x/m_z, m_y/m_z) of an MPA; throws InputError if m_z <= 0.
 Eigen::Vector2d ocs_tilt(const Vector3d& m, const char* what);

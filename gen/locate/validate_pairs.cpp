@@ -1,13 +1,13 @@
 // Two-boom Monte-Carlo (validate_pairs.hpp).
 #include "locate/validate_pairs.hpp"
 
+#include "locate/monte_carlo.hpp"
+
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <thread>
 
 namespace boomtab {
 namespace {
@@ -17,12 +17,6 @@ struct PairTrial {
   bool ok = false, identifiable = false, covered = false, flat = false;
   double error = 0, sigma = 0, curve_distance = 0, seconds = 0;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 const char* kClass[4] = {"adjacent, one obs", "opposite, one obs", "adjacent, sequence", "opposite, sequence"};
 
@@ -43,7 +37,7 @@ bool draw_trial(const Spacecraft& sc, const MassProps& p_nom, const PairValidati
   d.sequence = d.cls >= 2;
   std::mt19937_64 rng(opt.seed * 1000003ull + static_cast<unsigned long long>(t));
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> nf(0.0, opt.fuel_sigma), nm(0.0, opt.sigma_rad);
+  std::normal_distribution<double> nf(0.0, opt.fuel_sigma);
   PairHypothesis& h = d.h;
   h.first = static_cast<int>(u(rng) * nb) % nb;
   std::vector<int> partners;
@@ -61,7 +55,7 @@ bool draw_trial(const Spacecraft& sc, const MassProps& p_nom, const PairValidati
   };
   d.flat = flat(h.first, d.xi) || flat(h.second, d.xj);
   const double ftrue = std::clamp(opt.fuel + nf(rng), 0.0, 1.0);
-  auto noisy = [&](const Vector3d& m) { return Vector3d(m.x() / m.z() + nm(rng), m.y() / m.z() + nm(rng), 1.0); };
+  auto noisy = [&](const Vector3d& m) { return noisy_mpa(m, rng, opt.sigma_rad); };
   State st = intact_state(sc, ftrue);
   d.obs.before = noisy(solve(sc, st).mpa);
   st.booms[h.first] = {d.xi / sc.booms[h.first].parts.length(), h.mode_first};
@@ -75,23 +69,12 @@ bool draw_trial(const Spacecraft& sc, const MassProps& p_nom, const PairValidati
   return true;
 }
 
-template <class F>
-void parallel(int n, int threads, F f) {
-  std::atomic<int> next{0};
-  auto work = [&]() {
-    for (int t; (t = next++) < n;) f(t);
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < std::max(1, threads); ++k) pool.emplace_back(work);
-  for (auto& th : pool) th.join();
-}
-
 }  // namespace
 
 std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValidationOptions& opt) {
   const MassProps p_nom = solve(sc, intact_state(sc, opt.fuel));
   std::vector<PairTrial> trials(std::max(opt.trials, 0));
-  parallel(opt.trials, opt.threads, [&](int t) {
+  parallel_for(opt.trials, opt.threads, [&](int t) {
       PairTrial& tr = trials[t];
       Draw d;
       try {
@@ -150,7 +133,7 @@ std::vector<PairSearchStats> validate_pair_search(const Spacecraft& sc, const Pa
   const MassProps p_nom = solve(sc, intact_state(sc, opt.fuel));
   struct R { int cls = -1; bool right = false; double p_true = 0; };
   std::vector<R> res(std::max(opt.search_trials, 0));
-  parallel(opt.search_trials, opt.threads, [&](int t) {
+  parallel_for(opt.search_trials, opt.threads, [&](int t) {
     Draw d;
     try {
       if (!draw_trial(sc, p_nom, opt, t, d)) return;
