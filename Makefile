@@ -3,87 +3,70 @@
 #   make test   # runs every test
 # Everything is built into build/; nothing outside the tree is touched except
 # by `make deps` (Debian packages) and `make install`.
+#
+# Layers (docs/architecture.md): the C library (lib/, include/) stands on its
+# own; the generator (gen/) is one static library per layer, built so that a
+# layer sees only the headers of the layers below it (a backwards #include
+# does not compile: `make check-layers`) and linked in one direction only.
 
 SHELL    := /bin/bash
 BUILD    := build
 CC       ?= cc
 CXX      ?= g++
-# The C library: strict C99, no extensions, warnings are errors.
-LIB_CFLAGS := -std=c99 -pedantic -Wall -Wextra -Werror -Wshadow -Wconversion \
-              -Wno-sign-conversion -O2 -Iinclude
+CFLAGS   ?= -O2
+CXXFLAGS ?= -O2 -g
+# The C library: strict C99, no extensions, warnings are errors.  User
+# CFLAGS come first, so they can add (optimisation, debug information) but
+# not take away: the rules below come after them and win.
+LIB_STRICT := -std=c99 -pedantic -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion
+LIB_CFLAGS := $(CFLAGS) $(LIB_STRICT) -Iinclude
 SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
-CXXFLAGS   ?= -O2 -g
-GEN_CXXFLAGS := -std=c++17 -Wall -Wextra -Igen -Iinclude -I$(BUILD)/gen \
-                $(shell pkg-config --cflags eigen3 2>/dev/null)
-# Eigen with LAPACKE only where larger dense problems are solved (fit
-# Jacobians, covariance); fixed 3x3 work stays on Eigen's own kernels.
-LAPACKE_DIRS := gen/fit gen/diagnose
+GEN_CXXFLAGS := -std=c++17 -Wall -Wextra $(shell pkg-config --cflags eigen3 2>/dev/null)
 GEN_LIBS   := -lceres -lglog -lgflags -llapacke -llapack -lblas -lpthread -lm
 CMOCKA     := $(shell pkg-config --cflags --libs cmocka 2>/dev/null || echo -lcmocka)
+# Test programs (not flight code): strict C99 too, without -Wconversion.
+TEST_CFLAGS := -std=c99 -Wall -Wextra -Werror -Iinclude -Itests
 
 # Debian packages the project needs (build, tests, plots, checks).
 DEB_PKGS := g++ gcc clang make pkg-config libeigen3-dev liblapacke-dev libopenblas-dev \
             libceres-dev libcmocka-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
             libgsl-dev cppcheck valgrind libclang-rt-14-dev jq
 
-LIB_SRC  := $(wildcard lib/*.c)
-LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
-SAN_OBJ  := $(LIB_SRC:%.c=$(BUILD)/san/%.o)
-LIB_A    := $(BUILD)/libboomtab.a
-SAN_A    := $(BUILD)/san/libboomtab.a
-
-GEN_SRC  := $(wildcard gen/*/*.cpp)
-GEN_OBJ  := $(GEN_SRC:%.cpp=$(BUILD)/%.o)
-GEN_MAIN := $(BUILD)/gen/cli/main.o
-GEN_CORE := $(filter-out $(GEN_MAIN),$(GEN_OBJ))
-BOOMTAB  := $(BUILD)/boomtab
-
-TEST_LIB_SRC := $(wildcard tests/lib/test_*.c)
-TEST_LIB_BIN := $(TEST_LIB_SRC:tests/lib/%.c=$(BUILD)/tests/lib/%)
-TEST_GEN_SRC := $(wildcard tests/gen/test_*.cpp)
-TEST_GEN_BIN := $(TEST_GEN_SRC:tests/gen/%.cpp=$(BUILD)/tests/gen/%)
-
-DEFAULT_SC := tables/mms-like.json
-FUELS    := 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1.0
-
 .PHONY: all deps lib gen tests test demo bench plots tables clean calibrate \
-        check-lib-heap
+        check-lib-heap check-layers FORCE
 .DELETE_ON_ERROR:
 
 all: lib gen tests
 
 # ---------------------------------------------------------------- packages
 # Installs exactly the missing packages: one `apt-get update`, then one
-# `apt-get install -y`. Uses sudo when not root.
+# `apt-get install -y` (mk/deps.sh; sudo when not root).
 deps:
-	@missing=""; for p in $(DEB_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
-	  echo "deps: installing$$missing"; \
-	  $$SUDO apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing >/dev/null || exit 1; \
-	else echo "deps: all $(words $(DEB_PKGS)) packages present"; fi
+	@bash mk/deps.sh deps $(DEB_PKGS)
 
 # ---------------------------------------------------------------- C library
+# One pattern rule per build variant of the library: $(call lib_variant,
+# NAME, DIR, COMPILER, FLAGS) defines NAME_OBJ and NAME_A (DIR/libboomtab.a)
+# and the rule DIR/lib/%.o: lib/%.c.  Variants: production (here), ASan/UBSan
+# (here), PIC (mk/install.mk), valgrind (mk/quality.mk), Cortex-M4 and
+# PowerPC (mk/target.mk), coverage (mk/quality.mk).  Header dependencies
+# come from the compiler (-MMD).
+LIB_SRC := $(wildcard lib/*.c)
+define lib_variant
+$(1)_OBJ := $$(LIB_SRC:lib/%.c=$(2)/lib/%.o)
+$(1)_A   := $(2)/libboomtab.a
+$(2)/lib/%.o: lib/%.c
+	@mkdir -p $$(@D)
+	$(3) $(4) -MMD -MP -c $$< -o $$@
+$$($(1)_A): $$($(1)_OBJ)
+	rm -f $$@ && $(or $(5),ar) rcs $$@ $$^
+-include $$($(1)_OBJ:.o=.d)
+endef
+
+$(eval $(call lib_variant,LIB,$(BUILD),$$(CC),$$(LIB_CFLAGS) -fstack-usage))
+$(eval $(call lib_variant,SAN,$(BUILD)/san,$$(CC),$$(LIB_CFLAGS) $$(SAN_FLAGS)))
+
 lib: $(LIB_A)
-
-$(BUILD)/lib/%.o: lib/%.c $(wildcard include/*.h lib/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(LIB_CFLAGS) -fstack-usage -c $< -o $@
-
-$(BUILD)/san/lib/%.o: lib/%.c $(wildcard include/*.h lib/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(LIB_CFLAGS) $(SAN_FLAGS) -c $< -o $@
-
-$(LIB_A): $(LIB_OBJ)
-	@mkdir -p $(@D)
-	rm -f $@ && ar rcs $@ $^
-
-$(SAN_A): $(SAN_OBJ)
-	@mkdir -p $(@D)
-	rm -f $@ && ar rcs $@ $^
 
 # The archive must not reference the heap allocator.
 check-lib-heap: $(LIB_A)
@@ -92,55 +75,104 @@ check-lib-heap: $(LIB_A)
 	else echo "check-lib-heap: no heap allocator in $(LIB_A)"; fi
 
 # ---------------------------------------------------------------- generator
-gen: $(BOOMTAB)
+# Each layer, bottom first, with the layers it may use.  The data flow is
+# spacecraft.json -> model -> tables (fits, table bytes) -> C library; the
+# studies that read tables (locate) sit above the tables, and cli above all.
+GEN_LAYERS := io model calibrate tables locate diagnose cli
+USES_io        :=
+USES_model     := io
+USES_calibrate := model io
+USES_tables    := model io
+USES_locate    := tables model io
+USES_diagnose  := model io
+USES_cli       := locate diagnose calibrate tables model io
+# Layers that may include the C library's header (they read or write table bytes).
+USES_LIBRARY   := tables locate cli
+# Eigen with LAPACKE only where larger dense problems are solved (fit
+# Jacobians, covariance); fixed 3x3 work stays on Eigen's own kernels.
+FLAGS_calibrate := -DEIGEN_USE_LAPACKE
+FLAGS_tables    := -DEIGEN_USE_LAPACKE
+FLAGS_diagnose  := -DEIGEN_USE_LAPACKE
+# The shipped default spacecraft is compiled into the tool (model/spacecraft.cpp).
+FLAGS_model     := -I$(BUILD)/gen
 
-# The shipped default spacecraft is compiled into the tool.
-$(BUILD)/gen/default_spacecraft.inc: $(DEFAULT_SC)
+# $(call gen_layer,L): L's include view $(BUILD)/inc/L (a link to each layer
+# it may see, and to boomtab.h if it may use the library), its objects and
+# its archive $(BUILD)/gen/libbt_L.a.  The view is rewritten only when the
+# layer's uses change, and objects wait for it without depending on it.
+define gen_layer
+$(1)_SRC  := $$(wildcard gen/$(1)/*.cpp)
+$(1)_OBJ  := $$($(1)_SRC:%.cpp=$(BUILD)/%.o)
+$(1)_A    := $(BUILD)/gen/libbt_$(1).a
+$(1)_VIEW := $(1) $$(USES_$(1)) $$(if $$(filter $(1),$$(USES_LIBRARY)),boomtab.h)
+$(BUILD)/inc/$(1)/.view: FORCE
+	@bash mk/layer-view.sh $$(@D) $(CURDIR) $$($(1)_VIEW)
+$(BUILD)/gen/$(1)/%.o: gen/$(1)/%.cpp | $(BUILD)/inc/$(1)/.view
+	@mkdir -p $$(@D)
+	$$(CXX) $$(CXXFLAGS) $$(GEN_CXXFLAGS) -I$(BUILD)/inc/$(1) $$(FLAGS_$(1)) -MMD -MP -c $$< -o $$@
+$$($(1)_A): $$($(1)_OBJ)
+	rm -f $$@ && ar rcs $$@ $$^
+-include $$($(1)_OBJ:.o=.d)
+endef
+$(foreach L,$(GEN_LAYERS),$(eval $(call gen_layer,$(L))))
+
+$(BUILD)/gen/default_spacecraft.inc: tables/mms-like.json
 	@mkdir -p $(@D)
 	{ printf 'R"json('; cat $<; printf ')json"\n'; } > $@
-
 $(BUILD)/gen/model/spacecraft.o: $(BUILD)/gen/default_spacecraft.inc
 
-# Header dependencies come from the compiler (-MMD): Eigen and Ceres make
-# every translation unit slow, so a header edit rebuilds only its users.
-$(BUILD)/gen/%.o: gen/%.cpp
-	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) -MMD -MP $(if $(filter $(LAPACKE_DIRS),$(patsubst %/,%,$(dir $<))),-DEIGEN_USE_LAPACKE) -c $< -o $@
+# Archives top layer first: a reference from a lower layer to a higher one
+# cannot be resolved, so it fails to link as well as to compile.
+GEN_ARCHIVES := $(foreach L,$(GEN_LAYERS),$($(L)_A))
+GEN_LINK     := $(foreach L,cli diagnose locate tables calibrate model io,$($(L)_A))
+BOOMTAB      := $(BUILD)/boomtab
 
--include $(GEN_OBJ:.o=.d)
+gen: $(BOOMTAB)
 
-$(BOOMTAB): $(GEN_OBJ) $(LIB_A)
-	$(CXX) $(CXXFLAGS) -o $@ $(GEN_OBJ) $(LIB_A) $(GEN_LIBS)
+$(BOOMTAB): $(GEN_ARCHIVES) $(LIB_A)
+	$(CXX) $(CXXFLAGS) -o $@ $(GEN_LINK) $(LIB_A) $(GEN_LIBS)
+
+# Every layer against every layer it may not use: including one of its
+# headers must fail to compile (mk/check-layers.sh).
+check-layers: $(foreach L,$(GEN_LAYERS),$(BUILD)/inc/$(L)/.view)
+	@bash mk/check-layers.sh "$(CXX) $(GEN_CXXFLAGS)" $(BUILD)/inc "$(GEN_LAYERS)"
 
 # ---------------------------------------------------------------- tests
+# Generator tests see and link every layer but cli; library tests link the
+# sanitized archive.
+TEST_LIB_SRC := $(wildcard tests/lib/test_*.c)
+TEST_LIB_BIN := $(TEST_LIB_SRC:tests/lib/%.c=$(BUILD)/tests/lib/%)
+TEST_GEN_SRC := $(wildcard tests/gen/test_*.cpp)
+TEST_GEN_BIN := $(TEST_GEN_SRC:tests/gen/%.cpp=$(BUILD)/tests/gen/%)
+USES_tests   := diagnose locate calibrate tables model io
+TEST_GEN_LINK := $(foreach L,$(USES_tests),$($(L)_A))
+
 tests: $(TEST_LIB_BIN) $(TEST_GEN_BIN)
 
-$(BUILD)/tests/lib/%: tests/lib/%.c $(SAN_A) $(wildcard tests/*.h tests/lib/*.h)
-	@mkdir -p $(@D)
-	$(CC) -std=c99 -Wall -Wextra -Werror -Iinclude -Itests $(SAN_FLAGS) $< $(SAN_A) $(CMOCKA) -lm -o $@
+# $(call test_c_variant,DIR,ARCHIVE,FLAGS): C test programs DIR/tests/lib/%.
+define test_c_variant
+$(1)/tests/lib/%: tests/lib/%.c $(2)
+	@mkdir -p $$(@D)
+	$$(CC) $$(TEST_CFLAGS) $(3) -MMD -MP $$< $(2) $$(CMOCKA) -lm -o $$@
+-include $$(TEST_LIB_SRC:tests/lib/%.c=$(1)/tests/lib/%.d)
+endef
+$(eval $(call test_c_variant,$(BUILD),$(SAN_A),$$(SAN_FLAGS)))
 
-$(BUILD)/tests/gen/%: tests/gen/%.cpp $(GEN_CORE) $(LIB_A) $(wildcard tests/*.h)
+$(BUILD)/inc/tests/.view: FORCE
+	@bash mk/layer-view.sh $(@D) $(CURDIR) $(USES_tests) boomtab.h
+$(BUILD)/tests/gen/%: tests/gen/%.cpp $(TEST_GEN_LINK) $(LIB_A) | $(BUILD)/inc/tests/.view
 	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) -Itests $< $(GEN_CORE) $(LIB_A) $(GEN_LIBS) $(CMOCKA) -o $@
+	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) -I$(BUILD)/inc/tests -Itests -MMD -MP $< $(TEST_GEN_LINK) $(LIB_A) \
+	  $(GEN_LIBS) $(CMOCKA) -o $@
+-include $(TEST_GEN_BIN:=.d)
 
-# Runs every test binary; the last line is the overall count.
-# Test suites: every cmocka binary, then the quality checks (cppcheck,
-# valgrind, a bounded fuzz run, API documentation) and the install check.
-CHECKS := check-lib-heap quality install-check examples-check locate-cli-check
+# Every cmocka binary, then the checks below, all of them even after a
+# failure; the last line is the overall count (mk/run-suites.sh).
+CHECKS := check-lib-heap check-layers quality install-check examples-check locate-cli-check
 test: deps
 	@$(MAKE) --no-print-directory -j$(shell nproc 2>/dev/null || echo 2) all
-	@pass=0; fail=0; failed=""; \
-	for t in $(TEST_LIB_BIN) $(TEST_GEN_BIN); do \
-	  echo "== $$t"; \
-	  if (cd $(CURDIR) && BOOMTAB=$(CURDIR)/$(BOOMTAB) $$t); then pass=$$((pass+1)); else fail=$$((fail+1)); failed="$$failed $$t"; fi; \
-	done; \
-	for c in $(CHECKS); do \
-	  echo "== make $$c"; \
-	  if $(MAKE) --no-print-directory $$c; then pass=$$((pass+1)); else fail=$$((fail+1)); failed="$$failed $$c"; fi; \
-	done; \
-	[ -z "$$failed" ] || echo "failed:$$failed"; \
-	echo "suites: $$pass passed, $$fail failed"; \
-	[ $$fail = 0 ]
+	@BOOMTAB=$(CURDIR)/$(BOOMTAB) bash mk/run-suites.sh "$(MAKE) --no-print-directory" \
+	  "$(TEST_LIB_BIN) $(TEST_GEN_BIN)" "$(CHECKS)"
 
 # ---------------------------------------------------------------- main job
 demo: deps
@@ -149,8 +181,9 @@ demo: deps
 	@$(BOOMTAB) report
 
 calibrate: gen
-	$(BOOMTAB) calibrate --out $(DEFAULT_SC)
+	$(BOOMTAB) calibrate --out tables/mms-like.json
 
+FUELS := 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1.0
 tables: gen
 	@mkdir -p tables
 	$(BOOMTAB) gen --fuel $(FUELS) --out tables/
@@ -164,8 +197,19 @@ plots: deps
 	@mkdir -p docs/plots
 	$(BOOMTAB) plots --dir docs/plots
 
+# Source formatting (.clang-format); the generated tables/*.c are left as written.
+FORMAT_SRC = $(wildcard gen/*/*.cpp gen/*/*.hpp lib/*.c lib/*.h include/*.h tests/*.h tests/*/*.c \
+               tests/*/*.h tests/*/*.cpp bench/*.c target/*.c examples/*/*.c)
+.PHONY: format format-check
+format:
+	clang-format -i $(FORMAT_SRC)
+format-check:
+	@clang-format --dry-run -Werror $(FORMAT_SRC) && echo "format-check: $(words $(FORMAT_SRC)) files formatted"
+
 clean:
 	rm -rf $(BUILD)
+
+FORCE:
 
 # Further targets live in mk/*.mk, one file a concern (fuzz, target-check,
 # install, validation runs ...).

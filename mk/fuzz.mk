@@ -14,7 +14,9 @@ FUZZ_CORPUS  := tests/fuzz/corpus
 
 .PHONY: fuzz fuzz-short fuzz-corpus
 
-$(FUZZ_BIN): tests/fuzz/fuzz_table.c $(LIB_SRC) $(wildcard include/*.h lib/*.h)
+# One clang command over the harness and every library source (-MMD would
+# write one dependency file per input, so the headers are listed instead).
+$(FUZZ_BIN): tests/fuzz/fuzz_table.c $(LIB_SRC) $(wildcard include/*.h lib/*.h tests/*.h tests/lib/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_FLAGS) tests/fuzz/fuzz_table.c $(LIB_SRC) -lm -o $@
 
@@ -26,9 +28,10 @@ fuzz: $(FUZZ_BIN)
 fuzz-short:
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
 
-$(BUILD)/fuzz/mkcorpus: tests/fuzz/mkcorpus.c $(LIB_A) $(wildcard tests/lib/*.h)
+$(BUILD)/fuzz/mkcorpus: tests/fuzz/mkcorpus.c $(LIB_A)
 	@mkdir -p $(@D)
-	$(CC) -std=c99 -Wall -Wextra -Werror -Iinclude -Itests $< $(LIB_A) -lm -o $@
+	$(CC) $(TEST_CFLAGS) -MMD -MP $< $(LIB_A) -lm -o $@
+-include $(BUILD)/fuzz/mkcorpus.d
 
 fuzz-corpus: $(BUILD)/fuzz/mkcorpus
 	@mkdir -p $(FUZZ_CORPUS)

@@ -16,7 +16,6 @@ BT_VERSION := $(shell awk '/^\#define BT_VERSION_(MAJOR|MINOR|PATCH) / { v[$$2] 
 BT_SOMAJOR := $(firstword $(subst ., ,$(BT_VERSION)))
 
 PIC_DIR    := $(BUILD)/pic
-PIC_OBJ    := $(LIB_SRC:%.c=$(PIC_DIR)/%.o)
 LIB_SO     := $(BUILD)/libboomtab.so
 SO_MAP     := $(PIC_DIR)/boomtab.map
 PC_FILE    := $(BUILD)/boomtab.pc
@@ -30,9 +29,7 @@ INSTALLED  := include/boomtab.h lib/libboomtab.a lib/libboomtab.so.$(BT_VERSION)
 
 lib-shared: $(LIB_SO)
 
-$(PIC_DIR)/lib/%.o: lib/%.c $(wildcard include/*.h lib/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(LIB_CFLAGS) -fPIC -c $< -o $@
+$(eval $(call lib_variant,PIC,$(PIC_DIR),$$(CC),$$(LIB_CFLAGS) -fPIC))
 
 # Only the header's functions are exported; the lib/bt_internal.h helpers
 # stay local, so they can change without an ABI break.
@@ -68,16 +65,8 @@ $(PC_FILE): include/boomtab.h FORCE_PC
 FORCE_PC:
 
 install: $(LIB_A) $(LIB_SO) $(PC_FILE) $(BOOMTAB)
-	@d="$(DESTDIR)$(PREFIX)"; set -e; \
-	$(INSTALL) -d "$$d/include" "$$d/lib/pkgconfig" "$$d/bin"; \
-	$(INSTALL) -m 644 include/boomtab.h "$$d/include/boomtab.h"; \
-	$(INSTALL) -m 644 $(LIB_A) "$$d/lib/libboomtab.a"; \
-	$(INSTALL) -m 755 $(LIB_SO) "$$d/lib/libboomtab.so.$(BT_VERSION)"; \
-	ln -sf libboomtab.so.$(BT_VERSION) "$$d/lib/libboomtab.so.$(BT_SOMAJOR)"; \
-	ln -sf libboomtab.so.$(BT_SOMAJOR) "$$d/lib/libboomtab.so"; \
-	$(INSTALL) -m 644 $(PC_FILE) "$$d/lib/pkgconfig/boomtab.pc"; \
-	$(INSTALL) -m 755 $(BOOMTAB) "$$d/bin/boomtab"; \
-	echo "install: boomtab $(BT_VERSION) into $$d ($(words $(INSTALLED)) files)"
+	@INSTALL="$(INSTALL)" bash mk/install.sh "$(DESTDIR)$(PREFIX)" $(BT_VERSION) $(BT_SOMAJOR) \
+	  $(LIB_A) $(LIB_SO) $(PC_FILE) $(BOOMTAB)
 
 uninstall:
 	@d="$(DESTDIR)$(PREFIX)"; \

@@ -31,9 +31,6 @@ PPC_CC    := powerpc-linux-gnu-gcc
 # -Wconversion (its printf-heavy code is not flight code).
 VEC_CFLAGS := -std=c99 -pedantic -Wall -Wextra -Werror -O2 -Iinclude
 
-ARM_LIB_OBJ := $(LIB_SRC:lib/%.c=$(TGT)/arm/lib/%.o)
-PPC_LIB_OBJ := $(LIB_SRC:lib/%.c=$(TGT)/ppc/lib/%.o)
-ARM_LIB_A   := $(TGT)/arm/libboomtab.a
 ARM_ELF     := $(TGT)/arm/vectors.elf
 PPC_BIN     := $(TGT)/ppc/vectors
 HOST_VEC    := $(TGT)/host/vectors
@@ -53,15 +50,7 @@ $(TGT)/table.stamp: target-force
 	@echo "$(TARGET_TABLE_C) $(TARGET_TABLE_SYM)" | cmp -s - $@ || echo "$(TARGET_TABLE_C) $(TARGET_TABLE_SYM)" > $@
 
 target-deps:
-	@missing=""; for p in $(TARGET_DEB_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
-	  echo "target-deps: installing$$missing"; \
-	  $$SUDO apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing >/dev/null || exit 1; \
-	else echo "target-deps: all $(words $(TARGET_DEB_PKGS)) packages present"; fi
+	@bash mk/deps.sh target-deps $(TARGET_DEB_PKGS)
 
 # The fixture table as C source, in the generator's table_c_source() shape.
 $(TGT_MKTABLE): target/mktable.c $(LIB_A) $(wildcard tests/lib/*.h)
@@ -72,12 +61,7 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 	$(TGT_MKTABLE) fixture_table > $@
 
 # ---- Cortex-M4: the library with its own flags, frames and call graph.
-$(TGT)/arm/lib/%.o: lib/%.c $(wildcard include/*.h lib/*.h)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(LIB_CFLAGS) $(ARM_CPU) -fstack-usage -fcallgraph-info=su -c $< -o $@
-
-$(ARM_LIB_A): $(ARM_LIB_OBJ)
-	rm -f $@ && arm-none-eabi-ar rcs $@ $^
+$(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
 
 $(ARM_ELF): target/vectors.c $(TGT)/table.stamp target/startup.c target/mps2-an386.ld $(TARGET_TABLE_C) $(ARM_LIB_A)
 	@mkdir -p $(@D)
@@ -94,9 +78,7 @@ $(TGT)/arm/stackprobe.elf: target/stackprobe.c $(ARM_ELF)
 	  $(TGT)/arm/startup.o $(TGT)/arm/stackprobe.o $(TGT)/arm/table.o $(ARM_LIB_A) -lm -o $@
 
 # ---- PowerPC (big-endian, static Linux binary for qemu-ppc).
-$(TGT)/ppc/lib/%.o: lib/%.c $(wildcard include/*.h lib/*.h)
-	@mkdir -p $(@D)
-	$(PPC_CC) $(LIB_CFLAGS) -c $< -o $@
+$(eval $(call lib_variant,PPC_LIB,$(TGT)/ppc,$$(PPC_CC),$$(LIB_CFLAGS),powerpc-linux-gnu-ar))
 
 # target/ppc_mffs.c works around QEMU 7.2 faulting on glibc's libm (see there).
 $(TGT)/ppc/ppc_mffs.o: target/ppc_mffs.c
@@ -120,34 +102,10 @@ $(TGT_COMPARE): target/compare.c
 target-build: $(ARM_ELF) $(TGT)/arm/stackprobe.elf $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)
 
 # Steps run in order (tools first, then builds, then runs); each prints its
-# time.  QEMU is wrapped in `timeout`: a fault on the target hangs.
+# time (mk/target-check.sh).  QEMU is wrapped in `timeout`: a fault on the
+# target hangs.
 target-check: target-deps
-	@t0=$$(date +%s.%N); \
-	$(MAKE) --no-print-directory -s target-build >$(BUILD)/target-build.log 2>&1 || { cat $(BUILD)/target-build.log; exit 1; }; \
-	t1=$$(date +%s.%N); \
-	echo "== Cortex-M4 library ($$($(ARM_CC) -dumpversion), $(filter -O%,$(LIB_CFLAGS)) $(ARM_CPU)), bytes:"; \
-	arm-none-eabi-size -t $(ARM_LIB_A) | awk 'NR == 1 || /TOTALS/ { printf "   %s\n", $$0 }'; \
-	echo "== stack on the Cortex-M4 (-fstack-usage frames; path = deepest call chain inside the library):"; \
-	awk -f target/stack.awk -v roots="$(TARGET_STACK_FNS)" $(TGT)/arm/lib/*.ci || exit 1; \
-	echo "   (paths leave out libm and the soft-double helpers; measured on QEMU, painted stack:)"; \
-	timeout $(TARGET_TIMEOUT) qemu-system-arm -M mps2-an386 -nographic -monitor none -semihosting \
-	  -kernel $(TGT)/arm/stackprobe.elf < /dev/null || { echo "stackprobe failed"; exit 1; }; \
-	echo "== test vectors on $(TARGET_TABLE_C)"; \
-	h0=$$(date +%s.%N); $(HOST_VEC) > $(TGT)/host.txt || { echo "host run failed"; tail -3 $(TGT)/host.txt; exit 1; }; \
-	a0=$$(date +%s.%N); \
-	timeout $(TARGET_TIMEOUT) qemu-system-arm -M mps2-an386 -nographic -monitor none -semihosting \
-	  -kernel $(ARM_ELF) < /dev/null > $(TGT)/arm.txt; arc=$$?; \
-	p0=$$(date +%s.%N); \
-	timeout $(TARGET_TIMEOUT) qemu-ppc $(PPC_BIN) > $(TGT)/ppc.txt 2> $(TGT)/ppc.err; prc=$$?; \
-	p1=$$(date +%s.%N); \
-	fail=0; \
-	[ $$arc = 0 ] || { echo "cortex-m4: qemu-system-arm exit status $$arc (124 = timed out)"; fail=1; }; \
-	[ $$prc = 0 ] || { echo "ppc: qemu-ppc exit status $$prc"; fail=1; }; \
-	$(TGT_COMPARE) $(TGT)/host.txt $(TGT)/arm.txt $(TARGET_REL) cortex-m4 || fail=1; \
-	$(TGT_COMPARE) $(TGT)/host.txt $(TGT)/ppc.txt $(TARGET_REL) ppc-be || fail=1; \
-	sed 's/^/   /' $(TGT)/ppc.err; \
-	printf 'target-check: build %.1f s, host run %.2f s, cortex-m4 run %.2f s, ppc run %.2f s\n' \
-	  $$(awk -v a=$$t0 -v b=$$t1 'BEGIN { print b - a }') $$(awk -v a=$$h0 -v b=$$a0 'BEGIN { print b - a }') \
-	  $$(awk -v a=$$a0 -v b=$$p0 'BEGIN { print b - a }') $$(awk -v a=$$p0 -v b=$$p1 'BEGIN { print b - a }'); \
-	if [ $$fail = 0 ]; then echo "target-check: $$(grep '^end cases' $(TGT)/host.txt | awk '{print $$3}') cases agree on cortex-m4 and ppc-be: PASS"; \
-	else echo "target-check: FAIL (outputs in $(TGT)/)"; exit 1; fi
+	@$(MAKE) --no-print-directory -s target-build >$(BUILD)/target-build.log 2>&1 || { cat $(BUILD)/target-build.log; exit 1; }
+	@ARM_CC=$(ARM_CC) ARM_CPU="$(ARM_CPU)" OPT="$(filter -O%,$(LIB_CFLAGS))" ROOTS="$(TARGET_STACK_FNS)" \
+	  TIMEOUT=$(TARGET_TIMEOUT) REL=$(TARGET_REL) TABLE_C=$(TARGET_TABLE_C) \
+	  bash mk/target-check.sh $(TGT) $(ARM_LIB_A) $(TGT)/arm/stackprobe.elf $(ARM_ELF) $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)

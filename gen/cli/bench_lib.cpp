@@ -11,8 +11,8 @@
 
 #include "boomtab.h"
 #include "cli/bench_lib.hpp"
-#include "cli/table_file.hpp"
-#include "fit/build_table.hpp"
+#include "tables/table_file.hpp"
+#include "tables/build_table.hpp"
 #include "locate/two_boom.hpp"
 
 namespace boomtab::cli {

@@ -16,6 +16,7 @@
 #include "cli/common.hpp"
 #include "cli/bench_lib.hpp"
 #include "cli/commands.hpp"
+#include "calibrate/paper.hpp"
 #include "model/sample_states.hpp"
 
 namespace boomtab::cli {

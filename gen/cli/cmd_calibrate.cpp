@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "cli/commands.hpp"
-#include "fit/calibrate.hpp"
+#include "calibrate/calibrate.hpp"
 
 namespace boomtab::cli {
 

@@ -14,7 +14,7 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
-#include "cli/table_file.hpp"
+#include "tables/table_file.hpp"
 
 namespace boomtab::cli {
 namespace {

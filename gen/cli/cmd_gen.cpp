@@ -4,8 +4,8 @@
 
 #include "cli/common.hpp"
 #include "cli/commands.hpp"
-#include "fit/build_table.hpp"
-#include "fit/table_write.hpp"
+#include "tables/build_table.hpp"
+#include "tables/table_write.hpp"
 
 namespace boomtab::cli {
 

@@ -19,7 +19,8 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
-#include "cli/table_file.hpp"
+#include "cli/common.hpp"
+#include "tables/table_file.hpp"
 
 namespace boomtab::cli {
 namespace {

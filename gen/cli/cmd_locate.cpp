@@ -22,9 +22,9 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
-#include "cli/table_file.hpp"
+#include "tables/table_file.hpp"
 #include "cli/common.hpp"
-#include "cli/locate_tables.hpp"
+#include "locate/table_set.hpp"
 #include "locate/monte_carlo.hpp"
 #include "locate/two_boom.hpp"
 #include "locate/validate_pairs.hpp"

@@ -25,8 +25,9 @@
 #include "boomtab.h"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
-#include "cli/locate_tables.hpp"
-#include "cli/table_file.hpp"
+#include "io/gnuplot.hpp"
+#include "locate/table_set.hpp"
+#include "tables/table_file.hpp"
 #include "locate/monte_carlo.hpp"
 #include "locate/two_boom.hpp"
 #include "model/solver.hpp"
@@ -288,7 +289,7 @@ void add_locate_plots(CLI::App& app) {
     pairs_csv(s, *dir);
     const bool mc = std::ifstream(*dir + "/locate_width_mc.csv").good();
     script(*dir, mc);
-    run_gnuplot("locate-plots", *dir + "/locate.gp");
+    io::run_gnuplot("locate-plots", *dir + "/locate.gp");
     std::printf("wrote %s/locate_likelihood.png, %s/locate_width.png, %s/locate_mode.png, %s/locate_pairs.png%s\n",
                 dir->c_str(), dir->c_str(), dir->c_str(), dir->c_str(), mc ? "" : " (no locate_width_mc.csv: run make validate-locate first)");
   });

@@ -6,7 +6,8 @@
 
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
-#include "fit/sweep.hpp"
+#include "io/gnuplot.hpp"
+#include "model/sweep.hpp"
 
 namespace boomtab::cli {
 
@@ -56,7 +57,7 @@ void add_plots(CLI::App& app) {
       << "set ylabel '3-sigma {/Symbol D}X (m)'\n"
       << "plot '" << d << "/fig7.csv' using 1:4 with lines lw 2\n";
     g.close();
-    run_gnuplot("plots", d + "/figs.gp");
+    io::run_gnuplot("plots", d + "/figs.gp");
     std::printf("wrote %s/fig3_boom_mass_cm.png, %s/fig7_mpa_change.png, %s/fig7_dx_3sigma.png\n", d.c_str(), d.c_str(),
                 d.c_str());
   });

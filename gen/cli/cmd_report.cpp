@@ -9,9 +9,9 @@
 #include "boomtab.h"
 #include "cli/common.hpp"
 #include "cli/commands.hpp"
-#include "cli/table_file.hpp"
-#include "fit/calibrate.hpp"
-#include "fit/sweep.hpp"
+#include "tables/table_file.hpp"
+#include "calibrate/calibrate.hpp"
+#include "model/sweep.hpp"
 
 namespace boomtab::cli {
 

@@ -3,7 +3,7 @@
 
 #include "cli/common.hpp"
 #include "cli/commands.hpp"
-#include "fit/sweep.hpp"
+#include "model/sweep.hpp"
 
 namespace boomtab::cli {
 

@@ -123,9 +123,18 @@ void print_massprops_text(const nlohmann::json& j) {
     if (j.contains(k)) std::printf("%-26s%s\n", k, j[k].dump().c_str());
 }
 
-void run_gnuplot(const std::string& cmd, const std::string& script_path) {
-  const std::string line = "gnuplot " + script_path;
-  if (std::system(line.c_str()) != 0) throw std::runtime_error(cmd + ": gnuplot failed on " + script_path);
+std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field) {
+  auto fail = [&](const std::string& what) { throw std::runtime_error(cmd + ": " + field + ": " + what); };
+  std::vector<double> v;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x)) fail("'" + item + "' is not a finite number");
+    v.push_back(x);
+  }
+  if (v.size() != 3) fail("needs three components x,y,z, got '" + s + "'");
+  return v;
 }
 
 }  // namespace boomtab::cli

@@ -30,13 +30,14 @@ struct StateArgs {
   State state(const Spacecraft& sc) const;
 };
 
+// "x,y,z" -> three finite numbers; throws "<cmd>: <field>: ...".
+std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field);
+
 nlohmann::json vec_json(const Vector3d& v);
 nlohmann::json mat_json(const Matrix3d& m);
 // Keys shared by `solve` and `eval`.
 nlohmann::json massprops_json(const MassProps& mp, const Tilt& t);
 void print_massprops_text(const nlohmann::json& j);
 
-// Runs gnuplot on a script; throws "<cmd>: gnuplot failed on <script>".
-void run_gnuplot(const std::string& cmd, const std::string& script_path);
 
 }  // namespace boomtab::cli

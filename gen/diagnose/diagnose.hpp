@@ -39,7 +39,8 @@ struct Diagnosis {
 Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOptions& opt = {});
 
 // PNG plots (gnuplot) of the residuals before and after against fuel
-// fraction and break location. Returns the files written.
+// fraction and break location. Returns the files written; throws
+// std::runtime_error when gnuplot fails (io/gnuplot.hpp).
 std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, const Diagnosis& d,
                                      const std::string& dir);
 

@@ -1,11 +1,10 @@
 // Residual plots of a diagnosis: gnuplot (pngcairo) fed from data files
 // written next to the PNGs, so the figures can be redrawn by hand.
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include "diagnose/diagnose.hpp"
+#include "io/gnuplot.hpp"
 
 namespace boomtab::diag {
 
@@ -51,11 +50,7 @@ std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, co
       << "plot '" << dat << "' u ($3>0?$4:1/0):5 w p pt 7 ps 0.8 t 'before (nominal)', '' u ($3>0?$4:1/0):6 w p pt 5 ps 0.8 t 'after', "
       << "floor w l dt 2 lc rgb 'gray' t 'noise floor'\n";
   }
-  const std::string cmd = "gnuplot '" + gp + "' 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "diagnose: gnuplot failed on %s (plots not written)\n", gp.c_str());
-    return {};
-  }
+  io::run_gnuplot("diagnose", gp);
   return {png_fuel, png_break};
 }
 

@@ -2,7 +2,6 @@
 
 #include <random>
 
-#include "fit/calibrate.hpp"
 
 namespace boomtab {
 
@@ -37,16 +36,6 @@ std::vector<State> robustness_grid(const Spacecraft& sc) {
       for (size_t b = 0; b < nb; ++b, c /= nl) st.booms[b] = levels[c % nl];
       out.push_back(st);
     }
-  return out;
-}
-
-std::vector<State> table1_states(const Spacecraft& sc) {
-  std::vector<State> out;
-  for (const Table1Row& r : paper_table1()) {
-    State st = intact_state(sc, kTable1Fuel);
-    st.booms[0].fraction = r.f;
-    out.push_back(st);
-  }
   return out;
 }
 

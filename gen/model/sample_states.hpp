@@ -15,7 +15,4 @@ std::vector<State> random_boom_states(const Spacecraft& sc, int n, unsigned seed
 // undeployed) or 1, for fill 0, 0.3 and 1 (9^booms x 3 distinct states).
 std::vector<State> robustness_grid(const Spacecraft& sc);
 
-// The Table-1 cases: boom 1 at the paper's fractions, fill 0.3.
-std::vector<State> table1_states(const Spacecraft& sc);
-
 }  // namespace boomtab

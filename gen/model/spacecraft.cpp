@@ -228,13 +228,6 @@ uint64_t spacecraft_hash(const Spacecraft& sc) {
   return h;
 }
 
-std::vector<Vector3d> mms_attachments(double R, double H) {
-  const double t = -30.0 * M_PI / 180.0;
-  Matrix3d Mz;  // Eq. 7: Mz(theta) = [[c, s, 0], [-s, c, 0], [0, 0, 1]]
-  Mz << std::cos(t), std::sin(t), 0, -std::sin(t), std::cos(t), 0, 0, 0, 1;
-  return {Mz * Vector3d(R, 0, H), Mz * Vector3d(-R, 0, H), Mz * Vector3d(0, R, H), Mz * Vector3d(0, -R, H)};
-}
-
 Spacecraft default_spacecraft() {
   static const char* const text =
 #include "default_spacecraft.inc"

@@ -58,7 +58,4 @@ uint64_t spacecraft_hash(const Spacecraft& sc);
 // --spacecraft is given and is checked against the shipped file by a test.
 Spacecraft default_spacecraft();
 
-// Boom attachments of the paper: Z30 * [±R,0,H], [0,±R,H], Z30 = Mz(-30 deg).
-std::vector<Vector3d> mms_attachments(double R = 1.597, double H = 1.051);
-
 }  // namespace boomtab

@@ -19,7 +19,7 @@ done
 
 symbols=$(nm --defined-only -g "$lib" | awk 'NF == 3 && $2 ~ /^[TDRB]$/ { print $3 }' | sort -u)
 decls=$(printf '#include "%s"\n' "$(basename "$hdr")" |
-        "$cc" -E -P -I"$(dirname "$hdr")" -x c - |
+        $cc -E -P -I"$(dirname "$hdr")" -x c - |
         grep -oE '\bbt_[A-Za-z0-9_]+[[:space:]]*\(' | tr -d ' \t(' | sort -u)
 [ -n "$symbols" ] || { echo "api-check: no global symbols in $lib"; exit 1; }
 [ -n "$decls" ] || { echo "api-check: no functions found in $hdr"; exit 1; }

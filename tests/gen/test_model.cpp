@@ -6,7 +6,7 @@
 #include <cstring>
 #include <random>
 
-#include "fit/calibrate.hpp"
+#include "calibrate/calibrate.hpp"
 #include "model/sample_states.hpp"
 #include "model/solver.hpp"
 

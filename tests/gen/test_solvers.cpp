@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "calibrate/paper.hpp"
 #include "model/sample_states.hpp"
 #include "model/solver.hpp"
 

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "fit/calibrate.hpp"
+#include "calibrate/calibrate.hpp"
 #include "model/spacecraft.hpp"
 
 #include "bt_test.h"

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "boomtab.h"
-#include "fit/table_write.hpp"
+#include "tables/table_write.hpp"
 
 #include <stdarg.h>
 #include <stddef.h>

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "boomtab.h"
-#include "fit/build_table.hpp"
-#include "fit/table_write.hpp"
+#include "tables/build_table.hpp"
+#include "tables/table_write.hpp"
 
 #include "bt_test.h"
 

@@ -1,12 +1,12 @@
-// Reading table files and vector arguments for the subcommands that call the
-// C library (eval, invert, locate), so they report errors the same way.
+// Reading table files through the C library (bt_table_load), for every
+// command and study that evaluates tables, so they report errors the same way.
 #pragma once
 #include <string>
 #include <vector>
 
 #include "boomtab.h"
 
-namespace boomtab::cli {
+namespace boomtab {
 
 // Reads `path` into `bytes` and loads it into `t` as a view of those bytes
 // (keep `bytes` alive as long as `t`). Throws std::runtime_error
@@ -15,11 +15,8 @@ void load_table_file(const std::string& cmd, const std::string& path, std::vecto
                      bt_table* t);
 
 // The tables `make tables` writes for spacecraft `name` into `dir`, one per
-// fuel fill fraction 0.1, 0.2, ..., 1.0 (named by fit/build_table's
+// fuel fill fraction 0.1, 0.2, ..., 1.0 (named by tables/build_table's
 // table_stem), in ascending fuel; the files need not exist.
 std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name);
 
-// "x,y,z" -> three finite numbers; throws "<cmd>: <field>: ...".
-std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field);
-
-}  // namespace boomtab::cli
+}  // namespace boomtab

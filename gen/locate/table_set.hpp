@@ -7,7 +7,7 @@
 
 #include "boomtab.h"
 
-namespace boomtab::cli {
+namespace boomtab {
 
 struct Loaded {  // table bytes and views; views point into the bytes
   std::vector<std::vector<unsigned char>> bytes;
@@ -30,4 +30,4 @@ void fuel_neighbours(const Loaded& L, double fuel, size_t& on, size_t& lo, size_
 void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2, double vf,
          double& w_fuel, double& w_nofuel);
 
-}  // namespace boomtab::cli
+}  // namespace boomtab

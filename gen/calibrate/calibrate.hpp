@@ -9,18 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "calibrate/paper.hpp"
 #include "model/spacecraft.hpp"
 
 namespace boomtab {
-
-struct Table1Row { double f, phi1_deg, phi2_deg; };
-// The paper's Table 1 (boom 1, fill fraction 0.3).
-const std::vector<Table1Row>& paper_table1();
-constexpr double kTable1Fuel = 0.3;
-
-// The fixed part of the default spacecraft: the paper's booms (Eqs. 6-7 and
-// the hardware of the Spacecraft Model section), four tanks and the dry mass.
-Spacecraft mms_like_skeleton();
 
 // Priors (documented in the README): centre and 1-sigma width of each
 // calibrated quantity. Residuals are (value - centre) / width.

@@ -1,5 +1,5 @@
 // TableImage: everything a boomtab table holds, in memory, before it is
-// serialised (gen/fit/table_write.cpp) to the binary format of
+// serialised (gen/tables/table_write.cpp) to the binary format of
 // tables/FORMAT.md that the C library (lib/) reads. The generator fills it
 // from fitted curves; nothing here knows about the physics model.
 #pragma once

@@ -1,4 +1,4 @@
-#include "fit/build_table.hpp"
+#include "tables/build_table.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "fit/hermite_fit.hpp"
+#include "tables/hermite_fit.hpp"
 
 namespace boomtab {
 

@@ -1,13 +1,13 @@
 // Table sets for the locate subcommands (locate_tables.hpp).
-#include "cli/locate_tables.hpp"
+#include "locate/table_set.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "cli/table_file.hpp"
+#include "tables/table_file.hpp"
 
-namespace boomtab::cli {
+namespace boomtab {
 
 void load(Loaded& L, const std::vector<std::string>& files) {
   L.bytes.resize(files.size());
@@ -60,4 +60,4 @@ void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double 
   w_fuel = i1 > 0 ? std::min(6.0 / std::sqrt(i1), L0) : L0;
 }
 
-}  // namespace boomtab::cli
+}  // namespace boomtab

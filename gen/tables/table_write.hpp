@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "fit/table_image.hpp"
+#include "tables/table_image.hpp"
 
 namespace boomtab {
 

@@ -3,7 +3,7 @@
 #pragma once
 #include <vector>
 
-#include "fit/table_image.hpp"
+#include "tables/table_image.hpp"
 
 namespace boomtab {
 

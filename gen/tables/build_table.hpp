@@ -1,12 +1,12 @@
 // From the model to a TableImage: sample every boom's break location in both
-// modes, fit monotone/free cubic Hermite curves (fit/hermite_fit), measure
+// modes, fit monotone/free cubic Hermite curves (tables/hermite_fit), measure
 // the achieved error budget on samples ten times denser than the knots.
 #pragma once
 #include <array>
 #include <string>
 #include <vector>
 
-#include "fit/table_image.hpp"
+#include "tables/table_image.hpp"
 #include "model/solver.hpp"
 
 namespace boomtab {

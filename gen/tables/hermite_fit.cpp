@@ -1,4 +1,4 @@
-#include "fit/hermite_fit.hpp"
+#include "tables/hermite_fit.hpp"
 
 #include <ceres/ceres.h>
 

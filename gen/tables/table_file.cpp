@@ -1,6 +1,6 @@
-#include "cli/table_file.hpp"
+#include "tables/table_file.hpp"
 
-#include "fit/build_table.hpp"
+#include "tables/build_table.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace boomtab::cli {
+namespace boomtab {
 
 void load_table_file(const std::string& cmd, const std::string& path, std::vector<unsigned char>& bytes,
                      bt_table* t) {
@@ -28,18 +28,4 @@ std::vector<std::string> fuel_table_paths(const std::string& dir, const std::str
   return v;
 }
 
-std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field) {
-  auto fail = [&](const std::string& what) { throw std::runtime_error(cmd + ": " + field + ": " + what); };
-  std::vector<double> v;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x)) fail("'" + item + "' is not a finite number");
-    v.push_back(x);
-  }
-  if (v.size() != 3) fail("needs three components x,y,z, got '" + s + "'");
-  return v;
-}
-
-}  // namespace boomtab::cli
+}  // namespace boomtab

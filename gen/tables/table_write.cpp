@@ -1,7 +1,7 @@
 // Table writer (tables/FORMAT.md v1.0). The layout constants here and in
 // lib/bt_internal.h describe the same bytes; tests/gen and the C loader
 // tests keep them in step.
-#include "fit/table_write.hpp"
+#include "tables/table_write.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "fit/sweep.hpp"
+#include "model/sweep.hpp"
 
 #include <algorithm>
 #include <cmath>
