@@ -30,7 +30,7 @@ TEST_CFLAGS := -std=c99 -Wall -Wextra -Werror -Iinclude -Itests
 # Debian packages the project needs (build, tests, plots, checks).
 DEB_PKGS := g++ gcc clang make pkg-config libeigen3-dev liblapacke-dev libopenblas-dev \
             libceres-dev libcmocka-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
-            libgsl-dev cppcheck valgrind libclang-rt-14-dev jq
+            libgsl-dev cppcheck valgrind libclang-rt-14-dev jq clang-format
 
 .PHONY: all deps lib gen tests test demo bench plots tables clean calibrate \
         check-lib-heap check-layers FORCE
@@ -168,7 +168,7 @@ $(BUILD)/tests/gen/%: tests/gen/%.cpp $(TEST_GEN_LINK) $(LIB_A) | $(BUILD)/inc/t
 
 # Every cmocka binary, then the checks below, all of them even after a
 # failure; the last line is the overall count (mk/run-suites.sh).
-CHECKS := check-lib-heap check-layers quality install-check examples-check locate-cli-check
+CHECKS := check-lib-heap check-layers format-check quality install-check examples-check locate-cli-check
 test: deps
 	@$(MAKE) --no-print-directory -j$(shell nproc 2>/dev/null || echo 2) all
 	@BOOMTAB=$(CURDIR)/$(BOOMTAB) bash mk/run-suites.sh "$(MAKE) --no-print-directory" \

@@ -41,7 +41,10 @@ static int load(const char *path, unsigned char *buf, size_t cap, bt_table *t) {
   FILE *f = fopen(path, "rb");
   size_t n;
   int rc;
-  if (!f) { perror(path); return -1; }
+  if (!f) {
+    perror(path);
+    return -1;
+  }
   n = fread(buf, 1, cap, f);
   fclose(f);
   if ((rc = bt_table_load(t, buf, n)) != BT_OK) {
@@ -61,15 +64,20 @@ static int cmp_d(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
 }
-static double median(double *v, int n) { qsort(v, (size_t)n, sizeof *v, cmp_d); return v[n / 2]; }
+static double median(double *v, int n) {
+  qsort(v, (size_t)n, sizeof *v, cmp_d);
+  return v[n / 2];
+}
 
 static const int qs[NQ] = {BT_Q_TAU1, BT_Q_TAU2, BT_Q_CMX, BT_Q_CMY, BT_Q_CMZ, BT_Q_JXX,
-                           BT_Q_JYY, BT_Q_JZZ, BT_Q_JXY, BT_Q_JXZ, BT_Q_JYZ};
+                           BT_Q_JYY,  BT_Q_JZZ,  BT_Q_JXY, BT_Q_JXZ, BT_Q_JYZ};
 
 static void mpa_from_tau(const bt_boom_view *b, double t1, double t2, double m[3]) {
   double tx = t1 * b->u[0] + t2 * b->v[0], ty = t1 * b->u[1] + t2 * b->v[1];
   double n = sqrt(tx * tx + ty * ty + 1.0);
-  m[0] = tx / n; m[1] = ty / n; m[2] = 1.0 / n;
+  m[0] = tx / n;
+  m[1] = ty / n;
+  m[2] = 1.0 / n;
 }
 
 static double angle(const double a[3], const double b[3]) {
@@ -92,7 +100,10 @@ int main(int argc, char **argv) {
   int run, reps;
   bt_state st;
   bt_eval_result er;
-  if (argc != 3) { fprintf(stderr, "usage: compare TABLE.btab DENSE_REF.btab\n"); return 2; }
+  if (argc != 3) {
+    fprintf(stderr, "usage: compare TABLE.btab DENSE_REF.btab\n");
+    return 2;
+  }
   if (load(argv[1], buf_t, sizeof buf_t, &t) || load(argv[2], buf_r, sizeof buf_r, &r)) return 1;
   if (t.spacecraft_hash != r.spacecraft_hash || t.fuel_fraction != r.fuel_fraction) {
     fprintf(stderr, "reference is not the same spacecraft and fuel\n");
@@ -111,7 +122,10 @@ int main(int argc, char **argv) {
   /* PHI as the monotone curve: replace slot 0's values by PHI for the
    * single-curve comparison, kept separately. */
   static double yphi[MAXK];
-  for (k = 0; k < n; k++) { double dy; bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, x[k], &yphi[k], &dy); }
+  for (k = 0; k < n; k++) {
+    double dy;
+    bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, x[k], &yphi[k], &dy);
+  }
   for (k = 0; k + 1 < n; k++)
     for (i = 1; i <= 3; i++) pts[np++] = x[k] + (x[k + 1] - x[k]) * 0.25 * i;
 
@@ -120,7 +134,10 @@ int main(int argc, char **argv) {
   gsl_interp_init(gphi, x, yphi, n);
   gsl_bytes = mallinfo2().uordblks - before;
   acc = gsl_interp_accel_alloc();
-  for (q = 0; q < NQ; q++) { gi[q] = gsl_interp_alloc(gsl_interp_steffen, n); gsl_interp_init(gi[q], x, y[q], n); }
+  for (q = 0; q < NQ; q++) {
+    gi[q] = gsl_interp_alloc(gsl_interp_steffen, n);
+    gsl_interp_init(gi[q], x, y[q], n);
+  }
 
   /* Accuracy against the dense reference. */
   bt_state_init(&st, t.boom_count);
@@ -149,7 +166,10 @@ int main(int argc, char **argv) {
     int rep;
     t0 = now_ns();
     for (rep = 0; rep < reps; rep++)
-      for (i = 0; i < np; i++) { bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, pts[i], &yy, &dy); s += yy; }
+      for (i = 0; i < np; i++) {
+        bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, pts[i], &yy, &dy);
+        s += yy;
+      }
     t_curve[run] = (now_ns() - t0) / ((double)reps * np);
     t0 = now_ns();
     for (rep = 0; rep < reps; rep++)
@@ -182,18 +202,31 @@ int main(int argc, char **argv) {
     printf("bench-compare: %s (fuel %.2f, boom 1: %u knots, %u between-knot points)\n", argv[1],
            t.fuel_fraction, n, np);
     printf("reference: %s (boom 1: %u knots)\n\n", argv[2], r.boom[0].n_knots);
-    printf("| what | max error vs dense reference | ns/op (median of %d) | ratio to bt_curve_eval | bytes |\n", RUNS);
+    printf(
+        "| what | max error vs dense reference | ns/op (median of %d) | ratio to bt_curve_eval | "
+        "bytes |\n",
+        RUNS);
     printf("|---|---:|---:|---:|---:|\n");
-    printf("| `bt_curve_eval` PHI (Hermite, stored slopes) | %.3e deg | %.1f | 1.00 | %zu (this curve incl. knots) |\n",
-           err_lib * rad2deg, c, curve_bytes);
-    printf("| GSL steffen PHI (same knot values) | %.3e deg | %.1f | %.2f | %zu (gsl alloc %zu + x, y arrays) |\n",
-           err_gsl * rad2deg, g1, g1 / c, gsl_curve, gsl_bytes);
-    printf("| `bt_eval` one boom (11 curves + Jacobi), MPA | %.3e deg | %.1f | %.2f | %zu (whole table) |\n",
-           err_lib_mpa * rad2deg, e, e / c, t.size);
-    printf("| GSL steffen x 11 + MPA formula (no eigen) | %.3e deg | %.1f | %.2f | %zu (11 x (alloc + y) + x) |\n",
-           err_gsl_mpa * rad2deg, g11, g11 / c, NQ * (gsl_bytes + (size_t)n * 8u) + (size_t)n * 8u);
-    printf("\nlibrary ns/op for side-by-side with `boomtab bench` (full-model solve): bt_curve_eval %.1f, bt_eval %.1f\n",
-           c, e);
+    printf(
+        "| `bt_curve_eval` PHI (Hermite, stored slopes) | %.3e deg | %.1f | 1.00 | %zu (this curve "
+        "incl. knots) |\n",
+        err_lib * rad2deg, c, curve_bytes);
+    printf(
+        "| GSL steffen PHI (same knot values) | %.3e deg | %.1f | %.2f | %zu (gsl alloc %zu + x, y "
+        "arrays) |\n",
+        err_gsl * rad2deg, g1, g1 / c, gsl_curve, gsl_bytes);
+    printf(
+        "| `bt_eval` one boom (11 curves + Jacobi), MPA | %.3e deg | %.1f | %.2f | %zu (whole "
+        "table) |\n",
+        err_lib_mpa * rad2deg, e, e / c, t.size);
+    printf(
+        "| GSL steffen x 11 + MPA formula (no eigen) | %.3e deg | %.1f | %.2f | %zu (11 x (alloc + "
+        "y) + x) |\n",
+        err_gsl_mpa * rad2deg, g11, g11 / c, NQ * (gsl_bytes + (size_t)n * 8u) + (size_t)n * 8u);
+    printf(
+        "\nlibrary ns/op for side-by-side with `boomtab bench` (full-model solve): bt_curve_eval "
+        "%.1f, bt_eval %.1f\n",
+        c, e);
   }
   for (q = 0; q < NQ; q++) gsl_interp_free(gi[q]);
   gsl_interp_free(gphi);

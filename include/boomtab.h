@@ -47,39 +47,52 @@ extern "C" {
 #define BT_VERSION_PATCH 0
 #define BT_VERSION_STR2_(a, b, c) #a "." #b "." #c
 #define BT_VERSION_STR_(a, b, c) BT_VERSION_STR2_(a, b, c)
-#define BT_VERSION_STRING \
-  BT_VERSION_STR_(BT_VERSION_MAJOR, BT_VERSION_MINOR, BT_VERSION_PATCH)
+#define BT_VERSION_STRING BT_VERSION_STR_(BT_VERSION_MAJOR, BT_VERSION_MINOR, BT_VERSION_PATCH)
 
 /* ------------------------------------------------------------ limits */
 
-#define BT_FORMAT_MAJOR 1u     /* loader rejects any other major */
-#define BT_FORMAT_MINOR 0u     /* newest minor this library knows */
-#define BT_MAX_BOOMS 8u        /* booms per table */
-#define BT_MAX_PAIRS 32u       /* pair grids per table */
-#define BT_MAX_KNOTS 1024u     /* knots per boom */
-#define BT_MAX_PARTS 64u       /* part boundaries per boom */
-#define BT_MAX_GRID 256u       /* nodes per pair-grid axis */
-#define BT_MAX_LENGTH_M 1.0e6  /* boom length bound, m */
+#define BT_FORMAT_MAJOR 1u      /* loader rejects any other major */
+#define BT_FORMAT_MINOR 0u      /* newest minor this library knows */
+#define BT_MAX_BOOMS 8u         /* booms per table */
+#define BT_MAX_PAIRS 32u        /* pair grids per table */
+#define BT_MAX_KNOTS 1024u      /* knots per boom */
+#define BT_MAX_PARTS 64u        /* part boundaries per boom */
+#define BT_MAX_GRID 256u        /* nodes per pair-grid axis */
+#define BT_MAX_LENGTH_M 1.0e6   /* boom length bound, m */
 #define BT_MIN_SPACING_M 1.0e-6 /* smallest knot / grid-node step, m */
-#define BT_NAME_BYTES 64u      /* spacecraft name field, NUL included */
-#define BT_VERSION_BYTES 64u   /* generator version field, NUL included */
+#define BT_NAME_BYTES 64u       /* spacecraft name field, NUL included */
+#define BT_VERSION_BYTES 64u    /* generator version field, NUL included */
 
 /* Tabulated quantities per boom and mode, in stored order. */
 enum bt_quantity {
   BT_Q_TAU1 = 0, /* tan(phi1) of the MPA about this boom's own frame */
   BT_Q_TAU2,     /* tan(phi2) of the MPA about this boom's own frame */
   BT_Q_PHI,      /* net MPA change from intact, rad; non-increasing, 0 at L */
-  BT_Q_CMX, BT_Q_CMY, BT_Q_CMZ, /* spacecraft CM, m */
-  BT_Q_JXX, BT_Q_JYY, BT_Q_JZZ, /* inertia tensor about CM, kg m^2 */
-  BT_Q_JXY, BT_Q_JXZ, BT_Q_JYZ, /* tensor elements (= -integral xy dm) */
+  BT_Q_CMX,
+  BT_Q_CMY,
+  BT_Q_CMZ, /* spacecraft CM, m */
+  BT_Q_JXX,
+  BT_Q_JYY,
+  BT_Q_JZZ, /* inertia tensor about CM, kg m^2 */
+  BT_Q_JXY,
+  BT_Q_JXZ,
+  BT_Q_JYZ, /* tensor elements (= -integral xy dm) */
   BT_Q_COUNT
 };
 
 /* Pair-grid quantities (interaction terms), in stored order. */
 enum bt_pair_quantity {
-  BT_PQ_TX = 0, BT_PQ_TY, /* tilt in OCS: mx/mz, my/mz */
-  BT_PQ_CMX, BT_PQ_CMY, BT_PQ_CMZ,
-  BT_PQ_JXX, BT_PQ_JYY, BT_PQ_JZZ, BT_PQ_JXY, BT_PQ_JXZ, BT_PQ_JYZ,
+  BT_PQ_TX = 0,
+  BT_PQ_TY, /* tilt in OCS: mx/mz, my/mz */
+  BT_PQ_CMX,
+  BT_PQ_CMY,
+  BT_PQ_CMZ,
+  BT_PQ_JXX,
+  BT_PQ_JYY,
+  BT_PQ_JZZ,
+  BT_PQ_JXY,
+  BT_PQ_JXZ,
+  BT_PQ_JYZ,
   BT_PQ_COUNT
 };
 
@@ -98,41 +111,41 @@ enum bt_mode {
 enum bt_status {
   BT_OK = 0,
 
-  BT_E_TRUNCATED = 10,    /* buffer shorter than the table says it is */
-  BT_E_BAD_MAGIC = 11,    /* not a boomtab table (magic bytes) */
-  BT_E_VERSION = 12,      /* unsupported format major version */
-  BT_E_SIZE_MISMATCH = 13,/* size fields disagree (header, directory,
-                             section sizes, buffer length) */
-  BT_E_CRC = 14,          /* CRC-32 does not match the contents */
-  BT_E_COUNT = 15,        /* a count (booms, pairs, knots, parts, grid
-                             nodes) is outside its limits */
-  BT_E_RESERVED = 16,     /* a reserved field or flag bit is not zero */
-  BT_E_STRING = 17,       /* text field not NUL-terminated / not zero-padded */
-  BT_E_NONFINITE = 18,    /* a stored number is NaN or infinite */
-  BT_E_RANGE = 19,        /* a stored value is outside its range (fuel
-                             fraction, mass, length (0, 1e6 m], budget,
-                             flag value,
-                             pair boom/mode index, attachment on the axis) */
-  BT_E_KNOTS = 20,        /* knots/grid nodes not increasing from 0 to the
-                             boom length in steps >= BT_MIN_SPACING_M, or
-                             part ends not increasing inside (0, L] */
-  BT_E_NOT_MONOTONE = 21, /* a monotone-flagged curve breaks the rules */
-  BT_E_PHI_CURVE = 22,    /* PHI not flagged non-increasing, negative, or
-                             not exactly 0 at X = L */
+  BT_E_TRUNCATED = 10,      /* buffer shorter than the table says it is */
+  BT_E_BAD_MAGIC = 11,      /* not a boomtab table (magic bytes) */
+  BT_E_VERSION = 12,        /* unsupported format major version */
+  BT_E_SIZE_MISMATCH = 13,  /* size fields disagree (header, directory,
+                               section sizes, buffer length) */
+  BT_E_CRC = 14,            /* CRC-32 does not match the contents */
+  BT_E_COUNT = 15,          /* a count (booms, pairs, knots, parts, grid
+                               nodes) is outside its limits */
+  BT_E_RESERVED = 16,       /* a reserved field or flag bit is not zero */
+  BT_E_STRING = 17,         /* text field not NUL-terminated / not zero-padded */
+  BT_E_NONFINITE = 18,      /* a stored number is NaN or infinite */
+  BT_E_RANGE = 19,          /* a stored value is outside its range (fuel
+                               fraction, mass, length (0, 1e6 m], budget,
+                               flag value,
+                               pair boom/mode index, attachment on the axis) */
+  BT_E_KNOTS = 20,          /* knots/grid nodes not increasing from 0 to the
+                               boom length in steps >= BT_MIN_SPACING_M, or
+                               part ends not increasing inside (0, L] */
+  BT_E_NOT_MONOTONE = 21,   /* a monotone-flagged curve breaks the rules */
+  BT_E_PHI_CURVE = 22,      /* PHI not flagged non-increasing, negative, or
+                               not exactly 0 at X = L */
   BT_E_DUPLICATE_PAIR = 23, /* two pair grids for the same booms and modes */
 
-  BT_E_NULL = 40,         /* a required pointer argument is NULL */
-  BT_E_NOT_LOADED = 41,   /* the bt_table was not loaded successfully */
+  BT_E_NULL = 40,            /* a required pointer argument is NULL */
+  BT_E_NOT_LOADED = 41,      /* the bt_table was not loaded successfully */
   BT_E_INPUT_NONFINITE = 42, /* an input number is NaN or infinite */
-  BT_E_FRACTION = 43,     /* boom fraction < 0 or > 1 */
-  BT_E_BOOM_INDEX = 44,   /* boom index not in the table */
-  BT_E_BOOM_COUNT = 45,   /* state's boom count differs from the table's */
-  BT_E_MODE = 46,         /* mode is not severed/undeployed */
-  BT_E_SIGMA = 47,        /* sigma <= 0, or so large 3 sigma overflows */
-  BT_E_UNSUPPORTED = 48,  /* unsupported state: three or more booms short */
-  BT_E_NO_PAIR_GRID = 49, /* two booms short, no pair grid for them/modes */
-  BT_E_NO_SOLUTION = 50,  /* PHI outside the curve by more than its 3 sigma */
-  BT_E_ZERO_VECTOR = 51,  /* an input direction is the zero vector */
+  BT_E_FRACTION = 43,        /* boom fraction < 0 or > 1 */
+  BT_E_BOOM_INDEX = 44,      /* boom index not in the table */
+  BT_E_BOOM_COUNT = 45,      /* state's boom count differs from the table's */
+  BT_E_MODE = 46,            /* mode is not severed/undeployed */
+  BT_E_SIGMA = 47,           /* sigma <= 0, or so large 3 sigma overflows */
+  BT_E_UNSUPPORTED = 48,     /* unsupported state: three or more booms short */
+  BT_E_NO_PAIR_GRID = 49,    /* two booms short, no pair grid for them/modes */
+  BT_E_NO_SOLUTION = 50,     /* PHI outside the curve by more than its 3 sigma */
+  BT_E_ZERO_VECTOR = 51,     /* an input direction is the zero vector */
 
   BT_E_NO_CONVERGENCE = 80, /* eigen-solve did not converge in its bound */
   BT_E_DEGENERATE = 81      /* MPA not defined (m_z <= 0 or zero length) */
@@ -160,22 +173,22 @@ typedef struct bt_budget { /* achieved fit error, from the generator */
 typedef struct bt_boom_view {
   double length_m;
   double attachment_m[3];
-  double u[3], v[3];         /* tilt frame: unit XY of attachment, Z x u */
+  double u[3], v[3]; /* tilt frame: unit XY of attachment, Z x u */
   uint32_t n_knots, n_parts;
   uint32_t section_offset, section_bytes;
-  uint32_t parts_offset;     /* n_parts float64: part ends, ascending */
-  uint32_t knots_offset;     /* n_knots float64 */
-  uint32_t coef_offset;      /* float32 [mode][quantity][knot][y, dy] */
+  uint32_t parts_offset;                      /* n_parts float64: part ends, ascending */
+  uint32_t knots_offset;                      /* n_knots float64 */
+  uint32_t coef_offset;                       /* float32 [mode][quantity][knot][y, dy] */
   int8_t monotone[BT_MODE_COUNT][BT_Q_COUNT]; /* +1, -1, 0 */
 } bt_boom_view;
 
 typedef struct bt_pair_view {
-  uint32_t boom_i, boom_j;   /* boom_i < boom_j */
+  uint32_t boom_i, boom_j; /* boom_i < boom_j */
   uint32_t mode_i, mode_j;
-  uint32_t n_i, n_j;         /* grid nodes per axis */
+  uint32_t n_i, n_j; /* grid nodes per axis */
   uint32_t section_offset, section_bytes;
   uint32_t xi_offset, xj_offset; /* float64 nodes */
-  uint32_t d_offset;         /* float32 [quantity][a][b][v, di, dj, dij] */
+  uint32_t d_offset;             /* float32 [quantity][a][b][v, di, dj, dij] */
 } bt_pair_view;
 
 typedef struct bt_table {
@@ -190,8 +203,8 @@ typedef struct bt_table {
   double fuel_fraction, total_mass_kg;
   bt_budget budget;
   double intact_cm_m[3];
-  double intact_inertia[6];   /* xx yy zz xy xz yz, tensor elements */
-  double intact_tilt[2];      /* tx, ty */
+  double intact_inertia[6];      /* xx yy zz xy xz yz, tensor elements */
+  double intact_tilt[2];         /* tx, ty */
   const char *spacecraft_name;   /* NUL-terminated, inside `bytes` */
   const char *generator_version; /* NUL-terminated, inside `bytes` */
   bt_boom_view boom[BT_MAX_BOOMS];
@@ -200,8 +213,8 @@ typedef struct bt_table {
    * the buffer length for truncation), and the boom/pair/curve it belongs
    * to (-1 when not applicable).  For messages only. */
   uint32_t fail_offset;
-  int32_t fail_section;   /* -1 header, 0..7 boom, 100+p pair p */
-  int32_t fail_curve;     /* mode * BT_Q_COUNT + quantity, or -1 */
+  int32_t fail_section; /* -1 header, 0..7 boom, 100+p pair p */
+  int32_t fail_curve;   /* mode * BT_Q_COUNT + quantity, or -1 */
 } bt_table;
 
 #define BT_TABLE_LOADED 0x42544142u /* "BTAB" */
@@ -222,8 +235,8 @@ int bt_table_load(bt_table *t, const void *buf, size_t len);
  * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_RANGE (quantity), BT_E_INPUT_NONFINITE.
  * Loops: binary search, <= 32 steps.  Stack: < 192 B. */
-int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity,
-                  double x_m, double *y, double *dy);
+int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity, double x_m, double *y,
+                  double *dy);
 
 /* ------------------------------------------------------------ evaluation */
 
@@ -280,15 +293,15 @@ int bt_eigen_sym3(const double a[3][3], double values[3], double vectors[3][3]);
 /* ------------------------------------------------------------ inversion */
 
 typedef struct bt_invert_result {
-  double x_m;          /* break location from the attachment */
-  double f_b;          /* x_m / L */
-  double dphi_dx;      /* PHI'(x_m), rad/m (<= 0) */
-  double dphi;         /* the Delta PHI used: 3 sigma_phi, rad */
-  double dx_3sigma_m;  /* Eq. 35: Delta PHI / |PHI'(x)|, capped at L */
-  double interval_m[2];/* [lo, hi]: PHI^-1(phi + dphi), PHI^-1(phi - dphi),
-                          clipped to [0, L] */
-  int clipped;         /* 1 if phi lay outside [0, PHI(0)] (within dphi) and
-                          x_m was set to the nearer end */
+  double x_m;           /* break location from the attachment */
+  double f_b;           /* x_m / L */
+  double dphi_dx;       /* PHI'(x_m), rad/m (<= 0) */
+  double dphi;          /* the Delta PHI used: 3 sigma_phi, rad */
+  double dx_3sigma_m;   /* Eq. 35: Delta PHI / |PHI'(x)|, capped at L */
+  double interval_m[2]; /* [lo, hi]: PHI^-1(phi + dphi), PHI^-1(phi - dphi),
+                           clipped to [0, L] */
+  int clipped;          /* 1 if phi lay outside [0, PHI(0)] (within dphi) and
+                           x_m was set to the nearer end */
 } bt_invert_result;
 
 /* Break location of boom `boom` (mode `mode`) from the observed net MPA
@@ -305,16 +318,15 @@ typedef struct bt_invert_result {
  * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_INPUT_NONFINITE, BT_E_SIGMA, BT_E_NO_SOLUTION.
  * Loops: <= n_knots + 3 * 64 steps.  Stack: < 384 B. */
-int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad,
-              double sigma_phi_rad, bt_invert_result *out);
+int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad, double sigma_phi_rad,
+              bt_invert_result *out);
 
 /* PHI = the angle between two MPA directions (need not be unit), computed
  * as atan2(|a x b|, a . b) after scaling each by its largest component, so
  * it is accurate for tiny and for large angles.  Result in [0, pi].
  * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_ZERO_VECTOR.
  * Stack: < 128 B. */
-int bt_phi_from_mpa(const double before[3], const double after[3],
-                    double *phi_rad);
+int bt_phi_from_mpa(const double before[3], const double after[3], double *phi_rad);
 
 /* ------------------------------------------------------------ fuel interpolation
  * Mass properties between tabulated fuel states.  A table holds one fuel
@@ -350,10 +362,9 @@ enum bt_fuel_status {
  * first offending table (or -1), for messages; it is written always.
  * Loops: <= n_tables^2 / 2 (distinct fuels) + 6 n_tables + 16 steps.
  * Stack: < 128 B. */
-int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
-                   double fuel, unsigned idx[BT_FUEL_MAX_NODES],
-                   double weight[BT_FUEL_MAX_NODES], unsigned *n_used,
-                   int *bad_index);
+int bt_fuel_select(const bt_table *const tables[], unsigned n_tables, double fuel,
+                   unsigned idx[BT_FUEL_MAX_NODES], double weight[BT_FUEL_MAX_NODES],
+                   unsigned *n_used, int *bad_index);
 
 /* Mass properties at fuel fill fraction `fuel` for boom state `s`:
  * bt_eval on each table bt_fuel_select picks, then the weighted sum of CM,
@@ -364,8 +375,8 @@ int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
  * Loops: <= 4 bt_eval + bt_fuel_select + Jacobi bound.
  * Stack: < 1.75 KiB (592 B own + 992 B bt_eval; results are accumulated,
  * one bt_eval_result at a time). */
-int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
-                 double fuel, const bt_state *s, bt_eval_result *out);
+int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables, double fuel, const bt_state *s,
+                 bt_eval_result *out);
 
 /* ------------------------------------------------------------ break location
  * Which boom broke, where, and how sure, from the whole 2-D MPA shift.
@@ -398,18 +409,18 @@ int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
 
 /* Status codes of bt_locate (range 100..199). */
 enum bt_locate_status {
-  BT_E_LOCATE_TABLES = 100,   /* no table, more than BT_LOCATE_MAX_TABLES, a
-                                 table not loaded, or tables of different
-                                 spacecraft (boom count / lengths) */
-  BT_E_LOCATE_FUEL = 101,     /* fuel outside [0, 1], fuel_sigma < 0, or two
-                                 tables at the same fuel fraction */
-  BT_E_LOCATE_PRIOR = 102,    /* prior_no_break outside (0, 1) or
-                                 model_sigma_rad < 0 */
-  BT_E_LOCATE_DIRECTION = 103,/* an MPA has m_z <= 0: tilt undefined */
-  BT_E_LOCATE_NO_FIT = 104    /* the shift is outside every curve: the
-                                 smallest chi2 of all hypotheses (no-break
-                                 included) is above BT_LOCATE_FIT_CHI2;
-                                 out is still filled for diagnosis */
+  BT_E_LOCATE_TABLES = 100,    /* no table, more than BT_LOCATE_MAX_TABLES, a
+                                  table not loaded, or tables of different
+                                  spacecraft (boom count / lengths) */
+  BT_E_LOCATE_FUEL = 101,      /* fuel outside [0, 1], fuel_sigma < 0, or two
+                                  tables at the same fuel fraction */
+  BT_E_LOCATE_PRIOR = 102,     /* prior_no_break outside (0, 1) or
+                                  model_sigma_rad < 0 */
+  BT_E_LOCATE_DIRECTION = 103, /* an MPA has m_z <= 0: tilt undefined */
+  BT_E_LOCATE_NO_FIT = 104     /* the shift is outside every curve: the
+                                  smallest chi2 of all hypotheses (no-break
+                                  included) is above BT_LOCATE_FIT_CHI2;
+                                  out is still filled for diagnosis */
 };
 
 typedef struct bt_locate_options {
@@ -425,24 +436,24 @@ typedef struct bt_locate_options {
 void bt_locate_options_init(bt_locate_options *o);
 
 typedef struct bt_locate_candidate {
-  uint32_t boom;          /* 0-based */
-  int32_t mode;           /* enum bt_mode */
-  double probability;     /* posterior */
-  double log_evidence;    /* ln of (1/L) int L(X) dX, same constant as no-break */
-  double x_m, f_b;        /* maximum-likelihood X and X / L */
-  double chi2_min;        /* shift chi2 r^T C^-1 r at x_m (2 dof) */
-  uint32_t n_segments;    /* 1..BT_LOCATE_MAX_SEGMENTS */
-  int32_t merged;         /* 1: more segments than room, the last ones joined */
+  uint32_t boom;       /* 0-based */
+  int32_t mode;        /* enum bt_mode */
+  double probability;  /* posterior */
+  double log_evidence; /* ln of (1/L) int L(X) dX, same constant as no-break */
+  double x_m, f_b;     /* maximum-likelihood X and X / L */
+  double chi2_min;     /* shift chi2 r^T C^-1 r at x_m (2 dof) */
+  uint32_t n_segments; /* 1..BT_LOCATE_MAX_SEGMENTS */
+  int32_t merged;      /* 1: more segments than room, the last ones joined */
   double segment_m[BT_LOCATE_MAX_SEGMENTS][2]; /* ascending [lo, hi] */
 } bt_locate_candidate;
 
 typedef struct bt_locate_result {
   double no_break_probability;
-  double chi2_no_break;   /* |s|^2 / (2 sigma^2 + model_sigma^2) */
-  double shift[2];        /* observed OCS tilt shift s */
+  double chi2_no_break;        /* |s|^2 / (2 sigma^2 + model_sigma^2) */
+  double shift[2];             /* observed OCS tilt shift s */
   uint32_t table_lo, table_hi; /* indices of the tables used for the fuel */
-  double fuel_weight;     /* weight of table_hi at the nominal fuel */
-  uint32_t n_candidates;  /* boom_count * 2, sorted by probability, desc */
+  double fuel_weight;          /* weight of table_hi at the nominal fuel */
+  uint32_t n_candidates;       /* boom_count * 2, sorted by probability, desc */
   bt_locate_candidate candidate[BT_MAX_BOOMS * BT_MODE_COUNT];
 } bt_locate_result;
 
@@ -457,9 +468,8 @@ typedef struct bt_locate_result {
  * more if its finer steps find a lower minimum than the scan (tables
  * adversarial enough for that occur only under fuzzing).
  * Stack: < 2 KiB plus the caller's bt_locate_result (about 3.6 KiB). */
-int bt_locate(const bt_table *const *tables, uint32_t n_tables,
-              const double before[3], const double after[3],
-              const bt_locate_options *opt, bt_locate_result *out);
+int bt_locate(const bt_table *const *tables, uint32_t n_tables, const double before[3],
+              const double after[3], const bt_locate_options *opt, bt_locate_result *out);
 
 /* The likelihood bt_locate scans, for plots and checks: -2 ln L(X) of
  * hypothesis (boom, mode) at the n_x locations x_m[] (each in [0, L]), in
@@ -470,9 +480,8 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
  * BT_E_SIGMA, BT_E_LOCATE_TABLES..BT_E_LOCATE_DIRECTION, BT_E_BOOM_INDEX,
  * BT_E_MODE, BT_E_FRACTION (an X outside [0, L]).
  * Loops: n_x evaluations (4 curve look-ups each).  Stack: < 1 KiB. */
-int bt_locate_neg2ll(const bt_table *const *tables, uint32_t n_tables,
-                     const double before[3], const double after[3],
-                     const bt_locate_options *opt, unsigned boom, int mode,
+int bt_locate_neg2ll(const bt_table *const *tables, uint32_t n_tables, const double before[3],
+                     const double after[3], const bt_locate_options *opt, unsigned boom, int mode,
                      uint32_t n_x, const double *x_m, double *neg2ll);
 
 #ifdef __cplusplus

@@ -17,16 +17,15 @@ typedef char bt_float_is_ieee_[(FLT_MANT_DIG == 24 && DBL_MANT_DIG == 53) ? 1 : 
 #define BT_HDR_BYTES_V1 320u
 #define BT_HDR_BYTES_MAX 4096u
 #define BT_DIR_ENTRY 8u
-#define BT_BOOM_FIXED 72u   /* boom section bytes before the part ends */
-#define BT_PAIR_FIXED 24u   /* pair section bytes before the nodes */
+#define BT_BOOM_FIXED 72u /* boom section bytes before the part ends */
+#define BT_PAIR_FIXED 24u /* pair section bytes before the nodes */
 #define BT_FLAGS_MUST_UNDERSTAND 0x0000FFFFu
 #define BT_JACOBI_EPS 1e-15
 
 /* Byte-wise little-endian reads: independent of host endianness and of
  * buffer alignment.  Callers have validated the range beforehand. */
 static inline uint32_t bt_rd_u32(const unsigned char *p) {
-  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
-         ((uint32_t)p[3] << 24);
+  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 static inline uint16_t bt_rd_u16(const unsigned char *p) {
   return (uint16_t)((unsigned)p[0] | ((unsigned)p[1] << 8));
@@ -49,37 +48,33 @@ static inline double bt_rd_f32(const unsigned char *p) {
 
 /* Position inside one Hermite segment: knots x[k] <= x <= x[k+1]. */
 typedef struct bt_seg {
-  uint32_t k;   /* segment index, 0 .. n-2 */
-  double t;     /* (x - x[k]) / h, in [0, 1] */
-  double h;     /* x[k+1] - x[k] > 0 */
+  uint32_t k; /* segment index, 0 .. n-2 */
+  double t;   /* (x - x[k]) / h, in [0, 1] */
+  double h;   /* x[k+1] - x[k] > 0 */
 } bt_seg;
 
 /* Segment of x (clamped to [x[0], x[n-1]]) in n >= 2 float64 knots at p. */
 bt_seg bt_find_seg(const unsigned char *knots, uint32_t n, double x);
 
 /* Cubic Hermite value and d/dx at s for end values/derivatives. */
-void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1,
-                double *y, double *dy);
+void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1, double *y, double *dy);
 
 /* Offset of knot k's (y, dy) pair of curve (mode, q) in a boom section. */
-static inline uint32_t bt_coef_at(const bt_boom_view *b, int mode, int q,
-                                  uint32_t k) {
-  return b->coef_offset +
-         8u * (((uint32_t)mode * BT_Q_COUNT + (uint32_t)q) * b->n_knots + k);
+static inline uint32_t bt_coef_at(const bt_boom_view *b, int mode, int q, uint32_t k) {
+  return b->coef_offset + 8u * (((uint32_t)mode * BT_Q_COUNT + (uint32_t)q) * b->n_knots + k);
 }
 
 /* Curve (mode, q) of boom b on segment s. */
-void bt_curve_on_seg(const bt_table *t, const bt_boom_view *b, int mode, int q,
-                     const bt_seg *s, double *y, double *dy);
+void bt_curve_on_seg(const bt_table *t, const bt_boom_view *b, int mode, int q, const bt_seg *s,
+                     double *y, double *dy);
 
 /* Checks the monotone rules of FORMAT.md sec. 5 for one curve; returns the
  * failing knot index, or -1 if the curve satisfies them. */
-long bt_check_monotone(const unsigned char *knots, const unsigned char *coef,
-                       uint32_t n, int sign);
+long bt_check_monotone(const unsigned char *knots, const unsigned char *coef, uint32_t n, int sign);
 
 /* Interaction term q of a pair grid at (xi, xj). */
-double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q,
-                    const bt_seg *si, const bt_seg *sj);
+double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q, const bt_seg *si,
+                    const bt_seg *sj);
 
 /* Fills `out` from an OCS tilt (m_x/m_z, m_y/m_z), CM and inertia tensor:
  * the unit MPA, principal moments and axes, phi1/phi2 (deg) about boom
@@ -89,7 +84,8 @@ double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q,
  * code.  The eigen-solve writes into `out` directly (no stack copy), so on
  * its failure the principal fields of `out` are undefined. */
 static inline int bt_result_from(const double tilt[2], const double cm[3], const double J[3][3],
-                   const bt_boom_view *ref, uint32_t n_shortened, bt_eval_result *out) {
+                                 const bt_boom_view *ref, uint32_t n_shortened,
+                                 bt_eval_result *out) {
   const double n = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1] + 1.0);
   const double m[3] = {tilt[0] / n, tilt[1] / n, 1.0 / n};
   int rc, i, j;
@@ -102,8 +98,10 @@ static inline int bt_result_from(const double tilt[2], const double cm[3], const
     out->mpa[i] = m[i];
     for (j = 0; j < 3; j++) out->inertia[i][j] = J[i][j];
   }
-  out->phi1_deg = 57.295779513082320876798154814105 * atan2(m[0] * ref->u[0] + m[1] * ref->u[1], m[2]);
-  out->phi2_deg = 57.295779513082320876798154814105 * atan2(m[0] * ref->v[0] + m[1] * ref->v[1], m[2]);
+  out->phi1_deg =
+      57.295779513082320876798154814105 * atan2(m[0] * ref->u[0] + m[1] * ref->u[1], m[2]);
+  out->phi2_deg =
+      57.295779513082320876798154814105 * atan2(m[0] * ref->v[0] + m[1] * ref->v[1], m[2]);
   out->n_shortened = n_shortened;
   return BT_OK;
 }

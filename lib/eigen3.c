@@ -12,8 +12,10 @@ static void rotate(double a[3][3], double v[3][3], int p, int q) {
   theta = (a[q][q] - a[p][p]) / (2.0 * apq);
   /* t = tan of the rotation angle, the smaller root; large theta would
    * overflow theta^2, and there t ~ 1/(2 theta). */
-  if (fabs(theta) > 1e150) t = 0.5 / theta;
-  else t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+  if (fabs(theta) > 1e150)
+    t = 0.5 / theta;
+  else
+    t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
   c = 1.0 / sqrt(t * t + 1.0);
   s = t * c;
   tau = s / (1.0 + c);
@@ -50,7 +52,10 @@ int bt_eigen_sym3(const double m[3][3], double w[3], double vec[3][3]) {
   for (sweep = 0; sweep < BT_JACOBI_MAX_SWEEPS; sweep++) {
     double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
     double diag = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);
-    if (off == 0.0 || off <= BT_JACOBI_EPS * 1e-3 * diag) { converged = 1; break; }
+    if (off == 0.0 || off <= BT_JACOBI_EPS * 1e-3 * diag) {
+      converged = 1;
+      break;
+    }
     for (i = 0; i < 3; i++) {
       int p = pp[i], q = qq[i];
       double g = 100.0 * fabs(a[p][q]);
@@ -68,7 +73,9 @@ int bt_eigen_sym3(const double m[3][3], double w[3], double vec[3][3]) {
     for (i = 0; i < 2; i++)
       for (j = 0; j < 2 - i; j++)
         if (a[order[j]][order[j]] < a[order[j + 1]][order[j + 1]]) {
-          int tmp = order[j]; order[j] = order[j + 1]; order[j + 1] = tmp;
+          int tmp = order[j];
+          order[j] = order[j + 1];
+          order[j + 1] = tmp;
         }
     for (j = 0; j < 3; j++) {
       int c = order[j], big = 0;

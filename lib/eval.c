@@ -22,8 +22,8 @@ void bt_state_init(bt_state *s, uint32_t n_booms) {
   }
 }
 
-int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity,
-                  double x_m, double *y, double *dy) {
+int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity, double x_m, double *y,
+                  double *dy) {
   const bt_boom_view *b;
   bt_seg s;
   double yy, dd;
@@ -51,8 +51,7 @@ static void intact_values(const bt_table *t, double v[NV]) {
 
 /* Boom k's curves at X; its tilt (tau1, tau2) about its own frame becomes
  * OCS tilt: m ~ tau1 u + tau2 v + z, with u, v horizontal, so m_z = 1. */
-static bt_seg boom_values(const bt_table *t, uint32_t k, int mode, double x,
-                          double v[NV]) {
+static bt_seg boom_values(const bt_table *t, uint32_t k, int mode, double x, double v[NV]) {
   const bt_boom_view *b = &t->boom[k];
   bt_seg s = bt_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
   double tau1, tau2, d;
@@ -65,8 +64,7 @@ static bt_seg boom_values(const bt_table *t, uint32_t k, int mode, double x,
   return s;
 }
 
-static int check_state(const bt_table *t, const bt_state *s, uint32_t idx[2],
-                       uint32_t *n_short) {
+static int check_state(const bt_table *t, const bt_state *s, uint32_t idx[2], uint32_t *n_short) {
   uint32_t k, n = 0;
   if (s->n_booms != t->boom_count) return BT_E_BOOM_COUNT;
   if (s->ref_boom >= t->boom_count) return BT_E_BOOM_INDEX;
@@ -85,8 +83,7 @@ static int check_state(const bt_table *t, const bt_state *s, uint32_t idx[2],
   return n > 2 ? BT_E_UNSUPPORTED : BT_OK;
 }
 
-static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx[2],
-                        double v[NV]) {
+static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx[2], double v[NV]) {
   uint32_t i = idx[0], j = idx[1], p;
   int mi = s->boom[i].mode, mj = s->boom[j].mode, q;
   double xi = s->boom[i].fraction * t->boom[i].length_m;
@@ -97,7 +94,10 @@ static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx
   for (p = 0; p < t->pair_count; p++) {
     const bt_pair_view *c = &t->pair[p];
     if (c->boom_i == i && c->boom_j == j && c->mode_i == (uint32_t)mi &&
-        c->mode_j == (uint32_t)mj) { pv = c; break; }
+        c->mode_j == (uint32_t)mj) {
+      pv = c;
+      break;
+    }
   }
   if (pv == NULL) return BT_E_NO_PAIR_GRID;
   boom_values(t, i, mi, xi, vi);
@@ -116,16 +116,19 @@ int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out) {
   if (!t || !s || !out) return BT_E_NULL;
   if (!table_ok(t)) return BT_E_NOT_LOADED;
   if ((rc = check_state(t, s, idx, &n_short)) != BT_OK) return rc;
-  if (n_short == 0) intact_values(t, v);
+  if (n_short == 0)
+    intact_values(t, v);
   else if (n_short == 1)
     (void)boom_values(t, idx[0], s->boom[idx[0]].mode,
                       s->boom[idx[0]].fraction * t->boom[idx[0]].length_m, v);
-  else if ((rc = combine_pair(t, s, idx, v)) != BT_OK) return rc;
+  else if ((rc = combine_pair(t, s, idx, v)) != BT_OK)
+    return rc;
 
-  J[0][0] = v[5]; J[1][1] = v[6]; J[2][2] = v[7];
+  J[0][0] = v[5];
+  J[1][1] = v[6];
+  J[2][2] = v[7];
   J[0][1] = J[1][0] = v[8];
   J[0][2] = J[2][0] = v[9];
   J[1][2] = J[2][1] = v[10];
   return bt_result_from(v, v + 2, (const double(*)[3])J, &t->boom[s->ref_boom], n_short, out);
 }
-

@@ -57,10 +57,9 @@ int bt_fuel_neighbour(const bt_table *const tables[], unsigned n, double x, int 
   return best;
 }
 
-int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
-                   double fuel, unsigned idx[BT_FUEL_MAX_NODES],
-                   double weight[BT_FUEL_MAX_NODES], unsigned *n_used,
-                   int *bad_index) {
+int bt_fuel_select(const bt_table *const tables[], unsigned n_tables, double fuel,
+                   unsigned idx[BT_FUEL_MAX_NODES], double weight[BT_FUEL_MAX_NODES],
+                   unsigned *n_used, int *bad_index) {
   int bad = -1, rc, lo, hi, below, above;
   unsigned i, j, n = 0;
   unsigned sel[BT_FUEL_MAX_NODES];
@@ -90,9 +89,8 @@ int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
   below = bt_fuel_neighbour(tables, n_tables, tables[lo]->fuel_fraction, 0);
   above = bt_fuel_neighbour(tables, n_tables, tables[hi]->fuel_fraction, 1);
   while (n < BT_FUEL_MAX_NODES && (below >= 0 || above >= 0)) {
-    int take_below = above < 0 ||
-        (below >= 0 && fuel - tables[below]->fuel_fraction <=
-                           tables[above]->fuel_fraction - fuel);
+    int take_below = above < 0 || (below >= 0 && fuel - tables[below]->fuel_fraction <=
+                                                     tables[above]->fuel_fraction - fuel);
     if (take_below) {
       sel[n++] = (unsigned)below;
       below = bt_fuel_neighbour(tables, n_tables, tables[below]->fuel_fraction, 0);
@@ -120,8 +118,8 @@ int bt_fuel_select(const bt_table *const tables[], unsigned n_tables,
   return BT_OK;
 }
 
-int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
-                 double fuel, const bt_state *s, bt_eval_result *out) {
+int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables, double fuel, const bt_state *s,
+                 bt_eval_result *out) {
   unsigned idx[BT_FUEL_MAX_NODES], n = 0, i;
   double w[BT_FUEL_MAX_NODES], cm[3] = {0, 0, 0}, J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   double tilt[2] = {0, 0};
@@ -145,5 +143,6 @@ int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables,
     *out = e;
     return BT_OK;
   }
-  return bt_result_from(tilt, cm, (const double(*)[3])J, &tables[idx[0]]->boom[s->ref_boom], n_short, out);
+  return bt_result_from(tilt, cm, (const double(*)[3])J, &tables[idx[0]]->boom[s->ref_boom],
+                        n_short, out);
 }

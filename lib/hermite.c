@@ -14,7 +14,10 @@ bt_seg bt_find_seg(const unsigned char *knots, uint32_t n, double x) {
   /* 32 halvings cover any uint32 count; BT_MAX_KNOTS needs 10. */
   for (it = 0; it < 32 && hi - lo > 1u; it++) {
     uint32_t mid = lo + (hi - lo) / 2u;
-    if (bt_rd_f64(knots + 8u * mid) <= x) lo = mid; else hi = mid;
+    if (bt_rd_f64(knots + 8u * mid) <= x)
+      lo = mid;
+    else
+      hi = mid;
   }
   s.k = lo;
   x0 = bt_rd_f64(knots + 8u * lo);
@@ -25,8 +28,8 @@ bt_seg bt_find_seg(const unsigned char *knots, uint32_t n, double x) {
   return s;
 }
 
-void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1,
-                double *y, double *dy) {
+void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1, double *y,
+                double *dy) {
   double t = s->t, h = s->h, t2 = t * t, t3 = t2 * t;
   double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
   double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
@@ -35,19 +38,18 @@ void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1,
         (3.0 * t2 - 2.0 * t) * d1;
 }
 
-void bt_curve_on_seg(const bt_table *t, const bt_boom_view *b, int mode, int q,
-                     const bt_seg *s, double *y, double *dy) {
+void bt_curve_on_seg(const bt_table *t, const bt_boom_view *b, int mode, int q, const bt_seg *s,
+                     double *y, double *dy) {
   const unsigned char *c = t->bytes + bt_coef_at(b, mode, q, s->k);
-  bt_hermite(s, bt_rd_f32(c), bt_rd_f32(c + 4), bt_rd_f32(c + 8),
-             bt_rd_f32(c + 12), y, dy);
+  bt_hermite(s, bt_rd_f32(c), bt_rd_f32(c + 4), bt_rd_f32(c + 8), bt_rd_f32(c + 12), y, dy);
 }
 
 /* The rules, exactly as the writer enforces them (FORMAT.md sec. 5): values
  * ordered by `sign`, derivatives of that sign, |dy| <= 3 |secant| of each
  * neighbouring interval (so dy = 0 next to a flat interval).  The secant is
  * (double(y1) - double(y0)) / (x1 - x0) in binary64 on both sides. */
-long bt_check_monotone(const unsigned char *knots, const unsigned char *coef,
-                       uint32_t n, int sign) {
+long bt_check_monotone(const unsigned char *knots, const unsigned char *coef, uint32_t n,
+                       int sign) {
   uint32_t k;
   double sg = (double)sign, prev_bound = HUGE_VAL;
   for (k = 0; k < n; k++) {
@@ -55,8 +57,7 @@ long bt_check_monotone(const unsigned char *knots, const unsigned char *coef,
     double bound = HUGE_VAL;
     if (k + 1u < n) {
       double y1 = bt_rd_f32(coef + 8u * (k + 1u));
-      double sec = (y1 - y) / (bt_rd_f64(knots + 8u * (k + 1u)) -
-                               bt_rd_f64(knots + 8u * k));
+      double sec = (y1 - y) / (bt_rd_f64(knots + 8u * (k + 1u)) - bt_rd_f64(knots + 8u * k));
       if (sg * (y1 - y) < 0.0) return (long)k;
       bound = 3.0 * fabs(sec);
     }

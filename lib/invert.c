@@ -13,7 +13,9 @@ typedef struct phi_curve {
   uint32_t n;
 } phi_curve;
 
-static double knot_y(const phi_curve *c, uint32_t k) { return bt_rd_f32(c->coef + 8u * k); }
+static double knot_y(const phi_curve *c, uint32_t k) {
+  return bt_rd_f32(c->coef + 8u * k);
+}
 
 /* Root of PHI(x) = p inside segment k, where y_k > p >= y_{k+1}: the
  * admissible cubic is strictly decreasing there, so a bracket is kept and
@@ -31,7 +33,10 @@ static double solve_segment(const phi_curve *c, uint32_t k, double p) {
     double y, dy, tn;
     bt_hermite(&s, y0, bt_rd_f32(q + 4), y1, bt_rd_f32(q + 12), &y, &dy);
     if (y == p) break;
-    if (y > p) lo = s.t; else hi = s.t;
+    if (y > p)
+      lo = s.t;
+    else
+      hi = s.t;
     tn = s.t - (y - p) / (dy * s.h);
     if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
     if (hi - lo <= 1e-16 || tn == s.t) break;
@@ -52,13 +57,16 @@ static double phi_inverse(const phi_curve *c, double p, int largest) {
   for (it = 0; it < 32 && hi - lo > 1u; it++) {
     uint32_t mid = lo + (hi - lo) / 2u;
     int above = largest ? knot_y(c, mid) >= p : knot_y(c, mid) > p;
-    if (above) lo = mid; else hi = mid;
+    if (above)
+      lo = mid;
+    else
+      hi = mid;
   }
   return solve_segment(c, lo, p);
 }
 
-int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad,
-              double sigma_phi_rad, bt_invert_result *out) {
+int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad, double sigma_phi_rad,
+              bt_invert_result *out) {
   phi_curve c;
   bt_invert_result r;
   double y, dy, L, phi0;
@@ -105,8 +113,7 @@ static int scaled(const double a[3], double s[3]) {
   return BT_OK;
 }
 
-int bt_phi_from_mpa(const double before[3], const double after[3],
-                    double *phi_rad) {
+int bt_phi_from_mpa(const double before[3], const double after[3], double *phi_rad) {
   double a[3], b[3], cx, cy, cz;
   int rc;
   if (!before || !after || !phi_rad) return BT_E_NULL;
@@ -115,7 +122,6 @@ int bt_phi_from_mpa(const double before[3], const double after[3],
   cx = a[1] * b[2] - a[2] * b[1];
   cy = a[2] * b[0] - a[0] * b[2];
   cz = a[0] * b[1] - a[1] * b[0];
-  *phi_rad = atan2(sqrt(cx * cx + cy * cy + cz * cz),
-                   a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+  *phi_rad = atan2(sqrt(cx * cx + cy * cy + cz * cz), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
   return BT_OK;
 }

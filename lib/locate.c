@@ -9,8 +9,9 @@
 #define LOC_GOLDEN_STEPS 60
 #define LOC_BISECT_STEPS 40
 #define LOC_PASSES 2 /* pass 2 once more if its steps found a lower minimum */
-#define LOC_ACTIVE 40.0 /* cells whose chord bound is this far above the
-                           minimum carry < e^-20 of the mass: skipped */
+#define LOC_ACTIVE                                      \
+  40.0 /* cells whose chord bound is this far above the \
+          minimum carry < e^-20 of the mass: skipped */
 
 /* Everything one hypothesis needs to evaluate -2 ln L(X). */
 typedef struct loc_ctx {
@@ -20,9 +21,9 @@ typedef struct loc_ctx {
   double inv_df;           /* 1 / (fuel_gb - fuel_ga), 0 without a slope */
   unsigned boom;
   int mode;
-  double s[2];             /* observed shift */
-  double s2;               /* 2 sigma^2 + model_sigma^2 */
-  double vf;               /* fuel_sigma^2 */
+  double s[2]; /* observed shift */
+  double s2;   /* 2 sigma^2 + model_sigma^2 */
+  double vf;   /* fuel_sigma^2 */
 } loc_ctx;
 
 static void shift_of(const bt_table *t, unsigned k, int mode, double x, double d[2]) {
@@ -39,15 +40,23 @@ static void predict(const loc_ctx *c, double x, double d[2], double g[2]) {
   double da[2], db[2], ga[2], gb[2];
   shift_of(c->ta, c->boom, c->mode, x, da);
   if (c->tb == c->ta) {
-    d[0] = da[0]; d[1] = da[1];
+    d[0] = da[0];
+    d[1] = da[1];
   } else {
     shift_of(c->tb, c->boom, c->mode, x, db);
     d[0] = c->wa * da[0] + c->wb * db[0];
     d[1] = c->wa * da[1] + c->wb * db[1];
   }
-  if (c->ga == c->gb) { g[0] = 0.0; g[1] = 0.0; return; }
+  if (c->ga == c->gb) {
+    g[0] = 0.0;
+    g[1] = 0.0;
+    return;
+  }
   if (c->ga == c->ta && c->gb == c->tb) {
-    ga[0] = da[0]; ga[1] = da[1]; gb[0] = db[0]; gb[1] = db[1];
+    ga[0] = da[0];
+    ga[1] = da[1];
+    gb[0] = db[0];
+    gb[1] = db[1];
   } else {
     shift_of(c->ga, c->boom, c->mode, x, ga);
     shift_of(c->gb, c->boom, c->mode, x, gb);
@@ -105,13 +114,30 @@ static double golden(const loc_ctx *c, double a, double b, double *fmin) {
   double f1 = f_at(c, x1), f2 = f_at(c, x2), fa = f_at(c, a), fb = f_at(c, b);
   int i;
   for (i = 0; i < LOC_GOLDEN_STEPS && b - a > 1e-12 * (1.0 + fabs(a)); i++) {
-    if (f1 < f2) { b = x2; x2 = x1; f2 = f1; x1 = b - r * (b - a); f1 = f_at(c, x1); }
-    else { a = x1; x1 = x2; f1 = f2; x2 = a + r * (b - a); f2 = f_at(c, x2); }
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - r * (b - a);
+      f1 = f_at(c, x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + r * (b - a);
+      f2 = f_at(c, x2);
+    }
   }
   {
     double xb = f1 < f2 ? x1 : x2, fbst = f1 < f2 ? f1 : f2;
-    if (fa < fbst) { xb = a; fbst = fa; }
-    if (fb < fbst) { xb = b; fbst = fb; }
+    if (fa < fbst) {
+      xb = a;
+      fbst = fa;
+    }
+    if (fb < fbst) {
+      xb = b;
+      fbst = fb;
+    }
     *fmin = fbst;
     return xb;
   }
@@ -122,7 +148,10 @@ static double crossing(const loc_ctx *c, double x0, double f0, double x1, double
   int i, below0 = f0 <= level;
   for (i = 0; i < LOC_BISECT_STEPS; i++) {
     double xm = 0.5 * (x0 + x1);
-    if ((f_at(c, xm) <= level) == below0) x0 = xm; else x1 = xm;
+    if ((f_at(c, xm) <= level) == below0)
+      x0 = xm;
+    else
+      x1 = xm;
   }
   return 0.5 * (x0 + x1);
 }
@@ -147,7 +176,8 @@ static double var_max(const loc_ctx *c, double a, double b) {
 /* Chord bound plus the smallest ln det term the cell can have (slope down
  * to half its smaller end value): without it the ln det term alone would
  * put every cell below the minimum. */
-static double cell_bound(const loc_ctx *c, const double d0[2], const double d1[2], double a, double b) {
+static double cell_bound(const loc_ctx *c, const double d0[2], const double d1[2], double a,
+                         double b) {
   const double gmin = 0.25 * (a < b ? a : b);
   return chord_bound(c, d0, d1, var_max(c, a, b)) + log1p(c->vf * gmin / c->s2);
 }
@@ -185,7 +215,10 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
     for (j = 1; j <= BT_LOCATE_SUB; j++) {
       const double x = cell_end(t, c->boom, i, j);
       const double f = neg2ll_g(c, x, NULL, d, &gg);
-      if (f < fbest) { fbest = f; xbest = x; }
+      if (f < fbest) {
+        fbest = f;
+        xbest = x;
+      }
     }
   xprev = 0.0;
   for (i = 0; i + 1u < n; i++) {
@@ -194,9 +227,15 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
       (void)neg2ll_g(c, x, NULL, d, &gg);
       if (cell_bound(c, dprev, d, ggp, gg) < fbest) {
         double fm, xm = golden(c, xprev, x, &fm);
-        if (fm < fbest) { fbest = fm; xbest = xm; }
+        if (fm < fbest) {
+          fbest = fm;
+          xbest = xm;
+        }
       }
-      dprev[0] = d[0]; dprev[1] = d[1]; xprev = x; ggp = gg;
+      dprev[0] = d[0];
+      dprev[1] = d[1];
+      xprev = x;
+      ggp = gg;
     }
   }
   /* Pass 2: mass (trapezoid on steps set by the local likelihood width)
@@ -215,7 +254,10 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
     in = 0;
     xprev = 0.0;
     fprev = neg2ll_g(c, 0.0, NULL, dprev, &ggp);
-    if (fprev <= level) { in = 1; seg_lo = 0.0; }
+    if (fprev <= level) {
+      in = 1;
+      seg_lo = 0.0;
+    }
     for (i = 0; i + 1u < n; i++) {
       for (j = 1; j <= BT_LOCATE_SUB; j++) {
         const double x = cell_end(t, c->boom, i, j);
@@ -233,21 +275,38 @@ static void one_hypothesis(const loc_ctx *c, bt_locate_candidate *cd, loc_out *o
           for (m = 1; m <= ns; m++) {
             const double xb = m == ns ? x : xprev + (x - xprev) * m / ns;
             const double fb = m == ns ? f : f_at(c, xb);
-            mass += 0.5 * (xb - xa) * (exp(-0.5 * fmax(fa - fbest, 0.0)) + exp(-0.5 * fmax(fb - fbest, 0.0)));
-            if (fb < flow) { flow = fb; xlow = xb; }
-            if (!in && fb <= level) { in = 1; seg_lo = crossing(c, xa, fa, xb, level); }
-            else if (in && fb > level) { in = 0; add_segment(cd, seg_lo, crossing(c, xa, fa, xb, level)); }
-            xa = xb; fa = fb;
+            mass += 0.5 * (xb - xa) *
+                    (exp(-0.5 * fmax(fa - fbest, 0.0)) + exp(-0.5 * fmax(fb - fbest, 0.0)));
+            if (fb < flow) {
+              flow = fb;
+              xlow = xb;
+            }
+            if (!in && fb <= level) {
+              in = 1;
+              seg_lo = crossing(c, xa, fa, xb, level);
+            } else if (in && fb > level) {
+              in = 0;
+              add_segment(cd, seg_lo, crossing(c, xa, fa, xb, level));
+            }
+            xa = xb;
+            fa = fb;
           }
         } else if (in) {
           in = 0;
           add_segment(cd, seg_lo, xprev);
         }
-        dprev[0] = d[0]; dprev[1] = d[1]; xprev = x; fprev = f; ggp = gg;
+        dprev[0] = d[0];
+        dprev[1] = d[1];
+        xprev = x;
+        fprev = f;
+        ggp = gg;
       }
     }
     if (!(flow < fbest - 1e-9 * (1.0 + fabs(fbest)))) break;
-    if (pass + 1 < LOC_PASSES) { fbest = flow; xbest = xlow; }
+    if (pass + 1 < LOC_PASSES) {
+      fbest = flow;
+      xbest = xlow;
+    }
   }
   o->fmin = fbest;
   o->xml = xbest;
@@ -284,9 +343,9 @@ static int tilt_of(const double m[3], double t[2]) {
 
 /* Checks the inputs and fills the hypothesis-independent part of *c (the
  * fuel tables and weights, the shift, the noise); lo/hi: tables used. */
-static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
-                     const double before[3], const double after[3],
-                     const bt_locate_options *opt, loc_ctx *c, uint32_t *lo_out, uint32_t *hi_out) {
+static int loc_setup(const bt_table *const *tables, uint32_t n_tables, const double before[3],
+                     const double after[3], const bt_locate_options *opt, loc_ctx *c,
+                     uint32_t *lo_out, uint32_t *hi_out) {
   const bt_table *t0;
   double tb[2], ta[2], f0;
   uint32_t i, j, lo, hi, gl, gh, nb;
@@ -311,8 +370,10 @@ static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
   if (!isfinite(opt->sigma_rad) || !isfinite(opt->fuel_fraction) || !isfinite(opt->fuel_sigma) ||
       !isfinite(opt->prior_no_break) || !isfinite(opt->model_sigma_rad))
     return BT_E_INPUT_NONFINITE;
-  if (!(opt->sigma_rad > 0.0) || !isfinite(opt->sigma_rad * opt->sigma_rad * 1e3)) return BT_E_SIGMA;
-  if (opt->fuel_fraction < 0.0 || opt->fuel_fraction > 1.0 || opt->fuel_sigma < 0.0) return BT_E_LOCATE_FUEL;
+  if (!(opt->sigma_rad > 0.0) || !isfinite(opt->sigma_rad * opt->sigma_rad * 1e3))
+    return BT_E_SIGMA;
+  if (opt->fuel_fraction < 0.0 || opt->fuel_fraction > 1.0 || opt->fuel_sigma < 0.0)
+    return BT_E_LOCATE_FUEL;
   if (!(opt->prior_no_break > 0.0 && opt->prior_no_break < 1.0) || opt->model_sigma_rad < 0.0)
     return BT_E_LOCATE_PRIOR;
   rc = tilt_of(before, tb);
@@ -339,7 +400,8 @@ static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
       gh = hi = (uint32_t)above;
     } else {
       const int near = below >= 0 ? below : above;
-      int next = bt_fuel_neighbour(tables, n_tables, tables[near]->fuel_fraction, below >= 0 ? 0 : 1);
+      int next =
+          bt_fuel_neighbour(tables, n_tables, tables[near]->fuel_fraction, below >= 0 ? 0 : 1);
       if (next < 0) next = near; /* one table */
       lo = (uint32_t)(below >= 0 ? next : near);
       hi = (uint32_t)(below >= 0 ? near : next);
@@ -351,14 +413,18 @@ static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
   c->tb = tables[hi];
   c->ga = tables[gl];
   c->gb = tables[gh];
-  if (c->ta == c->tb) { c->wa = 1.0; c->wb = 0.0; }
-  else {
+  if (c->ta == c->tb) {
+    c->wa = 1.0;
+    c->wb = 0.0;
+  } else {
     const double fa = c->ta->fuel_fraction, fb = c->tb->fuel_fraction;
     c->wb = (f0 - fa) / (fb - fa);
     c->wa = 1.0 - c->wb;
   }
-  if (c->ga == c->gb) { c->inv_df = 0.0; c->vf = 0.0; }
-  else {
+  if (c->ga == c->gb) {
+    c->inv_df = 0.0;
+    c->vf = 0.0;
+  } else {
     c->inv_df = 1.0 / (c->gb->fuel_fraction - c->ga->fuel_fraction);
     c->vf = opt->fuel_sigma * opt->fuel_sigma;
   }
@@ -370,9 +436,8 @@ static int loc_setup(const bt_table *const *tables, uint32_t n_tables,
   return BT_OK;
 }
 
-int bt_locate(const bt_table *const *tables, uint32_t n_tables,
-              const double before[3], const double after[3],
-              const bt_locate_options *opt, bt_locate_result *out) {
+int bt_locate(const bt_table *const *tables, uint32_t n_tables, const double before[3],
+              const double after[3], const bt_locate_options *opt, bt_locate_result *out) {
   const bt_table *t0;
   double logp[BT_MAX_BOOMS * BT_MODE_COUNT + 1u], lmax, sum;
   double smin;
@@ -415,7 +480,8 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
     if (o.chi2 < smin) smin = o.chi2;
   }
   lmax = logp[nc];
-  for (i = 0; i < nc; i++) if (logp[i] > lmax) lmax = logp[i];
+  for (i = 0; i < nc; i++)
+    if (logp[i] > lmax) lmax = logp[i];
   sum = 0.0;
   for (i = 0; i <= nc; i++) sum += exp(logp[i] - lmax);
   r->no_break_probability = exp(logp[nc] - lmax) / sum;
@@ -433,9 +499,8 @@ int bt_locate(const bt_table *const *tables, uint32_t n_tables,
   return smin > BT_LOCATE_FIT_CHI2 ? BT_E_LOCATE_NO_FIT : BT_OK;
 }
 
-int bt_locate_neg2ll(const bt_table *const *tables, uint32_t n_tables,
-                     const double before[3], const double after[3],
-                     const bt_locate_options *opt, unsigned boom, int mode,
+int bt_locate_neg2ll(const bt_table *const *tables, uint32_t n_tables, const double before[3],
+                     const double after[3], const bt_locate_options *opt, unsigned boom, int mode,
                      uint32_t n_x, const double *x_m, double *neg2ll) {
   loc_ctx c;
   uint32_t lo, hi, i;

@@ -11,8 +11,8 @@ static void basis(const bt_seg *s, double val[2], double der[2]) {
   der[1] = (t3 - t2) * s->h;
 }
 
-double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q,
-                    const bt_seg *si, const bt_seg *sj) {
+double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q, const bt_seg *si,
+                    const bt_seg *sj) {
   double vi[2], di[2], vj[2], dj[2], sum = 0.0;
   int a, b;
   basis(si, vi, di);

@@ -7,11 +7,9 @@
 
 #include "bt_internal.h"
 
-static const unsigned char bt_magic[8] = {0x42, 0x54, 0x41, 0x42,
-                                          0x0D, 0x0A, 0x1A, 0x0A};
+static const unsigned char bt_magic[8] = {0x42, 0x54, 0x41, 0x42, 0x0D, 0x0A, 0x1A, 0x0A};
 
-static int fail(bt_table *t, int code, uint64_t off, int32_t section,
-                int32_t curve) {
+static int fail(bt_table *t, int code, uint64_t off, int32_t section, int32_t curve) {
   t->loaded = 0;
   t->fail_offset = (uint32_t)off;
   t->fail_section = section;
@@ -23,7 +21,10 @@ static int fail(bt_table *t, int code, uint64_t off, int32_t section,
 static int text_ok(const unsigned char *p, uint32_t n) {
   uint32_t i, end = n;
   for (i = 0; i < n; i++)
-    if (p[i] == 0) { end = i; break; }
+    if (p[i] == 0) {
+      end = i;
+      break;
+    }
   if (end == n) return 0;
   for (i = end; i < n; i++)
     if (p[i] != 0) return 0;
@@ -35,11 +36,9 @@ static int check_header(bt_table *t) {
   uint32_t off;
   t->boom_count = bt_rd_u32(p + 20);
   t->pair_count = bt_rd_u32(p + 24);
-  if (t->boom_count < 1u || t->boom_count > BT_MAX_BOOMS)
-    return fail(t, BT_E_COUNT, 20, -1, -1);
+  if (t->boom_count < 1u || t->boom_count > BT_MAX_BOOMS) return fail(t, BT_E_COUNT, 20, -1, -1);
   if (t->pair_count > BT_MAX_PAIRS) return fail(t, BT_E_COUNT, 24, -1, -1);
-  if (bt_rd_u32(p + 28) & BT_FLAGS_MUST_UNDERSTAND)
-    return fail(t, BT_E_RESERVED, 28, -1, -1);
+  if (bt_rd_u32(p + 28) & BT_FLAGS_MUST_UNDERSTAND) return fail(t, BT_E_RESERVED, 28, -1, -1);
   if (bt_rd_u32(p + 92) != 0u) return fail(t, BT_E_RESERVED, 92, -1, -1);
   if (bt_rd_u64(p + 184) != 0u) return fail(t, BT_E_RESERVED, 184, -1, -1);
   for (off = 40; off < 184; off += 8) {
@@ -54,8 +53,7 @@ static int check_header(bt_table *t) {
   t->budget.inertia_rel = bt_rd_f64(p + 72);
   t->budget.pair_tilt_deg = bt_rd_f64(p + 80);
   t->budget.samples = bt_rd_u32(p + 88);
-  if (!(t->fuel_fraction >= 0.0 && t->fuel_fraction <= 1.0))
-    return fail(t, BT_E_RANGE, 40, -1, -1);
+  if (!(t->fuel_fraction >= 0.0 && t->fuel_fraction <= 1.0)) return fail(t, BT_E_RANGE, 40, -1, -1);
   if (!(t->total_mass_kg > 0.0)) return fail(t, BT_E_RANGE, 48, -1, -1);
   for (off = 56; off < 88; off += 8)
     if (bt_rd_f64(p + off) < 0.0) return fail(t, BT_E_RANGE, off, -1, -1);
@@ -72,8 +70,7 @@ static int check_header(bt_table *t) {
 /* n float64 at off: finite (NONFINITE), strictly increasing (KNOTS); when
  * span > 0 (knots, grid nodes), first == 0, last == span exactly and steps
  * >= BT_MIN_SPACING_M, which keeps every slope and cubic finite (KNOTS). */
-static int check_nodes(bt_table *t, uint32_t off, uint32_t n, double span,
-                       int32_t sec) {
+static int check_nodes(bt_table *t, uint32_t off, uint32_t n, double span, int32_t sec) {
   uint32_t k;
   double prev = 0.0;
   for (k = 0; k < n; k++) {
@@ -114,18 +111,26 @@ static int check_boom(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   if (bt_rd_u32(p + 8) != 0u || bt_rd_u32(p + 12) != 0u)
     return fail(t, BT_E_RESERVED, off + 8u, sec, -1);
   for (k = 0; k < 4; k++)
-    if (!isfinite(bt_rd_f64(p + 16 + 8 * k))) return fail(t, BT_E_NONFINITE, off + 16u + 8u * k, sec, -1);
+    if (!isfinite(bt_rd_f64(p + 16 + 8 * k)))
+      return fail(t, BT_E_NONFINITE, off + 16u + 8u * k, sec, -1);
   b->length_m = bt_rd_f64(p + 16);
   for (k = 0; k < 3; k++) b->attachment_m[k] = bt_rd_f64(p + 24 + 8 * k);
   r = hypot(b->attachment_m[0], b->attachment_m[1]);
-  if (!(b->length_m > 0.0 && b->length_m <= BT_MAX_LENGTH_M)) return fail(t, BT_E_RANGE, off + 16u, sec, -1);
+  if (!(b->length_m > 0.0 && b->length_m <= BT_MAX_LENGTH_M))
+    return fail(t, BT_E_RANGE, off + 16u, sec, -1);
   if (!(r > 0.0) || !isfinite(r)) return fail(t, BT_E_RANGE, off + 24u, sec, -1);
-  b->u[0] = b->attachment_m[0] / r; b->u[1] = b->attachment_m[1] / r; b->u[2] = 0.0;
-  b->v[0] = -b->u[1]; b->v[1] = b->u[0]; b->v[2] = 0.0;
+  b->u[0] = b->attachment_m[0] / r;
+  b->u[1] = b->attachment_m[1] / r;
+  b->u[2] = 0.0;
+  b->v[0] = -b->u[1];
+  b->v[1] = b->u[0];
+  b->v[2] = 0.0;
   for (m = 0; m < BT_MODE_COUNT; m++)
     for (q = 0; q < BT_Q_COUNT; q++) {
       int8_t f = (int8_t)p[48 + m * BT_Q_COUNT + q];
-      if (f < -1 || f > 1) return fail(t, BT_E_RANGE, off + 48u + (uint32_t)(m * BT_Q_COUNT + q), sec, m * BT_Q_COUNT + q);
+      if (f < -1 || f > 1)
+        return fail(t, BT_E_RANGE, off + 48u + (uint32_t)(m * BT_Q_COUNT + q), sec,
+                    m * BT_Q_COUNT + q);
       b->monotone[m][q] = f;
     }
   b->section_offset = off;
@@ -135,9 +140,8 @@ static int check_boom(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   b->coef_offset = b->knots_offset + 8u * b->n_knots;
   /* Part ends: finite, strictly increasing, inside (0, L]. */
   if ((rc = check_nodes(t, b->parts_offset, b->n_parts, 0.0, sec)) != BT_OK) return rc;
-  if (b->n_parts > 0 &&
-      (!(bt_rd_f64(t->bytes + b->parts_offset) > 0.0) ||
-       bt_rd_f64(t->bytes + b->knots_offset - 8u) > b->length_m))
+  if (b->n_parts > 0 && (!(bt_rd_f64(t->bytes + b->parts_offset) > 0.0) ||
+                         bt_rd_f64(t->bytes + b->knots_offset - 8u) > b->length_m))
     return fail(t, BT_E_KNOTS, b->parts_offset, sec, -1);
   if ((rc = check_nodes(t, b->knots_offset, b->n_knots, b->length_m, sec)) != BT_OK) return rc;
   if ((rc = check_floats(t, b->coef_offset, 48u * b->n_knots, sec)) != BT_OK) return rc;
@@ -177,20 +181,24 @@ static int check_pair(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   if (pv->n_i < 2u || pv->n_i > BT_MAX_GRID || pv->n_j < 2u || pv->n_j > BT_MAX_GRID)
     return fail(t, BT_E_COUNT, off + 16u, sec, -1);
   if ((uint64_t)BT_PAIR_FIXED + 8u * (pv->n_i + pv->n_j) +
-          16u * (uint64_t)BT_PQ_COUNT * pv->n_i * pv->n_j != size)
+          16u * (uint64_t)BT_PQ_COUNT * pv->n_i * pv->n_j !=
+      size)
     return fail(t, BT_E_SIZE_MISMATCH, off, sec, -1);
   pv->section_offset = off;
   pv->section_bytes = size;
   pv->xi_offset = off + BT_PAIR_FIXED;
   pv->xj_offset = pv->xi_offset + 8u * pv->n_i;
   pv->d_offset = pv->xj_offset + 8u * pv->n_j;
-  if ((rc = check_nodes(t, pv->xi_offset, pv->n_i, t->boom[pv->boom_i].length_m, sec)) != BT_OK) return rc;
-  if ((rc = check_nodes(t, pv->xj_offset, pv->n_j, t->boom[pv->boom_j].length_m, sec)) != BT_OK) return rc;
-  if ((rc = check_floats(t, pv->d_offset, 4u * BT_PQ_COUNT * pv->n_i * pv->n_j, sec)) != BT_OK) return rc;
+  if ((rc = check_nodes(t, pv->xi_offset, pv->n_i, t->boom[pv->boom_i].length_m, sec)) != BT_OK)
+    return rc;
+  if ((rc = check_nodes(t, pv->xj_offset, pv->n_j, t->boom[pv->boom_j].length_m, sec)) != BT_OK)
+    return rc;
+  if ((rc = check_floats(t, pv->d_offset, 4u * BT_PQ_COUNT * pv->n_i * pv->n_j, sec)) != BT_OK)
+    return rc;
   for (j = 0; j < i; j++) {
     const bt_pair_view *o = &t->pair[j];
-    if (o->boom_i == pv->boom_i && o->boom_j == pv->boom_j &&
-        o->mode_i == pv->mode_i && o->mode_j == pv->mode_j)
+    if (o->boom_i == pv->boom_i && o->boom_j == pv->boom_j && o->mode_i == pv->mode_i &&
+        o->mode_j == pv->mode_j)
       return fail(t, BT_E_DUPLICATE_PAIR, off, sec, -1);
   }
   return BT_OK;

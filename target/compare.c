@@ -65,13 +65,18 @@ int main(int argc, char **argv) {
       double x, y;
       if (!more_h && !more_t) break;
       if (more_h != more_t) {
-        if (bad++ < MAX_REPORTS) printf("%s: line %lu: token count differs\n  host:   %s\n  target: %s\n", label, line, lh, lt);
+        if (bad++ < MAX_REPORTS)
+          printf("%s: line %lu: token count differs\n  host:   %s\n  target: %s\n", label, line, lh,
+                 lt);
         break;
       }
       if (number(a, &x) && number(b, &y)) {
         double d, scale;
         values++;
-        if (x == y || (x != x && y != y)) { identical++; continue; }
+        if (x == y || (x != x && y != y)) {
+          identical++;
+          continue;
+        }
         d = fabs(x - y);
         scale = fmax(fabs(x), fabs(y));
         d = scale > 0.0 ? d / scale : d;
@@ -82,13 +87,17 @@ int main(int argc, char **argv) {
         if (!(d <= rel) && bad++ < MAX_REPORTS)
           printf("%s: line %lu: %s vs %s (relative %.3g)\n  %s\n", label, line, a, b, d, lh);
       } else if (strcmp(a, b) != 0) {
-        if (bad++ < MAX_REPORTS) printf("%s: line %lu: '%s' vs '%s'\n  host:   %s\n  target: %s\n", label, line, a, b, lh, lt);
+        if (bad++ < MAX_REPORTS)
+          printf("%s: line %lu: '%s' vs '%s'\n  host:   %s\n  target: %s\n", label, line, a, b, lh,
+                 lt);
       }
     }
   }
-  printf("%s: %lu lines, %lu numbers (%lu bit-identical), max relative difference %.3g%s%s%s, %lu mismatches (tolerance %.0e)\n",
-         label, line, values, identical, worst, worst > 0.0 ? " at \"" : "",
-         worst > 0.0 ? worst_line : "", worst > 0.0 ? "\"" : "", bad, rel);
+  printf(
+      "%s: %lu lines, %lu numbers (%lu bit-identical), max relative difference %.3g%s%s%s, %lu "
+      "mismatches (tolerance %.0e)\n",
+      label, line, values, identical, worst, worst > 0.0 ? " at \"" : "",
+      worst > 0.0 ? worst_line : "", worst > 0.0 ? "\"" : "", bad, rel);
   fclose(fh);
   fclose(ft);
   return bad == 0 && line > 0 ? 0 : 1;

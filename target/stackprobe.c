@@ -30,10 +30,14 @@ static double arg_x, arg_y;
 __attribute__((noinline)) static int call(void) {
   double phi;
   switch (which) {
-    case 0: return bt_table_load(&tab, BT_TABLE_SYM, (size_t)BT_CAT(BT_TABLE_SYM, _len));
-    case 1: return bt_eval(&tab, &st, &er);
-    case 2: return bt_invert(&tab, (unsigned)arg_boom, arg_mode, arg_x, arg_y, &ir);
-    case 3: return bt_phi_from_mpa(er.mpa, er.principal_axes[0], &phi);
+    case 0:
+      return bt_table_load(&tab, BT_TABLE_SYM, (size_t)BT_CAT(BT_TABLE_SYM, _len));
+    case 1:
+      return bt_eval(&tab, &st, &er);
+    case 2:
+      return bt_invert(&tab, (unsigned)arg_boom, arg_mode, arg_x, arg_y, &ir);
+    case 3:
+      return bt_phi_from_mpa(er.mpa, er.principal_axes[0], &phi);
     default: {
       double y, dy;
       return bt_curve_eval(&tab, (unsigned)arg_boom, arg_mode, BT_Q_PHI, arg_x, &y, &dy);
@@ -49,20 +53,25 @@ __attribute__((noinline)) static uint32_t probe(void) {
   lo = (volatile uint32_t *)(uintptr_t)(sp - PAINT_BYTES);
   for (i = 0; i < PAINT_BYTES / 4u - 4u; i++) lo[i] = PAINT; /* keep 16 B margin */
   (void)call();
-  for (i = 0; i < PAINT_BYTES / 4u - 4u && lo[i] == PAINT; i++) {}
+  for (i = 0; i < PAINT_BYTES / 4u - 4u && lo[i] == PAINT; i++) {
+  }
   return PAINT_BYTES - 4u * i;
 }
 
 int main(void) {
   static const double fr[] = {0.0, 0.05, 0.37, 0.5, 0.81, 0.999999};
-  static const char *names[] = {"bt_table_load", "bt_eval", "bt_invert", "bt_phi_from_mpa", "bt_curve_eval"};
+  static const char *names[] = {"bt_table_load", "bt_eval", "bt_invert", "bt_phi_from_mpa",
+                                "bt_curve_eval"};
   uint32_t best[5] = {0, 0, 0, 0, 0}, u;
   unsigned b, p;
   int m;
   size_t i;
   which = 0;
   best[0] = probe();
-  if (tab.loaded != BT_TABLE_LOADED) { printf("stackprobe: table did not load\n"); return 1; }
+  if (tab.loaded != BT_TABLE_LOADED) {
+    printf("stackprobe: table did not load\n");
+    return 1;
+  }
   which = 1;
   bt_state_init(&st, tab.boom_count);
   if ((u = probe()) > best[1]) best[1] = u;
@@ -89,8 +98,10 @@ int main(void) {
       double phi0, d;
       (void)bt_curve_eval(&tab, b, m, BT_Q_PHI, 0.0, &phi0, &d);
       for (i = 0; i < sizeof fr / sizeof fr[0]; i++) {
-        arg_boom = (int)b; arg_mode = m;
-        arg_x = phi0 * fr[i]; arg_y = 1e-4 * phi0 + 1e-12;
+        arg_boom = (int)b;
+        arg_mode = m;
+        arg_x = phi0 * fr[i];
+        arg_y = 1e-4 * phi0 + 1e-12;
         which = 2;
         if ((u = probe()) > best[2]) best[2] = u;
         arg_x = fr[i] * tab.boom[b].length_m;

@@ -34,9 +34,13 @@ typedef void (*vector_fn)(void);
 
 /* Initial SP, reset, NMI, HardFault, MemManage, BusFault, UsageFault. */
 __attribute__((section(".vectors"), used))
-const vector_fn bt_vectors[7] = {
-    (vector_fn)(uintptr_t)&__stack_top__, Reset_Handler, Fault_Handler,
-    Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler};
+const vector_fn bt_vectors[7] = {(vector_fn)(uintptr_t)&__stack_top__,
+                                 Reset_Handler,
+                                 Fault_Handler,
+                                 Fault_Handler,
+                                 Fault_Handler,
+                                 Fault_Handler,
+                                 Fault_Handler};
 
 void Reset_Handler(void) {
   uint32_t *src = &__data_load__, *dst = &__data_start__;

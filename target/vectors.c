@@ -44,8 +44,12 @@ static void put_eval(const char *c, int rc, const bt_eval_result *r) {
   printf("%s rc %d\n", c, rc);
   if (rc != BT_OK) return;
   put_vec(c, "cm", r->cm_m, 3);
-  up[0] = r->inertia[0][0]; up[1] = r->inertia[1][1]; up[2] = r->inertia[2][2];
-  up[3] = r->inertia[0][1]; up[4] = r->inertia[0][2]; up[5] = r->inertia[1][2];
+  up[0] = r->inertia[0][0];
+  up[1] = r->inertia[1][1];
+  up[2] = r->inertia[2][2];
+  up[3] = r->inertia[0][1];
+  up[4] = r->inertia[0][2];
+  up[5] = r->inertia[1][2];
   put_vec(c, "J", up, 6);
   put_vec(c, "moments", r->principal_moments, 3);
   for (i = 0; i < 3; i++) {
@@ -101,7 +105,9 @@ static void eigen_cases(void) {
     if (rc != BT_OK) continue;
     put_vec(c, "values", w, 3);
     for (i = 0; i < 3; i++) {
-      col[0] = v[0][i]; col[1] = v[1][i]; col[2] = v[2][i];
+      col[0] = v[0][i];
+      col[1] = v[1][i];
+      col[2] = v[2][i];
       printf("%s vec%d", c, i);
       put_vec("", "", col, 3);
     }
@@ -109,13 +115,12 @@ static void eigen_cases(void) {
 }
 
 static void phi_cases(void) {
-  static const double pairs[][6] = {
-      {0.0, 0.0, 1.0, 1e-9, 0.0, 1.0},
-      {1e-300, 2e-300, 1e-299, 1e-300, 2.0000001e-300, 1e-299},
-      {1e300, -2e299, 3e300, 1e300, -2e299, 2.9e300},
-      {1.0, 0.0, 0.0, -1.0, 1e-12, 0.0},
-      {0.3, -0.2, 0.9, -0.1, 0.4, 0.8},
-      {1.0, 2.0, 3.0, 0.0, 0.0, 0.0}};
+  static const double pairs[][6] = {{0.0, 0.0, 1.0, 1e-9, 0.0, 1.0},
+                                    {1e-300, 2e-300, 1e-299, 1e-300, 2.0000001e-300, 1e-299},
+                                    {1e300, -2e299, 3e300, 1e300, -2e299, 2.9e300},
+                                    {1.0, 0.0, 0.0, -1.0, 1e-12, 0.0},
+                                    {0.3, -0.2, 0.9, -0.1, 0.4, 0.8},
+                                    {1.0, 2.0, 3.0, 0.0, 0.0, 0.0}};
   size_t i;
   for (i = 0; i < N_ELEMS(pairs); i++) {
     double phi = -1.0;
@@ -143,7 +148,8 @@ static void curve_cases(void) {
 
 static void eval_cases(void) {
   static const double fr[] = {0.0, 0.05, 0.37, 0.5, 0.81, 0.999999};
-  static const double fp[][2] = {{0.0, 0.0}, {0.3, 0.7}, {0.55, 0.12}, {0.9, 0.99}, {1.0 - 1e-9, 0.25}};
+  static const double fp[][2] = {
+      {0.0, 0.0}, {0.3, 0.7}, {0.55, 0.12}, {0.9, 0.99}, {1.0 - 1e-9, 0.25}};
   bt_state s;
   bt_eval_result r;
   char c[48];

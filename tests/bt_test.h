@@ -25,17 +25,18 @@ extern "C" {
 
 /* cmocka's own failure path with a message (print_error + _fail). */
 #define bt_fail_msg(msg, file, line) \
-  do { print_error("%s\n", (msg)); _fail((file), (line)); } while (0)
+  do {                               \
+    print_error("%s\n", (msg));      \
+    _fail((file), (line));           \
+  } while (0)
 
-static inline int bt_near_check_(double actual, double expected, double tol,
-                                 const char *a_txt, const char *e_txt,
-                                 const char *file, int line) {
+static inline int bt_near_check_(double actual, double expected, double tol, const char *a_txt,
+                                 const char *e_txt, const char *file, int line) {
   if (!isfinite(actual) || !isfinite(expected) || !isfinite(tol) || tol < 0 ||
       fabs(actual - expected) > tol) {
     char msg[512];
-    snprintf(msg, sizeof msg,
-             "%s = %.17g, expected %s = %.17g within %.3g (diff %.3g)",
-             a_txt, actual, e_txt, expected, tol, fabs(actual - expected));
+    snprintf(msg, sizeof msg, "%s = %.17g, expected %s = %.17g within %.3g (diff %.3g)", a_txt,
+             actual, e_txt, expected, tol, fabs(actual - expected));
     bt_fail_msg(msg, file, line);
     return 0;
   }
@@ -43,20 +44,24 @@ static inline int bt_near_check_(double actual, double expected, double tol,
 }
 
 /* |actual - expected| <= tol, both finite. */
-#define assert_near(actual, expected, tol) \
-  bt_near_check_((double)(actual), (double)(expected), (double)(tol), \
-                 #actual, #expected, __FILE__, __LINE__)
+#define assert_near(actual, expected, tol)                                                \
+  bt_near_check_((double)(actual), (double)(expected), (double)(tol), #actual, #expected, \
+                 __FILE__, __LINE__)
 
 /* |actual - expected| <= rel * max(|expected|, floor), both finite. */
-#define assert_rel_near(actual, expected, rel, floor_) \
-  bt_near_check_((double)(actual), (double)(expected), \
-                 (double)(rel) * fmax(fabs((double)(expected)), (double)(floor_)), \
-                 #actual, #expected, __FILE__, __LINE__)
+#define assert_rel_near(actual, expected, rel, floor_)                                    \
+  bt_near_check_((double)(actual), (double)(expected),                                    \
+                 (double)(rel)*fmax(fabs((double)(expected)), (double)(floor_)), #actual, \
+                 #expected, __FILE__, __LINE__)
 
 /* Finite value. */
-#define assert_finite(x) \
-  do { if (!isfinite((double)(x))) { char m_[160]; \
-    snprintf(m_, sizeof m_, "%s = %g is not finite", #x, (double)(x)); \
-    bt_fail_msg(m_, __FILE__, __LINE__); } } while (0)
+#define assert_finite(x)                                                 \
+  do {                                                                   \
+    if (!isfinite((double)(x))) {                                        \
+      char m_[160];                                                      \
+      snprintf(m_, sizeof m_, "%s = %g is not finite", #x, (double)(x)); \
+      bt_fail_msg(m_, __FILE__, __LINE__);                               \
+    }                                                                    \
+  } while (0)
 
 #endif

@@ -89,7 +89,10 @@ static int load_dir(const char *dir) {
   if (!d) return die("%s: %s", dir, strerror(errno));
   while ((e = readdir(d)) != NULL) {
     if (!ends_with(e->d_name, ".btab") || strlen(e->d_name) >= sizeof list[0]) continue;
-    if (n >= MAX_FILES) { closedir(d); return die("%s: more than 64 tables%s", dir, ""); }
+    if (n >= MAX_FILES) {
+      closedir(d);
+      return die("%s: more than 64 tables%s", dir, "");
+    }
     strcpy(list[n++], e->d_name);
   }
   closedir(d);
@@ -97,7 +100,9 @@ static int load_dir(const char *dir) {
   for (i = 1; i < n; i++)
     for (j = i; j > 0 && strcmp(list[j - 1], list[j]) > 0; j--) {
       char t[256];
-      strcpy(t, list[j]); strcpy(list[j], list[j - 1]); strcpy(list[j - 1], t);
+      strcpy(t, list[j]);
+      strcpy(list[j], list[j - 1]);
+      strcpy(list[j - 1], t);
     }
   for (i = 0; i < n; i++) {
     char path[PATH_BYTES];
@@ -112,7 +117,10 @@ static int load_dir(const char *dir) {
 
 static int load_arg(const char *p) {
   DIR *d = opendir(p);
-  if (d) { closedir(d); return load_dir(p); }
+  if (d) {
+    closedir(d);
+    return load_dir(p);
+  }
   return load_file(p);
 }
 
@@ -145,12 +153,18 @@ int main(int argc, char **argv) {
   for (a = 1; a < argc; a++) {
     const char *o = argv[a];
     if (strcmp(o, "--tables") == 0) {
-      if (a + 1 >= argc) { usage(); return 2; }
+      if (a + 1 >= argc) {
+        usage();
+        return 2;
+      }
       while (a + 1 < argc && strncmp(argv[a + 1], "--", 2) != 0)
         if ((rc = load_arg(argv[++a])) != 0) return rc;
       continue;
     }
-    if (a + 1 >= argc) { usage(); return 2; }
+    if (a + 1 >= argc) {
+      usage();
+      return 2;
+    }
     if (strcmp(o, "--fuel") == 0) {
       if (!parse_double(argv[++a], &fuel) || !(fuel >= 0.0 && fuel <= 1.0))
         return die("--fuel %s: expected a fill fraction in [0, 1]%s", argv[a], "");
@@ -189,7 +203,10 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
-  if (fuel < 0.0 || n_fr == 0 || out_path == NULL || n_files == 0) { usage(); return 2; }
+  if (fuel < 0.0 || n_fr == 0 || out_path == NULL || n_files == 0) {
+    usage();
+    return 2;
+  }
 
   /* The expected spacecraft first: a table for another (or an older,
    * re-calibrated) spacecraft is stale, whatever else it agrees with. */
@@ -211,8 +228,7 @@ int main(int argc, char **argv) {
     return die("%s (tables from %s ...; no extrapolation)", msg, names[0]);
   }
   if (rc != BT_OK) {
-    if (bad >= 0)
-      return die("%s: refused: %s", names[bad], bt_strerror(rc));
+    if (bad >= 0) return die("%s: refused: %s", names[bad], bt_strerror(rc));
     return die("tables: %s%s", bt_strerror(rc), "");
   }
   t0 = tp[idx[0]];
@@ -223,7 +239,8 @@ int main(int argc, char **argv) {
     return die("--booms: %s%s", msg, "");
   }
   bt_state_init(&st, t0->boom_count);
-  if (ref < 1 || (unsigned)ref > t0->boom_count) return die("--ref-boom: not a boom of the tables%s%s", "", "");
+  if (ref < 1 || (unsigned)ref > t0->boom_count)
+    return die("--ref-boom: not a boom of the tables%s%s", "", "");
   st.ref_boom = (uint32_t)(ref - 1);
   for (k = 0; k < n_fr; k++) {
     st.boom[k].fraction = fr[k];
@@ -262,12 +279,13 @@ int main(int argc, char **argv) {
           r.inertia[0][0], r.inertia[1][1], r.inertia[2][2]);
   fprintf(out, "inertia_xy,%.17g,kg m^2\ninertia_xz,%.17g,kg m^2\ninertia_yz,%.17g,kg m^2\n",
           r.inertia[0][1], r.inertia[0][2], r.inertia[1][2]);
-  for (k = 0; k < 3; k++) fprintf(out, "principal_moment_%u,%.17g,kg m^2\n", k + 1, r.principal_moments[k]);
+  for (k = 0; k < 3; k++)
+    fprintf(out, "principal_moment_%u,%.17g,kg m^2\n", k + 1, r.principal_moments[k]);
   fprintf(out, "mpa_x,%.17g,1\nmpa_y,%.17g,1\nmpa_z,%.17g,1\n", r.mpa[0], r.mpa[1], r.mpa[2]);
   fprintf(out, "phi1,%.17g,deg\nphi2,%.17g,deg\n", r.phi1_deg, r.phi2_deg);
   fprintf(out, "booms_shortened,%u,-\n", (unsigned)r.n_shortened);
   if (fclose(out) != 0) return die("%s: write error: %s", out_path, strerror(errno));
-  printf("uplink: %s written (fuel %.4g from %u tables, MPA phi1 %.6f deg phi2 %.6f deg)\n", out_path, fuel,
-         n_used, r.phi1_deg, r.phi2_deg);
+  printf("uplink: %s written (fuel %.4g from %u tables, MPA phi1 %.6f deg phi2 %.6f deg)\n",
+         out_path, fuel, n_used, r.phi1_deg, r.phi2_deg);
   return 0;
 }

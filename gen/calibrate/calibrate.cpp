@@ -96,8 +96,9 @@ CalibrationResult calibrate_default_body() {
   const Spacecraft base = mms_like_skeleton();
   double p[kNp] = {0.004, 0.003, 0.63, 1600, 1650, 1900, 0, 0, 0, 950, 0.55};
   ceres::Problem problem;
-  problem.AddResidualBlock(
-      new ceres::NumericDiffCostFunction<Table1Cost, ceres::CENTRAL, 12, kNp>(new Table1Cost{&base}), nullptr, p);
+  problem.AddResidualBlock(new ceres::NumericDiffCostFunction<Table1Cost, ceres::CENTRAL, 12, kNp>(
+                               new Table1Cost{&base}),
+                           nullptr, p);
   const auto& pri = calibration_priors();
   const int kinds[] = {-1, 2, 3, 4, 5, 6, 7, 8, 9, 10};  // order of calibration_priors()
   for (size_t i = 0; i < pri.size(); ++i)
@@ -119,7 +120,8 @@ CalibrationResult calibrate_default_body() {
   double ss = 0;
   for (size_t i = 0; i < paper_table1().size(); ++i)
     for (int c = 0; c < 2; ++c) {
-      const double d = res.model_phi_deg[i][c] - (c ? paper_table1()[i].phi2_deg : paper_table1()[i].phi1_deg);
+      const double d =
+          res.model_phi_deg[i][c] - (c ? paper_table1()[i].phi2_deg : paper_table1()[i].phi1_deg);
       res.max_abs_residual_deg = std::max(res.max_abs_residual_deg, std::fabs(d));
       ss += d * d;
     }

@@ -16,7 +16,10 @@ namespace boomtab {
 
 // Priors (documented in the README): centre and 1-sigma width of each
 // calibrated quantity. Residuals are (value - centre) / width.
-struct BodyPrior { const char* name; double centre, width; };
+struct BodyPrior {
+  const char* name;
+  double centre, width;
+};
 const std::vector<BodyPrior>& calibration_priors();
 
 struct CalibrationResult {

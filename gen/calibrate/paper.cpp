@@ -5,8 +5,9 @@
 namespace boomtab {
 
 const std::vector<Table1Row>& paper_table1() {
-  static const std::vector<Table1Row> t = {{1.00, -0.010, 0.019}, {0.99, 0.371, 0.144}, {0.95, 0.761, 0.271},
-                                           {0.75, 0.993, 0.346},  {0.50, 1.215, 0.417}, {0.00, 1.409, 0.480}};
+  static const std::vector<Table1Row> t = {{1.00, -0.010, 0.019}, {0.99, 0.371, 0.144},
+                                           {0.95, 0.761, 0.271},  {0.75, 0.993, 0.346},
+                                           {0.50, 1.215, 0.417},  {0.00, 1.409, 0.480}};
   return t;
 }
 
@@ -54,7 +55,8 @@ std::vector<Vector3d> mms_attachments(double R, double H) {
   const double t = -30.0 * M_PI / 180.0;
   Matrix3d Mz;  // Eq. 7: Mz(theta) = [[c, s, 0], [-s, c, 0], [0, 0, 1]]
   Mz << std::cos(t), std::sin(t), 0, -std::sin(t), std::cos(t), 0, 0, 0, 1;
-  return {Mz * Vector3d(R, 0, H), Mz * Vector3d(-R, 0, H), Mz * Vector3d(0, R, H), Mz * Vector3d(0, -R, H)};
+  return {Mz * Vector3d(R, 0, H), Mz * Vector3d(-R, 0, H), Mz * Vector3d(0, R, H),
+          Mz * Vector3d(0, -R, H)};
 }
 
 }  // namespace boomtab

@@ -55,27 +55,45 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
     states[i].boom[k].fraction = u(rng);
     states[i].boom[k].mode = (i / 4) % 2;
     model_states[i] = intact_state(sc, t.fuel_fraction);
-    model_states[i].booms[k] = {states[i].boom[k].fraction, states[i].boom[k].mode ? BoomMode::Undeployed : BoomMode::Severed};
+    model_states[i].booms[k] = {states[i].boom[k].fraction,
+                                states[i].boom[k].mode ? BoomMode::Undeployed : BoomMode::Severed};
     double y = 0, dy = 0;
     bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, u(rng) * t.boom[0].length_m, &y, &dy);
     phis[i] = y;
   }
   bt_eval_result r;
   bt_invert_result ir;
-  const double eval_ns = median_ns_per_op([&] {
-    for (int i = 0; i < n; ++i) { bt_eval(&t, &states[i], &r); g_sink = r.mpa[0]; }
-  }, n);
+  const double eval_ns = median_ns_per_op(
+      [&] {
+        for (int i = 0; i < n; ++i) {
+          bt_eval(&t, &states[i], &r);
+          g_sink = r.mpa[0];
+        }
+      },
+      n);
   const double sigma = 2 * 0.003 / 3 * M_PI / 180;
-  const double inv_ns = median_ns_per_op([&] {
-    for (int i = 0; i < n; ++i) { bt_invert(&t, 0, BT_MODE_SEVERED, phis[i], sigma, &ir); g_sink = ir.x_m; }
-  }, n);
-  const double load_ns = median_ns_per_op([&] {
-    for (int i = 0; i < 50; ++i) { bt_table tt; g_sink = bt_table_load(&tt, bytes.data(), bytes.size()); }
-  }, 50);
+  const double inv_ns = median_ns_per_op(
+      [&] {
+        for (int i = 0; i < n; ++i) {
+          bt_invert(&t, 0, BT_MODE_SEVERED, phis[i], sigma, &ir);
+          g_sink = ir.x_m;
+        }
+      },
+      n);
+  const double load_ns = median_ns_per_op(
+      [&] {
+        for (int i = 0; i < 50; ++i) {
+          bt_table tt;
+          g_sink = bt_table_load(&tt, bytes.data(), bytes.size());
+        }
+      },
+      50);
   const int m = 300;
-  const double solve_ns = median_ns_per_op([&] {
-    for (int i = 0; i < m; ++i) g_sink = solve(sc, model_states[i]).mpa[0];
-  }, m, 5);
+  const double solve_ns = median_ns_per_op(
+      [&] {
+        for (int i = 0; i < m; ++i) g_sink = solve(sc, model_states[i]).mpa[0];
+      },
+      m, 5);
   // break location: one bt_locate call (16 hypotheses scanned) on a
   // mid-boom break, and one two-boom hypothesis on the full model
   const State st0 = intact_state(sc, t.fuel_fraction);
@@ -87,9 +105,14 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   lo.fuel_fraction = t.fuel_fraction;
   const bt_table* tp = &t;
   bt_locate_result lr;
-  const double loc_ns = median_ns_per_op([&] {
-    for (int i = 0; i < 20; ++i) { bt_locate(&tp, 1, mb.data(), ma.data(), &lo, &lr); g_sink = lr.candidate[0].x_m; }
-  }, 20, 5);
+  const double loc_ns = median_ns_per_op(
+      [&] {
+        for (int i = 0; i < 20; ++i) {
+          bt_locate(&tp, 1, mb.data(), ma.data(), &lo, &lr);
+          g_sink = lr.candidate[0].x_m;
+        }
+      },
+      20, 5);
   st1.booms[2].fraction = 0.7;
   TwoBoomObservation obs;
   obs.before = mb;
@@ -97,9 +120,11 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   TwoBoomOptions to;
   to.fuel = t.fuel_fraction;
   to.fuel_sigma = 0.01;
-  const double pair_ns = median_ns_per_op([&] {
-    g_sink = locate_pair(sc, obs, to, {0, 2, BoomMode::Severed, BoomMode::Severed}).x_m(0);
-  }, 1, 3);
+  const double pair_ns = median_ns_per_op(
+      [&] {
+        g_sink = locate_pair(sc, obs, to, {0, 2, BoomMode::Severed, BoomMode::Severed}).x_m(0);
+      },
+      1, 3);
   const auto g0 = Clock::now();
   GenReport rep;
   build_table(sc, t.fuel_fraction, GenOptions{}, &rep);
@@ -107,13 +132,19 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
 
   std::printf("\nC library on %s (%zu bytes), same run:\n", table_path.c_str(), bytes.size());
   std::printf("  %-34s %10s %14s\n", "operation", "ns/op", "ratio to solve");
-  std::printf("  %-34s %10.0f %14.4f\n", "bt_eval (one boom shortened)", eval_ns, eval_ns / solve_ns);
-  std::printf("  %-34s %10.0f %14.4f\n", "bt_invert (PHI -> X, interval)", inv_ns, inv_ns / solve_ns);
-  std::printf("  %-34s %10.0f %14.4f\n", "bt_table_load (validate, CRC)", load_ns, load_ns / solve_ns);
-  std::printf("  %-34s %10.0f %14.4f\n", "bt_locate (16 hypotheses, 1 table)", loc_ns, loc_ns / solve_ns);
-  std::printf("  %-34s %10.0f %14.4f\n", "two-boom, one pair+modes (model)", pair_ns, pair_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_eval (one boom shortened)", eval_ns,
+              eval_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_invert (PHI -> X, interval)", inv_ns,
+              inv_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_table_load (validate, CRC)", load_ns,
+              load_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_locate (16 hypotheses, 1 table)", loc_ns,
+              loc_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f\n", "two-boom, one pair+modes (model)", pair_ns,
+              pair_ns / solve_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "full model solve (fast solver)", solve_ns, 1.0);
-  std::printf("  table generation for one fuel state: %.2f s (%d model solves; goal < 1 s)\n", gen_s, rep.solves);
+  std::printf("  table generation for one fuel state: %.2f s (%d model solves; goal < 1 s)\n",
+              gen_s, rep.solves);
 }
 
 }  // namespace boomtab::cli

@@ -30,9 +30,13 @@ double median(std::vector<double> v) {
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
-double maximum(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+double maximum(const std::vector<double>& v) {
+  return v.empty() ? NAN : *std::max_element(v.begin(), v.end());
+}
 
-Spacecraft load(const std::string& path) { return path.empty() ? default_spacecraft() : load_spacecraft(path); }
+Spacecraft load(const std::string& path) {
+  return path.empty() ? default_spacecraft() : load_spacecraft(path);
+}
 
 // The 1e-12 rad reference: our Newton solver run to 1e-12 (its quadratic
 // tail leaves far less); the bench cross-checks it against the plain
@@ -72,28 +76,33 @@ Run run_one(const Spacecraft& sc, const State& st, Solver s, int repeats, const 
       r.reason = reason_of(e.what());
       return r;
     }
-    t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    t.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
   r.us = median(t);
   if (ref) r.err_mas = angle_between(r.mp.mpa, ref->mpa) / kMasRad;
   return r;
 }
 
-void bench_set(const Spacecraft& sc, const char* name, const std::vector<State>& states, int repeats) {
+void bench_set(const Spacecraft& sc, const char* name, const std::vector<State>& states,
+               int repeats) {
   std::vector<std::vector<Run>> runs(3, std::vector<Run>(states.size()));
   for (size_t i = 0; i < states.size(); ++i) {
     const MassProps ref = reference(sc, states[i]);
     for (int s = 0; s < 3; ++s) runs[s][i] = run_one(sc, states[i], kSolvers[s], repeats, &ref);
   }
   std::printf("\n%s: %zu states, %d timed repeats per solve\n", name, states.size(), repeats);
-  std::printf("%-7s %6s %8s %6s %8s %6s %9s %7s %11s %11s\n", "solver", "failed", "inner", "ratio", "outer", "ratio",
-              "us/solve", "ratio", "err med mas", "err max mas");
+  std::printf("%-7s %6s %8s %6s %8s %6s %9s %7s %11s %11s\n", "solver", "failed", "inner", "ratio",
+              "outer", "ratio", "us/solve", "ratio", "err med mas", "err max mas");
   double base[3] = {0, 0, 0};
   for (int s = 0; s < 3; ++s) {
     std::vector<double> in, out, us, err;
     int failed = 0;
     for (const Run& r : runs[s]) {
-      if (!r.ok) { ++failed; continue; }
+      if (!r.ok) {
+        ++failed;
+        continue;
+      }
       in.push_back(r.mp.inner_iterations);
       out.push_back(r.mp.outer_iterations);
       us.push_back(r.us);
@@ -101,8 +110,9 @@ void bench_set(const Spacecraft& sc, const char* name, const std::vector<State>&
     }
     const double m[3] = {median(in), median(out), median(us)};
     if (s == 0) std::copy(m, m + 3, base);
-    std::printf("%-7s %6d %8.1f %6.3f %8.1f %6.3f %9.2f %7.4f %11.3g %11.3g\n", solver_name(kSolvers[s]), failed, m[0],
-                m[0] / base[0], m[1], m[1] / base[1], m[2], m[2] / base[2], median(err), maximum(err));
+    std::printf("%-7s %6d %8.1f %6.3f %8.1f %6.3f %9.2f %7.4f %11.3g %11.3g\n",
+                solver_name(kSolvers[s]), failed, m[0], m[0] / base[0], m[1], m[1] / base[1], m[2],
+                m[2] / base[2], median(err), maximum(err));
   }
   // Per-state ratios of our inner iterations (the goal is per state).
   std::vector<double> rp, ra;
@@ -115,9 +125,11 @@ void bench_set(const Spacecraft& sc, const char* name, const std::vector<State>&
     if (runs[1][i].ok) ra.push_back(f / runs[1][i].mp.inner_iterations), miss |= ra.back() > 0.5;
     if (miss) ++over, over_plain_max = std::max(over_plain_max, runs[0][i].mp.inner_iterations);
   }
-  std::printf("per state, fast/plain inner: median %.4f, worst %.4f; fast/aitken inner: median %.4f, worst %.4f "
-              "(%zu states where aitken converged)\n",
-              median(rp), maximum(rp), median(ra), maximum(ra), ra.size());
+  std::printf(
+      "per state, fast/plain inner: median %.4f, worst %.4f; fast/aitken inner: median %.4f, worst "
+      "%.4f "
+      "(%zu states where aitken converged)\n",
+      median(rp), maximum(rp), median(ra), maximum(ra), ra.size());
   std::printf("states over the per-state goal (<= 1/10 plain, <= 1/2 aitken): %d", over);
   if (over) std::printf(" (plain needs at most %d inner iterations on them)", over_plain_max);
   std::printf("\n");
@@ -132,8 +144,9 @@ void cross_check_reference(const Spacecraft& sc, const std::vector<State>& state
     o.max_outer = 100000;
     worst = std::max(worst, angle_between(solve(sc, st, o).mpa, reference(sc, st).mpa));
   }
-  std::printf("reference (fast at 1e-12 rad) vs plain run to a 1e-14 rad step, %zu states: max %.3g mas\n",
-              states.size(), worst / kMasRad);
+  std::printf(
+      "reference (fast at 1e-12 rad) vs plain run to a 1e-14 rad step, %zu states: max %.3g mas\n",
+      states.size(), worst / kMasRad);
 }
 
 // ---------------------------------------------------------------- sweep
@@ -154,7 +167,10 @@ Modes outer_modes(const Eigen::Matrix2d& G, const Eigen::Vector2d& pstar, double
   m.l1 = es.eigenvalues()[0];
   m.l2 = es.eigenvalues()[1];
   int i1 = 0;
-  if (std::abs(m.l2) > std::abs(m.l1)) { std::swap(m.l1, m.l2); i1 = 1; }
+  if (std::abs(m.l2) > std::abs(m.l1)) {
+    std::swap(m.l1, m.l2);
+    i1 = 1;
+  }
   if (m.l1.imag() == 0) {
     Eigen::Vector2d v = es.eigenvectors().col(i1).real().normalized();
     const double a = std::atan2(std::fabs(v.y()), std::fabs(v.x())) * kDeg;
@@ -266,43 +282,55 @@ void sweep_robustness(const Spacecraft& sc, int list_max) {
     M.ratio.push_back(std::abs(m.l2) / std::abs(m.l1));
     if (std::isfinite(m.axis_angle_deg)) M.angle.push_back(m.axis_angle_deg);
   }
-  std::printf("robustness grid: %zu states (each boom 0, 0.25, 0.5, 0.99 severed or undeployed, or 1; fill 0, 0.3, 1)\n",
-              grid.size());
-  std::printf("%-7s %6s %7s %11s %10s %12s %14s\n", "solver", "run", "failed", "over bound", "max inner",
-              "median inner", "worst err mas");
+  std::printf(
+      "robustness grid: %zu states (each boom 0, 0.25, 0.5, 0.99 severed or undeployed, or 1; fill "
+      "0, 0.3, 1)\n",
+      grid.size());
+  std::printf("%-7s %6s %7s %11s %10s %12s %14s\n", "solver", "run", "failed", "over bound",
+              "max inner", "median inner", "worst err mas");
   for (int s = 0; s < 3; ++s) {
     const SolverTally& T = t[s];
-    std::printf("%-7s %6d %7d %11d %10.0f %12.1f %14.3g\n", solver_name(kSolvers[s]), T.run, T.failed, T.over_bound,
-                maximum(T.inner), median(T.inner), T.worst_err_mas);
+    std::printf("%-7s %6d %7d %11d %10.0f %12.1f %14.3g\n", solver_name(kSolvers[s]), T.run,
+                T.failed, T.over_bound, maximum(T.inner), median(T.inner), T.worst_err_mas);
   }
-  std::printf("outer-iteration bounds: plain %d, aitken %d, fast %d\n", outer_bound[0], outer_bound[1], outer_bound[2]);
-  std::printf("fast over the per-state goal (<= 1/10 plain and <= 1/2 aitken inner iterations): %d states, "
-              "in all of them plain needs <= %d inner iterations\n", goal_over, goal_plain_max);
+  std::printf("outer-iteration bounds: plain %d, aitken %d, fast %d\n", outer_bound[0],
+              outer_bound[1], outer_bound[2]);
+  std::printf(
+      "fast over the per-state goal (<= 1/10 plain and <= 1/2 aitken inner iterations): %d states, "
+      "in all of them plain needs <= %d inner iterations\n",
+      goal_over, goal_plain_max);
   for (int s = 0; s < 3; ++s) {
     const SolverTally& T = t[s];
     if (!T.failed) continue;
     std::printf("\n%s failures by reason:\n", solver_name(kSolvers[s]));
     for (const auto& kv : T.reasons) std::printf("  %6d  %s\n", kv.second, kv.first.c_str());
     const int n = std::min<int>(list_max, (int)T.failures.size());
-    if (n) std::printf("%s failures, first %d of %zu:\n", solver_name(kSolvers[s]), n, T.failures.size());
+    if (n)
+      std::printf("%s failures, first %d of %zu:\n", solver_name(kSolvers[s]), n,
+                  T.failures.size());
     for (int i = 0; i < n; ++i) std::printf("  %s\n", T.failures[i].c_str());
   }
   std::printf("\nouter map G = dg/dp at the fixed point (eigenvalues l1, l2 with |l1| >= |l2|):\n");
-  std::printf("%-10s %6s %8s %10s %11s %11s %15s %14s\n", "aitken", "states", "complex", "med |l1|", "med |l2/l1|",
-              "med angle", "modes opposed", "linear replay");
+  std::printf("%-10s %6s %8s %10s %11s %11s %15s %14s\n", "aitken", "states", "complex", "med |l1|",
+              "med |l2/l1|", "med angle", "modes opposed", "linear replay");
   for (int k = 0; k < 2; ++k) {
     const ModeTally& M = mt[k];
-    std::printf("%-10s %6d %8d %10.4f %11.3f %10.1f° %15d %9d fail\n", k ? "failed" : "converged", M.n, M.complex_pair,
-                median(M.l1), median(M.ratio), median(M.angle), M.opposed, M.linear_fails);
+    std::printf("%-10s %6d %8d %10.4f %11.3f %10.1f° %15d %9d fail\n", k ? "failed" : "converged",
+                M.n, M.complex_pair, median(M.l1), median(M.ratio), median(M.angle), M.opposed,
+                M.linear_fails);
   }
-  std::printf("(angle: dominant eigenvector from the nearest axis; modes opposed: in x or y the two modes' shares of\n"
-              " e_i have opposite signs; linear replay: the paper's procedure run on p* + G (p - p*) from p = 0)\n");
+  std::printf(
+      "(angle: dominant eigenvector from the nearest axis; modes opposed: in x or y the two modes' "
+      "shares of\n"
+      " e_i have opposite signs; linear replay: the paper's procedure run on p* + G (p - p*) from "
+      "p = 0)\n");
 }
 
 }  // namespace
 
 void add_bench(CLI::App& app) {
-  auto* b = app.add_subcommand("bench", "Benchmark the outer solvers (ratios to the plain method, same run)");
+  auto* b = app.add_subcommand(
+      "bench", "Benchmark the outer solvers (ratios to the plain method, same run)");
   auto sc_path = std::make_shared<std::string>();
   auto n = std::make_shared<int>(1000);
   auto seed = std::make_shared<unsigned>(1);
@@ -312,12 +340,15 @@ void add_bench(CLI::App& app) {
   b->add_option("--seed", *seed, "Seed of the random states");
   auto table = std::make_shared<std::string>("tables/mms-like-f0.30.btab");
   b->add_option("--table", *table, "Table for the C library timings");
-  b->add_option("--repeats", *repeats, "Timed repeats of each solve (the median is kept)")->check(CLI::Range(1, 1000));
+  b->add_option("--repeats", *repeats, "Timed repeats of each solve (the median is kept)")
+      ->check(CLI::Range(1, 1000));
   b->callback([=] {
     const Spacecraft sc = load(*sc_path);
     const std::vector<State> t1 = table1_states(sc), rnd = random_boom_states(sc, *n, *seed);
-    std::printf("boomtab bench: medians over states; ratios are to the plain method in this run; true error is\n"
-                "|MPA - reference| with the reference converged to 1e-12 rad\n");
+    std::printf(
+        "boomtab bench: medians over states; ratios are to the plain method in this run; true "
+        "error is\n"
+        "|MPA - reference| with the reference converged to 1e-12 rad\n");
     bench_set(sc, "Table 1", t1, *repeats);
     bench_set(sc, "random boom states", rnd, *repeats);
     std::vector<State> sub = t1;
@@ -327,11 +358,13 @@ void add_bench(CLI::App& app) {
     bench_library(sc, *table);
   });
 
-  auto* r = app.add_subcommand("sweep-robustness", "Run the three outer solvers over the robustness grid of boom states");
+  auto* r = app.add_subcommand(
+      "sweep-robustness", "Run the three outer solvers over the robustness grid of boom states");
   auto r_path = std::make_shared<std::string>();
   auto list = std::make_shared<int>(10);
   r->add_option("--spacecraft", *r_path, "Spacecraft description (default: built-in)");
-  r->add_option("--list", *list, "List at most this many failures per solver (all are counted by reason)");
+  r->add_option("--list", *list,
+                "List at most this many failures per solver (all are counted by reason)");
   r->callback([=] { sweep_robustness(load(*r_path), *list); });
 }
 

@@ -26,7 +26,9 @@ struct Args {
   bool json = false;
 };
 
-[[noreturn]] void fail(const std::string& what) { throw std::runtime_error("eval: " + what); }
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error("eval: " + what);
+}
 
 // Strict number: the whole text must parse.
 double number(const std::string& s, const std::string& field) {
@@ -72,7 +74,8 @@ void run(const Args& a) {
       s.boom[static_cast<int>(k) - 1].mode = BT_MODE_UNDEPLOYED;
     }
   if (a.ref_boom < 1 || static_cast<uint32_t>(a.ref_boom) > t.boom_count)
-    fail("--ref-boom: " + std::to_string(a.ref_boom) + " is not a boom index 1.." + std::to_string(t.boom_count));
+    fail("--ref-boom: " + std::to_string(a.ref_boom) + " is not a boom index 1.." +
+         std::to_string(t.boom_count));
   s.ref_boom = static_cast<uint32_t>(a.ref_boom - 1);
 
   bt_eval_result r;
@@ -81,8 +84,10 @@ void run(const Args& a) {
 
   nlohmann::json j;
   j["cm_m"] = {r.cm_m[0], r.cm_m[1], r.cm_m[2]};
-  for (int i = 0; i < 3; i++) j["inertia_kgm2"].push_back({r.inertia[i][0], r.inertia[i][1], r.inertia[i][2]});
-  j["principal_moments_kgm2"] = {r.principal_moments[0], r.principal_moments[1], r.principal_moments[2]};
+  for (int i = 0; i < 3; i++)
+    j["inertia_kgm2"].push_back({r.inertia[i][0], r.inertia[i][1], r.inertia[i][2]});
+  j["principal_moments_kgm2"] = {r.principal_moments[0], r.principal_moments[1],
+                                 r.principal_moments[2]};
   j["mpa"] = {r.mpa[0], r.mpa[1], r.mpa[2]};
   j["phi1_deg"] = r.phi1_deg;
   j["phi2_deg"] = r.phi2_deg;
@@ -94,10 +99,11 @@ void run(const Args& a) {
   }
   std::printf("cm_m                    %.9f %.9f %.9f\n", r.cm_m[0], r.cm_m[1], r.cm_m[2]);
   for (int i = 0; i < 3; i++)
-    std::printf("%s%12.6f %12.6f %12.6f\n", i ? "                        " : "inertia_kgm2            ",
-                r.inertia[i][0], r.inertia[i][1], r.inertia[i][2]);
-  std::printf("principal_moments_kgm2  %.6f %.6f %.6f\n", r.principal_moments[0], r.principal_moments[1],
-              r.principal_moments[2]);
+    std::printf("%s%12.6f %12.6f %12.6f\n",
+                i ? "                        " : "inertia_kgm2            ", r.inertia[i][0],
+                r.inertia[i][1], r.inertia[i][2]);
+  std::printf("principal_moments_kgm2  %.6f %.6f %.6f\n", r.principal_moments[0],
+              r.principal_moments[1], r.principal_moments[2]);
   std::printf("mpa                     %.12f %.12f %.12f\n", r.mpa[0], r.mpa[1], r.mpa[2]);
   std::printf("phi1_deg                %.6f   (about boom %d)\n", r.phi1_deg, a.ref_boom);
   std::printf("phi2_deg                %.6f\n", r.phi2_deg);
@@ -106,11 +112,13 @@ void run(const Args& a) {
 }  // namespace
 
 void add_eval(CLI::App& app) {
-  auto* sub = app.add_subcommand("eval", "Mass properties for a boom state, from a table (C library)");
+  auto* sub =
+      app.add_subcommand("eval", "Mass properties for a boom state, from a table (C library)");
   auto a = std::make_shared<Args>();
   sub->add_option("--table", a->table, "table file (.btab)")->required();
   sub->add_option("--booms", a->booms, "fractions remaining f1,f2,... (default: all 1)");
-  sub->add_option("--undeployed", a->undeployed, "1-based booms that failed to deploy (K or K1,K2)");
+  sub->add_option("--undeployed", a->undeployed,
+                  "1-based booms that failed to deploy (K or K1,K2)");
   sub->add_option("--ref-boom", a->ref_boom, "reference boom for phi1/phi2 (1-based, default 1)");
   sub->add_flag("--json", a->json, "print JSON");
   sub->callback([a] { run(*a); });

@@ -21,10 +21,13 @@ constexpr std::size_t kSingleBreakGoal = 16384;
 
 std::string where(const bt_table& t) {
   std::string s = "at byte " + std::to_string(t.fail_offset);
-  if (t.fail_section >= 100) s += ", pair section " + std::to_string(t.fail_section - 99);
-  else if (t.fail_section >= 0) s += ", boom " + std::to_string(t.fail_section + 1);
+  if (t.fail_section >= 100)
+    s += ", pair section " + std::to_string(t.fail_section - 99);
+  else if (t.fail_section >= 0)
+    s += ", boom " + std::to_string(t.fail_section + 1);
   if (t.fail_curve >= 0)
-    s += std::string(", curve ") + kModeName[t.fail_curve / BT_Q_COUNT] + "." + kQName[t.fail_curve % BT_Q_COUNT];
+    s += std::string(", curve ") + kModeName[t.fail_curve / BT_Q_COUNT] + "." +
+         kQName[t.fail_curve % BT_Q_COUNT];
   return s;
 }
 
@@ -42,16 +45,23 @@ nlohmann::json describe(const bt_table& t, const std::string& path) {
   j["generator_version"] = t.generator_version;
   j["fuel_fraction"] = t.fuel_fraction;
   j["total_mass_kg"] = t.total_mass_kg;
-  j["budget"] = {{"tilt_deg", t.budget.tilt_deg}, {"cm_m", t.budget.cm_m},
-                 {"inertia_rel", t.budget.inertia_rel}, {"pair_tilt_deg", t.budget.pair_tilt_deg},
+  j["budget"] = {{"tilt_deg", t.budget.tilt_deg},
+                 {"cm_m", t.budget.cm_m},
+                 {"inertia_rel", t.budget.inertia_rel},
+                 {"pair_tilt_deg", t.budget.pair_tilt_deg},
                  {"samples", t.budget.samples}};
   std::size_t single = 0;
   for (uint32_t b = 0; b < t.boom_count; b++) {
     const bt_boom_view& v = t.boom[b];
     single += v.section_bytes;
-    j["booms"].push_back({{"boom", b + 1}, {"offset", v.section_offset}, {"bytes", v.section_bytes},
-                          {"knots", v.n_knots}, {"parts", v.n_parts}, {"length_m", v.length_m},
-                          {"attachment_m", {v.attachment_m[0], v.attachment_m[1], v.attachment_m[2]}}});
+    j["booms"].push_back(
+        {{"boom", b + 1},
+         {"offset", v.section_offset},
+         {"bytes", v.section_bytes},
+         {"knots", v.n_knots},
+         {"parts", v.n_parts},
+         {"length_m", v.length_m},
+         {"attachment_m", {v.attachment_m[0], v.attachment_m[1], v.attachment_m[2]}}});
   }
   std::size_t pairs = 0;
   j["pairs"] = nlohmann::json::array();
@@ -60,7 +70,9 @@ nlohmann::json describe(const bt_table& t, const std::string& path) {
     pairs += v.section_bytes;
     j["pairs"].push_back({{"booms", {v.boom_i + 1, v.boom_j + 1}},
                           {"modes", {kModeName[v.mode_i], kModeName[v.mode_j]}},
-                          {"grid", {v.n_i, v.n_j}}, {"offset", v.section_offset}, {"bytes", v.section_bytes}});
+                          {"grid", {v.n_i, v.n_j}},
+                          {"offset", v.section_offset},
+                          {"bytes", v.section_bytes}});
   }
   j["single_break_bytes"] = single;
   j["pair_bytes"] = pairs;
@@ -75,30 +87,36 @@ void print_text(const nlohmann::json& j) {
   std::printf("spacecraft         %s (hash %s)\n", j["spacecraft_name"].get<std::string>().c_str(),
               j["spacecraft_hash"].get<std::string>().c_str());
   std::printf("generator          %s\n", j["generator_version"].get<std::string>().c_str());
-  std::printf("fuel fraction      %.6g\ntotal mass         %.9g kg\n", j["fuel_fraction"].get<double>(),
-              j["total_mass_kg"].get<double>());
+  std::printf("fuel fraction      %.6g\ntotal mass         %.9g kg\n",
+              j["fuel_fraction"].get<double>(), j["total_mass_kg"].get<double>());
   const auto& b = j["budget"];
-  std::printf("error budget       tilt %.3g deg, cm %.3g m, inertia %.3g rel, pair tilt %.3g deg (%u samples)\n",
-              b["tilt_deg"].get<double>(), b["cm_m"].get<double>(), b["inertia_rel"].get<double>(),
-              b["pair_tilt_deg"].get<double>(), b["samples"].get<unsigned>());
-  std::printf("single-break       %zu bytes (goal %zu for four booms)\n", j["single_break_bytes"].get<std::size_t>(),
-              kSingleBreakGoal);
+  std::printf(
+      "error budget       tilt %.3g deg, cm %.3g m, inertia %.3g rel, pair tilt %.3g deg (%u "
+      "samples)\n",
+      b["tilt_deg"].get<double>(), b["cm_m"].get<double>(), b["inertia_rel"].get<double>(),
+      b["pair_tilt_deg"].get<double>(), b["samples"].get<unsigned>());
+  std::printf("single-break       %zu bytes (goal %zu for four booms)\n",
+              j["single_break_bytes"].get<std::size_t>(), kSingleBreakGoal);
   for (const auto& s : j["booms"])
-    std::printf("  boom %u           %6u bytes at %6u: %u knots, %u parts, L = %.6g m\n", s["boom"].get<unsigned>(),
-                s["bytes"].get<unsigned>(), s["offset"].get<unsigned>(), s["knots"].get<unsigned>(),
-                s["parts"].get<unsigned>(), s["length_m"].get<double>());
-  std::printf("pair grids         %zu (%zu bytes)\n", j["pairs"].size(), j["pair_bytes"].get<std::size_t>());
+    std::printf("  boom %u           %6u bytes at %6u: %u knots, %u parts, L = %.6g m\n",
+                s["boom"].get<unsigned>(), s["bytes"].get<unsigned>(), s["offset"].get<unsigned>(),
+                s["knots"].get<unsigned>(), s["parts"].get<unsigned>(),
+                s["length_m"].get<double>());
+  std::printf("pair grids         %zu (%zu bytes)\n", j["pairs"].size(),
+              j["pair_bytes"].get<std::size_t>());
   for (const auto& s : j["pairs"])
-    std::printf("  booms %u,%u %-10s/%-10s %3ux%-3u %6u bytes at %u\n", s["booms"][0].get<unsigned>(),
-                s["booms"][1].get<unsigned>(), s["modes"][0].get<std::string>().c_str(),
-                s["modes"][1].get<std::string>().c_str(), s["grid"][0].get<unsigned>(),
-                s["grid"][1].get<unsigned>(), s["bytes"].get<unsigned>(), s["offset"].get<unsigned>());
+    std::printf("  booms %u,%u %-10s/%-10s %3ux%-3u %6u bytes at %u\n",
+                s["booms"][0].get<unsigned>(), s["booms"][1].get<unsigned>(),
+                s["modes"][0].get<std::string>().c_str(), s["modes"][1].get<std::string>().c_str(),
+                s["grid"][0].get<unsigned>(), s["grid"][1].get<unsigned>(),
+                s["bytes"].get<unsigned>(), s["offset"].get<unsigned>());
 }
 
 }  // namespace
 
 void add_inspect(CLI::App& app) {
-  auto* sub = app.add_subcommand("inspect", "Print a table's header, sections, knot counts and error budget");
+  auto* sub = app.add_subcommand("inspect",
+                                 "Print a table's header, sections, knot counts and error budget");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   sub->add_option("table", *path, "table file (.btab)")->required();
@@ -106,15 +124,19 @@ void add_inspect(CLI::App& app) {
   sub->callback([path, json] {
     std::ifstream in(*path, std::ios::binary);
     if (!in) throw std::runtime_error("inspect: " + *path + ": cannot open the file");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                     std::istreambuf_iterator<char>());
     if (bytes.empty()) throw std::runtime_error("inspect: " + *path + ": empty file, not a table");
     bt_table t;
     const int rc = bt_table_load(&t, bytes.data(), bytes.size());
     if (rc != BT_OK)
-      throw std::runtime_error("inspect: " + *path + ": " + bt_strerror(rc) + " (" + where(t) + ")");
+      throw std::runtime_error("inspect: " + *path + ": " + bt_strerror(rc) + " (" + where(t) +
+                               ")");
     const nlohmann::json j = describe(t, *path);
-    if (*json) std::printf("%s\n", j.dump(2).c_str());
-    else print_text(j);
+    if (*json)
+      std::printf("%s\n", j.dump(2).c_str());
+    else
+      print_text(j);
   });
 }
 

@@ -34,9 +34,13 @@ struct Args {
   double phi_deg = NAN, sigma_deg = 0.003;
 };
 
-[[noreturn]] void fail(const std::string& what) { throw std::runtime_error("invert: " + what); }
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error("invert: " + what);
+}
 
-std::vector<double> vec3(const std::string& s, const std::string& field) { return parse_vec3("invert", s, field); }
+std::vector<double> vec3(const std::string& s, const std::string& field) {
+  return parse_vec3("invert", s, field);
+}
 
 void run(const Args& a, bool have_phi) {
   std::vector<unsigned char> bytes;
@@ -44,8 +48,10 @@ void run(const Args& a, bool have_phi) {
   load_table_file("invert", a.table, bytes, &t);
   int rc = BT_OK;
   if (a.boom < 1 || static_cast<uint32_t>(a.boom) > t.boom_count)
-    fail("--boom: " + std::to_string(a.boom) + " is not a boom index 1.." + std::to_string(t.boom_count));
-  if (!(a.sigma_deg > 0) || !std::isfinite(a.sigma_deg)) fail("--sigma-deg: must be a finite value > 0");
+    fail("--boom: " + std::to_string(a.boom) + " is not a boom index 1.." +
+         std::to_string(t.boom_count));
+  if (!(a.sigma_deg > 0) || !std::isfinite(a.sigma_deg))
+    fail("--sigma-deg: must be a finite value > 0");
 
   double phi_rad = 0;
   if (have_phi) {
@@ -58,8 +64,8 @@ void run(const Args& a, bool have_phi) {
   }
   const double sigma_phi_rad = 2.0 * a.sigma_deg / 3.0 / kDegPerRad;
   bt_invert_result r;
-  rc = bt_invert(&t, static_cast<unsigned>(a.boom - 1), a.undeployed ? BT_MODE_UNDEPLOYED : BT_MODE_SEVERED,
-                 phi_rad, sigma_phi_rad, &r);
+  rc = bt_invert(&t, static_cast<unsigned>(a.boom - 1),
+                 a.undeployed ? BT_MODE_UNDEPLOYED : BT_MODE_SEVERED, phi_rad, sigma_phi_rad, &r);
   if (rc != BT_OK) fail(a.table + ": boom " + std::to_string(a.boom) + ": " + bt_strerror(rc));
 
   nlohmann::json j;
@@ -75,8 +81,10 @@ void run(const Args& a, bool have_phi) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
-  std::printf("phi_deg       %.6f  (Delta PHI %.6f deg, 3 sigma)\n", phi_rad * kDegPerRad, r.dphi * kDegPerRad);
-  std::printf("x_m           %.4f%s\n", r.x_m, r.clipped ? "  (PHI outside the curve: clipped to the end)" : "");
+  std::printf("phi_deg       %.6f  (Delta PHI %.6f deg, 3 sigma)\n", phi_rad * kDegPerRad,
+              r.dphi * kDegPerRad);
+  std::printf("x_m           %.4f%s\n", r.x_m,
+              r.clipped ? "  (PHI outside the curve: clipped to the end)" : "");
   std::printf("f_b           %.6f\n", r.f_b);
   std::printf("dx_3sigma_m   %.4f  (Eq. 35)\n", r.dx_3sigma_m);
   std::printf("interval_m    [%.4f, %.4f]\n", r.interval_m[0], r.interval_m[1]);
@@ -85,21 +93,25 @@ void run(const Args& a, bool have_phi) {
 }  // namespace
 
 void add_invert(CLI::App& app) {
-  auto* sub = app.add_subcommand("invert", "Break location from the net MPA change PHI (C library, Eq. 35)");
+  auto* sub = app.add_subcommand("invert",
+                                 "Break location from the net MPA change PHI (C library, Eq. 35)");
   auto a = std::make_shared<Args>();
   sub->add_option("--table", a->table, "table file (.btab)")->required();
   sub->add_option("--boom", a->boom, "the broken boom (1-based)")->required();
-  sub->add_flag("--undeployed", a->undeployed, "the boom failed to deploy instead of being severed");
+  sub->add_flag("--undeployed", a->undeployed,
+                "the boom failed to deploy instead of being severed");
   auto* phi = sub->add_option("--phi-deg", a->phi_deg, "net MPA change PHI, deg");
   auto* before = sub->add_option("--before", a->before, "MPA before, x,y,z (need not be unit)");
   auto* after = sub->add_option("--after", a->after, "MPA after, x,y,z (need not be unit)");
-  sub->add_option("--sigma-deg", a->sigma_deg, "MPA 3-sigma per observation, deg (Delta PHI = 2 S)")->capture_default_str();
+  sub->add_option("--sigma-deg", a->sigma_deg, "MPA 3-sigma per observation, deg (Delta PHI = 2 S)")
+      ->capture_default_str();
   sub->add_flag("--json", a->json, "print JSON");
   phi->excludes(before)->excludes(after);
   before->needs(after);
   after->needs(before);
   sub->callback([a, phi, before] {
-    if (phi->count() == 0 && before->count() == 0) fail("give either --phi-deg or --before and --after");
+    if (phi->count() == 0 && before->count() == 0)
+      fail("give either --phi-deg or --before and --after");
     run(*a, phi->count() > 0);
   });
 }

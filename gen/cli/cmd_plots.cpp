@@ -11,7 +11,6 @@
 
 namespace boomtab::cli {
 
-
 void add_plots(CLI::App& app) {
   auto* sub = app.add_subcommand("plots", "Draw Figures 3 and 7 of the paper as PNG (gnuplot)");
   auto dir = std::make_shared<std::string>("docs/plots");
@@ -33,7 +32,8 @@ void add_plots(CLI::App& app) {
       std::ofstream f(*dir + "/fig7.csv");
       f << "# x_m Phi_deg dPhi_dx_deg_per_m dx_3sigma_m (boom 1 severed, fill 0.3)\n";
       for (const SweepRow& r : sweep_boom(sc, 0, 0.3, 600, 0.003))
-        f << r.x_m << " " << r.Phi_deg << " " << r.dPhi_dx_deg_per_m << " " << r.dx_3sigma_m << "\n";
+        f << r.x_m << " " << r.Phi_deg << " " << r.dPhi_dx_deg_per_m << " " << r.dx_3sigma_m
+          << "\n";
     }
     const std::string d = *dir;
     std::ofstream g(d + "/figs.gp");
@@ -58,8 +58,8 @@ void add_plots(CLI::App& app) {
       << "plot '" << d << "/fig7.csv' using 1:4 with lines lw 2\n";
     g.close();
     io::run_gnuplot("plots", d + "/figs.gp");
-    std::printf("wrote %s/fig3_boom_mass_cm.png, %s/fig7_mpa_change.png, %s/fig7_dx_3sigma.png\n", d.c_str(), d.c_str(),
-                d.c_str());
+    std::printf("wrote %s/fig3_boom_mass_cm.png, %s/fig7_mpa_change.png, %s/fig7_dx_3sigma.png\n",
+                d.c_str(), d.c_str(), d.c_str());
   });
 }
 

@@ -24,9 +24,10 @@ void table1_section(const Spacecraft& sc) {
   std::printf("   f_b   phi1 paper   phi1 model   phi2 paper   phi2 model\n");
   double worst = 0;
   for (size_t i = 0; i < t.size(); ++i) {
-    std::printf("  %.2f   %10.3f   %10.4f   %10.3f   %10.4f\n", t[i].f, t[i].phi1_deg, phi[i][0], t[i].phi2_deg,
-                phi[i][1]);
-    worst = std::max({worst, std::fabs(phi[i][0] - t[i].phi1_deg), std::fabs(phi[i][1] - t[i].phi2_deg)});
+    std::printf("  %.2f   %10.3f   %10.4f   %10.3f   %10.4f\n", t[i].f, t[i].phi1_deg, phi[i][0],
+                t[i].phi2_deg, phi[i][1]);
+    worst = std::max(
+        {worst, std::fabs(phi[i][0] - t[i].phi1_deg), std::fabs(phi[i][1] - t[i].phi2_deg)});
   }
   std::printf("  worst |model - paper| = %.5f deg (target 0.002)\n\n", worst);
 }
@@ -55,8 +56,9 @@ void solver_section(const Spacecraft& sc) {
         ++failed;
       }
     }
-    if (n) std::printf("  %-7s %6.1f %7.1f   max %.4f%s\n", solver_name(s), outer / n, inner / n, err,
-                       failed ? " (some states failed)" : "");
+    if (n)
+      std::printf("  %-7s %6.1f %7.1f   max %.4f%s\n", solver_name(s), outer / n, inner / n, err,
+                  failed ? " (some states failed)" : "");
   }
   std::printf("  Eq. 16 factor at fill 0.3: %.4f (paper: about 0.03)\n\n", eq16_factor(sc, 0.3));
 }
@@ -65,11 +67,15 @@ void sweep_section(const Spacecraft& sc) {
   const auto rows = sweep_boom(sc, 0, 0.3, 121, 0.003);
   auto at = [&](double x) {
     const SweepRow* best = &rows[0];
-    for (const auto& r : rows) if (std::fabs(r.x_m - x) < std::fabs(best->x_m - x)) best = &r;
+    for (const auto& r : rows)
+      if (std::fabs(r.x_m - x) < std::fabs(best->x_m - x)) best = &r;
     return *best;
   };
   std::printf("Break-location 3-sigma (Eq. 35, MPA 3-sigma 0.003 deg), boom 1, fill 0.3\n");
-  const struct { double x; const char* paper; } pts[] = {{1.0, "about 6 m"}, {29.45, "about 50 cm"}, {56.0, "20-30 cm"}};
+  const struct {
+    double x;
+    const char* paper;
+  } pts[] = {{1.0, "about 6 m"}, {29.45, "about 50 cm"}, {56.0, "20-30 cm"}};
   for (const auto& p : pts) {
     const SweepRow r = at(p.x);
     std::printf("  X = %5.2f m: dX = %.2f m   (paper: %s)\n", r.x_m, r.dx_3sigma_m, p.paper);
@@ -92,9 +98,10 @@ void tables_section(const std::string& dir, const Spacecraft& sc) {
       continue;
     }
     ++n;
-    std::printf("  %s  %6zu bytes  fuel %.2f  tilt %.1e deg  cm %.1e m  inertia %.1e rel%s\n", name, b.size(),
-                t.fuel_fraction, t.budget.tilt_deg, t.budget.cm_m, t.budget.inertia_rel,
-                t.spacecraft_hash == spacecraft_hash(sc) ? "" : "  (STALE: spacecraft hash differs)");
+    std::printf(
+        "  %s  %6zu bytes  fuel %.2f  tilt %.1e deg  cm %.1e m  inertia %.1e rel%s\n", name,
+        b.size(), t.fuel_fraction, t.budget.tilt_deg, t.budget.cm_m, t.budget.inertia_rel,
+        t.spacecraft_hash == spacecraft_hash(sc) ? "" : "  (STALE: spacecraft hash differs)");
   }
   if (!n) std::printf("  none (run `make tables`)\n");
 }
@@ -108,8 +115,9 @@ void add_report(CLI::App& app) {
   sub->callback([dir] {
     const Spacecraft sc = default_spacecraft();
     const Assembly a = assemble(sc, intact_state(sc, 1.0));
-    std::printf("boomtab report: spacecraft %s, %zu booms, %.1f kg at full fuel (%.1f kg of fuel)\n\n",
-                sc.name.c_str(), sc.booms.size(), a.total_mass, sc.fuel_capacity_kg());
+    std::printf(
+        "boomtab report: spacecraft %s, %zu booms, %.1f kg at full fuel (%.1f kg of fuel)\n\n",
+        sc.name.c_str(), sc.booms.size(), a.total_mass, sc.fuel_capacity_kg());
     table1_section(sc);
     solver_section(sc);
     sweep_section(sc);

@@ -8,12 +8,14 @@
 namespace boomtab::cli {
 
 void add_solve(CLI::App& app) {
-  auto* sub = app.add_subcommand("solve", "Solve the full model (nested fixed point) for one boom state");
+  auto* sub =
+      app.add_subcommand("solve", "Solve the full model (nested fixed point) for one boom state");
   auto o = std::make_shared<StateArgs>();
   auto solver = std::make_shared<std::string>("fast");
   auto json_out = std::make_shared<bool>(false);
   o->add_to(sub, /*require_fuel=*/true);
-  sub->add_option("--solver", *solver, "Outer solver: plain | aitken | fast")->check(CLI::IsMember({"plain", "aitken", "fast"}));
+  sub->add_option("--solver", *solver, "Outer solver: plain | aitken | fast")
+      ->check(CLI::IsMember({"plain", "aitken", "fast"}));
   sub->add_flag("--json", *json_out, "Print one JSON object");
   sub->callback([o, solver, json_out] {
     const Spacecraft sc = o->spacecraft();

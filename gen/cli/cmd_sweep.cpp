@@ -8,7 +8,8 @@
 namespace boomtab::cli {
 
 void add_sweep(CLI::App& app) {
-  auto* sub = app.add_subcommand("sweep", "PHI, dPHI/dX and the Eq. 35 uncertainty along one boom (Figure 7), CSV");
+  auto* sub = app.add_subcommand(
+      "sweep", "PHI, dPHI/dX and the Eq. 35 uncertainty along one boom (Figure 7), CSV");
   auto sc_path = std::make_shared<std::string>();
   auto boom = std::make_shared<int>(1);
   auto fuel = std::make_shared<double>(0.3);
@@ -24,11 +25,12 @@ void add_sweep(CLI::App& app) {
   sub->callback([=] {
     const Spacecraft sc = sc_path->empty() ? default_spacecraft() : load_spacecraft(*sc_path);
     if (!(*fuel >= 0 && *fuel <= 1)) throw InputError("--fuel: must be in [0, 1]");
-    const auto rows = sweep_boom(sc, *boom - 1, *fuel, *n, *sigma, *undeployed ? BoomMode::Undeployed : BoomMode::Severed);
+    const auto rows = sweep_boom(sc, *boom - 1, *fuel, *n, *sigma,
+                                 *undeployed ? BoomMode::Undeployed : BoomMode::Severed);
     std::printf("x_m,f_b,phi1_deg,phi2_deg,Phi_deg,dPhi_dx_deg_per_m,dx_3sigma_m\n");
     for (const auto& r : rows)
-      std::printf("%.6f,%.8f,%.8f,%.8f,%.8f,%.8g,%.6g\n", r.x_m, r.f_b, r.phi1_deg, r.phi2_deg, r.Phi_deg,
-                  r.dPhi_dx_deg_per_m, r.dx_3sigma_m);
+      std::printf("%.6f,%.8f,%.8f,%.8f,%.8f,%.8g,%.6g\n", r.x_m, r.f_b, r.phi1_deg, r.phi2_deg,
+                  r.Phi_deg, r.dPhi_dx_deg_per_m, r.dx_3sigma_m);
   });
 }
 

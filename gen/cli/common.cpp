@@ -40,7 +40,8 @@ std::vector<int> parse_int_list(const std::vector<std::string>& items, const std
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || used != item.size()) throw InputError(option + ": \"" + item + "\" is not a boom index");
+      if (used == 0 || used != item.size())
+        throw InputError(option + ": \"" + item + "\" is not a boom index");
       out.push_back(v);
     }
   }
@@ -48,7 +49,8 @@ std::vector<int> parse_int_list(const std::vector<std::string>& items, const std
 }
 
 void StateArgs::add_to(CLI::App* sub, bool require_fuel) {
-  sub->add_option("--spacecraft", spacecraft_path, "Spacecraft description (boomtab.spacecraft/1); default: built-in MMS-like");
+  sub->add_option("--spacecraft", spacecraft_path,
+                  "Spacecraft description (boomtab.spacecraft/1); default: built-in MMS-like");
   auto* f = sub->add_option("--fuel", fuel, "Fuel fill fraction in [0, 1]");
   if (require_fuel) f->required();
   sub->add_option("--booms", booms, "Boom fractions remaining, f1,f2,... (default: all 1)");
@@ -65,11 +67,13 @@ State StateArgs::state(const Spacecraft& sc) const {
   if (!booms.empty()) {
     const std::vector<double> f = parse_list(booms, "--booms");
     if (f.size() != sc.booms.size())
-      throw InputError("--booms: " + std::to_string(f.size()) + " fractions given, the spacecraft has " +
-                       std::to_string(sc.booms.size()) + " booms");
+      throw InputError("--booms: " + std::to_string(f.size()) +
+                       " fractions given, the spacecraft has " + std::to_string(sc.booms.size()) +
+                       " booms");
     for (size_t i = 0; i < f.size(); ++i) {
       if (!(f[i] >= 0 && f[i] <= 1))
-        throw InputError("--booms: fraction of boom " + std::to_string(i + 1) + " must be in [0, 1]");
+        throw InputError("--booms: fraction of boom " + std::to_string(i + 1) +
+                         " must be in [0, 1]");
       st.booms[i].fraction = f[i];
     }
   }
@@ -84,7 +88,9 @@ State StateArgs::state(const Spacecraft& sc) const {
   return st;
 }
 
-nlohmann::json vec_json(const Vector3d& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
+nlohmann::json vec_json(const Vector3d& v) {
+  return nlohmann::json::array({v[0], v[1], v[2]});
+}
 
 nlohmann::json mat_json(const Matrix3d& m) {
   nlohmann::json j = nlohmann::json::array();
@@ -109,7 +115,8 @@ nlohmann::json massprops_json(const MassProps& mp, const Tilt& t) {
 void print_massprops_text(const nlohmann::json& j) {
   auto v = [](const nlohmann::json& a) {
     char buf[128];
-    std::snprintf(buf, sizeof buf, "[%.9f, %.9f, %.9f]", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+    std::snprintf(buf, sizeof buf, "[%.9f, %.9f, %.9f]", a[0].get<double>(), a[1].get<double>(),
+                  a[2].get<double>());
     return std::string(buf);
   };
   std::printf("CM (m, OCS)               %s\n", v(j["cm_m"]).c_str());
@@ -118,19 +125,25 @@ void print_massprops_text(const nlohmann::json& j) {
   std::printf("                          %s\n", v(j["inertia_kgm2"][2]).c_str());
   std::printf("principal moments         %s\n", v(j["principal_moments_kgm2"]).c_str());
   std::printf("MPA                       %s\n", v(j["mpa"]).c_str());
-  std::printf("phi1, phi2 (deg)          %.6f, %.6f\n", j["phi1_deg"].get<double>(), j["phi2_deg"].get<double>());
-  for (const char* k : {"outer_iterations", "inner_iterations", "error_estimate_mas", "inner_contraction", "eq16_factor"})
+  std::printf("phi1, phi2 (deg)          %.6f, %.6f\n", j["phi1_deg"].get<double>(),
+              j["phi2_deg"].get<double>());
+  for (const char* k : {"outer_iterations", "inner_iterations", "error_estimate_mas",
+                        "inner_contraction", "eq16_factor"})
     if (j.contains(k)) std::printf("%-26s%s\n", k, j[k].dump().c_str());
 }
 
-std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field) {
-  auto fail = [&](const std::string& what) { throw std::runtime_error(cmd + ": " + field + ": " + what); };
+std::vector<double> parse_vec3(const std::string& cmd, const std::string& s,
+                               const std::string& field) {
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error(cmd + ": " + field + ": " + what);
+  };
   std::vector<double> v;
   std::stringstream in(s);
   for (std::string item; std::getline(in, item, ',');) {
     char* end = nullptr;
     const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x)) fail("'" + item + "' is not a finite number");
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      fail("'" + item + "' is not a finite number");
     v.push_back(x);
   }
   if (v.size() != 3) fail("needs three components x,y,z, got '" + s + "'");

@@ -21,7 +21,7 @@ std::vector<int> parse_int_list(const std::vector<std::string>& items, const std
 struct StateArgs {
   std::string spacecraft_path;  // empty: the built-in default
   double fuel = -1;
-  std::string booms;            // "f1,f2,..."; empty: all intact
+  std::string booms;  // "f1,f2,..."; empty: all intact
   std::vector<std::string> undeployed;
   int ref_boom = 1;
 
@@ -31,13 +31,13 @@ struct StateArgs {
 };
 
 // "x,y,z" -> three finite numbers; throws "<cmd>: <field>: ...".
-std::vector<double> parse_vec3(const std::string& cmd, const std::string& s, const std::string& field);
+std::vector<double> parse_vec3(const std::string& cmd, const std::string& s,
+                               const std::string& field);
 
 nlohmann::json vec_json(const Vector3d& v);
 nlohmann::json mat_json(const Matrix3d& m);
 // Keys shared by `solve` and `eval`.
 nlohmann::json massprops_json(const MassProps& mp, const Tilt& t);
 void print_massprops_text(const nlohmann::json& j);
-
 
 }  // namespace boomtab::cli

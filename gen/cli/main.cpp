@@ -5,8 +5,9 @@
 #include "cli/commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"boomtab: mass properties, tables and break location for spinning "
-               "spacecraft with radial wire booms"};
+  CLI::App app{
+      "boomtab: mass properties, tables and break location for spinning "
+      "spacecraft with radial wire booms"};
   app.require_subcommand(1);
   boomtab::cli::add_solve(app);
   boomtab::cli::add_sweep(app);

@@ -45,7 +45,7 @@ struct Cand {
   FitResult fit;
   int dim = 0;
   double chi2 = 0, bic = 0, delta_bic = 0, p = 1;
-  std::vector<Vector2d> in, ho;  // residuals (rad): in sample, held out
+  std::vector<Vector2d> in, ho;             // residuals (rad): in sample, held out
   std::vector<std::vector<double>> fold_u;  // parameters fitted without each fold
   double ho_rms_deg = 0, ho_before_deg = 0, shrink = 0;
   bool detected = false, cv_better = false, ok = false;
@@ -77,7 +77,8 @@ std::string state_class(const Spacecraft& sc, const ObsState& s) {
   for (size_t b = 0; b < s.f.size() && b < sc.booms.size(); ++b) {
     if (s.f[b] >= 1) continue;
     const BoomParts& bp = sc.booms[b].parts;
-    const bool und = std::find(s.undeployed.begin(), s.undeployed.end(), (int)b) != s.undeployed.end();
+    const bool und =
+        std::find(s.undeployed.begin(), s.undeployed.end(), (int)b) != s.undeployed.end();
     out += (out.empty() ? "" : " & ") + std::string("boom ") + std::to_string(b + 1) + " cut in " +
            bp.region_name(s.f[b] * bp.length()) + (und ? " (undeployed)" : "");
   }
@@ -86,7 +87,8 @@ std::string state_class(const Spacecraft& sc, const ObsState& s) {
 
 double heldout_chi2(const FitData& d, const Cand& c) {
   double s = 0;
-  for (size_t i = 0; i < d.states.size(); ++i) s += c.ho[i].squaredNorm() / (d.sigma_rad[i] * d.sigma_rad[i]);
+  for (size_t i = 0; i < d.states.size(); ++i)
+    s += c.ho[i].squaredNorm() / (d.sigma_rad[i] * d.sigma_rad[i]);
   return s;
 }
 
@@ -98,7 +100,8 @@ std::vector<std::vector<int>> make_folds(const Spacecraft& sc, const FitData& d,
   std::vector<int> idx(n);
   std::iota(idx.begin(), idx.end(), 0);
   std::vector<std::string> key(n);
-  for (int i = 0; i < n; ++i) key[i] = state_class(sc, d.states[i]) + "|" + fuel_band(d.states[i].fuel);
+  for (int i = 0; i < n; ++i)
+    key[i] = state_class(sc, d.states[i]) + "|" + fuel_band(d.states[i].fuel);
   std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
     return key[a] != key[b] ? key[a] < key[b] : d.states[a].fuel < d.states[b].fuel;
   });
@@ -111,9 +114,9 @@ std::vector<std::vector<int>> make_folds(const Spacecraft& sc, const FitData& d,
 // Fold fits start from the base model's fit without that fold and zero for
 // the candidate, never from the all-rows fit: a direction the training rows
 // do not constrain would otherwise keep what the held-out rows taught it.
-Cand evaluate(const FitData& d, const std::vector<std::vector<int>>& folds, const std::vector<std::string>& base,
-              const std::vector<double>& base_u, const std::vector<std::vector<double>>& base_fold_u,
-              const std::string& cand) {
+Cand evaluate(const FitData& d, const std::vector<std::vector<int>>& folds,
+              const std::vector<std::string>& base, const std::vector<double>& base_u,
+              const std::vector<std::vector<double>>& base_fold_u, const std::string& cand) {
   Cand c;
   c.name = cand;
   c.model = base;
@@ -155,18 +158,21 @@ Cand evaluate(const FitData& d, const std::vector<std::vector<int>>& folds, cons
 }
 
 std::vector<Cand> evaluate_all(const FitData& d, const std::vector<std::vector<int>>& folds,
-                               const std::vector<std::string>& base, const std::vector<double>& base_u,
+                               const std::vector<std::string>& base,
+                               const std::vector<double>& base_u,
                                const std::vector<std::vector<double>>& base_fold_u,
                                const std::vector<std::string>& cands, int threads) {
   std::vector<Cand> out(cands.size());
   if (threads <= 1) {
-    for (size_t i = 0; i < cands.size(); ++i) out[i] = evaluate(d, folds, base, base_u, base_fold_u, cands[i]);
+    for (size_t i = 0; i < cands.size(); ++i)
+      out[i] = evaluate(d, folds, base, base_u, base_fold_u, cands[i]);
     return out;
   }
   // Work queue over the candidates; results keep the candidates' order.
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i; (i = next++) < cands.size();) out[i] = evaluate(d, folds, base, base_u, base_fold_u, cands[i]);
+    for (size_t i; (i = next++) < cands.size();)
+      out[i] = evaluate(d, folds, base, base_u, base_fold_u, cands[i]);
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
@@ -201,10 +207,14 @@ double lrt_p(const FitData& d, const Cand& base, const Cand& c) {
 const Cand* pick_best(const std::vector<Cand>& cs) {
   const Cand* first = nullptr;
   for (const Cand& c : cs)
-    if (c.name != "none" && c.ok && c.detected) { first = &c; break; }
+    if (c.name != "none" && c.ok && c.detected) {
+      first = &c;
+      break;
+    }
   if (!first || first->cv_better) return first;
   for (const Cand& c : cs)
-    if (c.name != "none" && c.ok && c.detected && c.cv_better && c.bic - first->bic < kWeighBic) return &c;
+    if (c.name != "none" && c.ok && c.detected && c.cv_better && c.bic - first->bic < kWeighBic)
+      return &c;
   return first;
 }
 
@@ -215,7 +225,8 @@ const char* evidence_label(double dbic) {
   return "weak";
 }
 
-nlohmann::json params_json(const Spacecraft& sc, const Effect& e, const std::vector<double>* sigma) {
+nlohmann::json params_json(const Spacecraft& sc, const Effect& e,
+                           const std::vector<double>* sigma) {
   nlohmann::json j = nlohmann::json::object();
   const auto names = effect_param_names(e.name, sc);
   for (size_t i = 0; i < names.size(); ++i) {
@@ -226,7 +237,8 @@ nlohmann::json params_json(const Spacecraft& sc, const Effect& e, const std::vec
 }
 
 // Index of the effect's own parameters inside a model's free vector.
-std::pair<int, int> block_of(const Spacecraft& sc, const std::vector<std::string>& model, const std::string& name) {
+std::pair<int, int> block_of(const Spacecraft& sc, const std::vector<std::string>& model,
+                             const std::string& name) {
   int at = 0;
   for (const auto& m : model) {
     const int k = effect_free_dim(m, sc);
@@ -255,19 +267,23 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   std::vector<double> sig;
   for (const auto& r : obs.rows) sig.push_back(r.sigma_deg);
   std::sort(sig.begin(), sig.end());
-  out.noise_floor_deg = sig.size() % 2 ? sig[sig.size() / 2] : 0.5 * (sig[sig.size() / 2 - 1] + sig[sig.size() / 2]);
+  out.noise_floor_deg =
+      sig.size() % 2 ? sig[sig.size() / 2] : 0.5 * (sig[sig.size() / 2 - 1] + sig[sig.size() / 2]);
 
   std::vector<std::string> vocab;
   for (const auto& e : (opt.effects.empty() ? effect_names() : opt.effects)) {
-    if (!is_effect(e)) throw InputError("--effects: unknown effect \"" + e + "\" (see formats README sec. 5)");
+    if (!is_effect(e))
+      throw InputError("--effects: unknown effect \"" + e + "\" (see formats README sec. 5)");
     if (e != "none" && std::find(vocab.begin(), vocab.end(), e) == vocab.end()) vocab.push_back(e);
   }
-  const int threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int threads =
+      opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
   const auto folds = make_folds(sc, d, opt.folds);
 
   // ---- the nominal model and where its gap lies
   Cand nominal = evaluate(d, folds, {}, {}, {}, "none");
-  if (!nominal.ok) throw ConvergenceError("diagnose: the nominal model cannot be solved for every observation");
+  if (!nominal.ok)
+    throw ConvergenceError("diagnose: the nominal model cannot be solved for every observation");
   nominal.detected = true;  // it is the reference, never "confused"
   nlohmann::json j;
   j["format"] = "boomtab.diagnosis/1";
@@ -277,7 +293,11 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   gap["rms_deg"] = rms_deg(nominal.in);
   gap["chi2_per_dof"] = nominal.chi2 / N;
   {
-    struct Acc { std::string dim; int n = 0; double s2 = 0, chi2 = 0; };
+    struct Acc {
+      std::string dim;
+      int n = 0;
+      double s2 = 0, chi2 = 0;
+    };
     std::map<std::string, Acc> reg;
     for (size_t i = 0; i < n; ++i) {
       const ObsState& s = d.states[i];
@@ -290,13 +310,16 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
         if (s.f[b] < 1) {
           keys.push_back({"boom", "boom " + std::to_string(b + 1) + " broken"});
           const BoomParts& bp = sc.booms[b].parts;
-          keys.push_back({"region", "boom " + std::to_string(b + 1) + " cut in " + bp.region_name(s.f[b] * bp.length())});
+          keys.push_back({"region", "boom " + std::to_string(b + 1) + " cut in " +
+                                        bp.region_name(s.f[b] * bp.length())});
         }
       keys.push_back({"cell", cls + ", " + fuel_band(s.fuel)});
       for (const auto& [dim, k] : keys) {
         Acc& a = reg[k];
-        if (a.dim.empty()) a.dim = dim;
-        else if (a.dim != dim && dim == "cell") continue;  // "intact, fuel .." never equals another key
+        if (a.dim.empty())
+          a.dim = dim;
+        else if (a.dim != dim && dim == "cell")
+          continue;  // "intact, fuel .." never equals another key
         a.n++;
         a.s2 += nominal.in[i].squaredNorm();
         a.chi2 += c2;
@@ -309,12 +332,13 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
     });
     nlohmann::json br = nlohmann::json::array();
     for (const auto& [k, a] : v) {
-      br.push_back({{"regime", k},
-                    {"n", a.n},
-                    {"rms_deg", std::sqrt(a.s2 / a.n) * kRadDeg},
-                    {"chi2_per_dof", a.chi2 / (2.0 * a.n)},
-                    {"x-dimension", a.dim},
-                    {"x-gap_share", nominal.chi2 - N > 0 ? (a.chi2 - 2 * a.n) / (nominal.chi2 - N) : 0.0}});
+      br.push_back(
+          {{"regime", k},
+           {"n", a.n},
+           {"rms_deg", std::sqrt(a.s2 / a.n) * kRadDeg},
+           {"chi2_per_dof", a.chi2 / (2.0 * a.n)},
+           {"x-dimension", a.dim},
+           {"x-gap_share", nominal.chi2 - N > 0 ? (a.chi2 - 2 * a.n) / (nominal.chi2 - N) : 0.0}});
     }
     gap["by_regime"] = br;
   }
@@ -342,7 +366,8 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   });
   for (Cand& a : c1)
     for (const Cand& b : c1)
-      if (&a != &b && a.name != "none" && b.name != "none" && a.ok && b.ok && indistinguishable(d, a, b))
+      if (&a != &b && a.name != "none" && b.name != "none" && a.ok && b.ok &&
+          indistinguishable(d, a, b))
         a.confused.push_back(b.name);
   // Verdict: the best BIC among effects that beat noise and also predict
   // held-out rows better than the nominal model; a BIC-best effect that fails
@@ -352,7 +377,8 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   {
     std::vector<int> idx(c1.size());
     std::iota(idx.begin(), idx.end(), 0);
-    std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return c1[a].ho_rms_deg < c1[b].ho_rms_deg; });
+    std::stable_sort(idx.begin(), idx.end(),
+                     [&](int a, int b) { return c1[a].ho_rms_deg < c1[b].ho_rms_deg; });
     for (size_t r = 0; r < idx.size(); ++r) held_ranks[idx[r]] = (int)r + 1;
   }
   nlohmann::json effects = nlohmann::json::array();
@@ -364,8 +390,10 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
       e["params"] = nlohmann::json::object();
       e["sigma"] = nlohmann::json::object();
     } else {
-      e["params"] = c.ok ? params_json(sc, c.fit.effects.back(), nullptr) : nlohmann::json::object();
-      e["sigma"] = c.ok ? params_json(sc, c.fit.effects.back(), &c.fit.sigma.back()) : nlohmann::json::object();
+      e["params"] =
+          c.ok ? params_json(sc, c.fit.effects.back(), nullptr) : nlohmann::json::object();
+      e["sigma"] = c.ok ? params_json(sc, c.fit.effects.back(), &c.fit.sigma.back())
+                        : nlohmann::json::object();
     }
     e["delta_bic"] = c.ok ? nlohmann::json(c.delta_bic) : nlohmann::json(nullptr);
     e["heldout_rms_before_deg"] = nominal.ho_rms_deg;
@@ -406,7 +434,8 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
     // The remaining gap is judged along each candidate's own direction (its
     // likelihood-ratio test below), which is sharper than chi2 vs its dof;
     // the latter is reported.
-    nlohmann::json sj{{"model", cur.model}, {"chi2", cur.chi2}, {"dof", N - cur.dim}, {"gap_p_value", gap_p}};
+    nlohmann::json sj{
+        {"model", cur.model}, {"chi2", cur.chi2}, {"dof", N - cur.dim}, {"gap_p_value", gap_p}};
     std::vector<std::string> rest;
     for (const auto& e : vocab)
       if (std::find(cur.model.begin(), cur.model.end(), e) == cur.model.end()) rest.push_back(e);
@@ -446,7 +475,8 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
           corr = corr || std::fabs(next.fit.corr(a, b)) > kConfuseCorr;
       if (corr) next.confused.push_back(m);
     }
-    nlohmann::json aj{{"name", next.name}, {"delta_bic", next.delta_bic}, {"confused_with", next.confused}};
+    nlohmann::json aj{
+        {"name", next.name}, {"delta_bic", next.delta_bic}, {"confused_with", next.confused}};
     aj["x-params"] = params_json(sc, next.fit.effects.back(), nullptr);
     aj["x-sigma"] = params_json(sc, next.fit.effects.back(), &next.fit.sigma.back());
     aj["x-p_value"] = next.p;
@@ -479,11 +509,13 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
             u0.push_back(q == k ? 0.0 : cur.fit.u[a0 + i]);
         }
         const FitResult f = fit_model(d, m, all, u0, false);
-        if (f.ok && f.chi2 + model_dim(sc, m) * std::log(N) - cur.bic < kConfuseBic) conf.push_back(alt);
+        if (f.ok && f.chi2 + model_dim(sc, m) * std::log(N) - cur.bic < kConfuseBic)
+          conf.push_back(alt);
       }
     }
     vj["confused_with"] = out.confused_with;
-    for (size_t k = 1; k < cur.model.size(); ++k) added[k - 1]["confused_with"] = out.added_confused_with[k - 1];
+    for (size_t k = 1; k < cur.model.size(); ++k)
+      added[k - 1]["confused_with"] = out.added_confused_with[k - 1];
   }
   vj["added"] = added;
   // The final model, jointly fitted, and how far it shrinks the held-out gap.
@@ -513,16 +545,19 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   // ---- human-readable summary
   std::ostringstream os;
   char b[256];
-  std::snprintf(b, sizeof b, "%zu observations, noise floor %.4g deg per axis (pure noise: RMS %.4g deg)\n", n,
+  std::snprintf(b, sizeof b,
+                "%zu observations, noise floor %.4g deg per axis (pure noise: RMS %.4g deg)\n", n,
                 out.noise_floor_deg, out.noise_floor_deg * std::sqrt(2.0));
   os << b;
-  std::snprintf(b, sizeof b, "gap of the nominal model: RMS %.4g deg, chi2/dof %.3g\n", rms_deg(nominal.in), nominal.chi2 / N);
+  std::snprintf(b, sizeof b, "gap of the nominal model: RMS %.4g deg, chi2/dof %.3g\n",
+                rms_deg(nominal.in), nominal.chi2 / N);
   os << b << "where (most of the gap first):\n";
   int shown = 0;
   for (const auto& r : gap["by_regime"]) {
     if (shown++ >= 8) break;
-    std::snprintf(b, sizeof b, "  %-48s n=%-3d RMS %.4g deg  chi2/dof %.3g\n", r["regime"].get<std::string>().c_str(),
-                  r["n"].get<int>(), r["rms_deg"].get<double>(), r["chi2_per_dof"].get<double>());
+    std::snprintf(b, sizeof b, "  %-48s n=%-3d RMS %.4g deg  chi2/dof %.3g\n",
+                  r["regime"].get<std::string>().c_str(), r["n"].get<int>(),
+                  r["rms_deg"].get<double>(), r["chi2_per_dof"].get<double>());
     os << b;
   }
   os << "which (each effect alone, best BIC first):\n";
@@ -533,13 +568,14 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
       const auto names = effect_param_names(e.name, sc);
       for (size_t k = 0; k < names.size(); ++k) {
         char q[96];
-        std::snprintf(q, sizeof q, "%s%s=%.4g±%.2g", k ? " " : "", names[k].c_str(), e.params[k], c.fit.sigma.back()[k]);
+        std::snprintf(q, sizeof q, "%s%s=%.4g±%.2g", k ? " " : "", names[k].c_str(), e.params[k],
+                      c.fit.sigma.back()[k]);
         ps += q;
       }
     }
-    std::snprintf(b, sizeof b, "  %-20s dBIC %9.1f  held-out %.4g -> %.4g deg%s  %s\n", c.name.c_str(),
-                  c.name == "none" ? 0.0 : c.delta_bic, nominal.ho_rms_deg, c.ho_rms_deg,
-                  c.name != "none" && c.detected ? "  beats noise" : "", ps.c_str());
+    std::snprintf(b, sizeof b, "  %-20s dBIC %9.1f  held-out %.4g -> %.4g deg%s  %s\n",
+                  c.name.c_str(), c.name == "none" ? 0.0 : c.delta_bic, nominal.ho_rms_deg,
+                  c.ho_rms_deg, c.name != "none" && c.detected ? "  beats noise" : "", ps.c_str());
     os << b;
     if (!c.confused.empty()) {
       os << "                       confused with:";
@@ -554,9 +590,11 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
     for (const auto& s : out.confused_with) os << " " << s;
   }
   os << "\n";
-  for (size_t k = 0; k < out.added.size(); ++k) os << "  + " << out.added[k] << " (forward selection)\n";
-  std::snprintf(b, sizeof b, "how far: held-out RMS %.4g -> %.4g deg (gap shrinks by %.0f %%)\n", nominal.ho_rms_deg,
-                cur.ho_rms_deg, 100 * (nominal.ho_rms_deg > 0 ? 1 - cur.ho_rms_deg / nominal.ho_rms_deg : 0));
+  for (size_t k = 0; k < out.added.size(); ++k)
+    os << "  + " << out.added[k] << " (forward selection)\n";
+  std::snprintf(b, sizeof b, "how far: held-out RMS %.4g -> %.4g deg (gap shrinks by %.0f %%)\n",
+                nominal.ho_rms_deg, cur.ho_rms_deg,
+                100 * (nominal.ho_rms_deg > 0 ? 1 - cur.ho_rms_deg / nominal.ho_rms_deg : 0));
   os << b;
   out.summary = os.str();
   return out;

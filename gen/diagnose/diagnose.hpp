@@ -14,9 +14,9 @@ namespace boomtab::diag {
 struct DiagnoseOptions {
   std::vector<std::string> effects;  // candidates; empty: the whole vocabulary
   int max_added = 2;                 // forward-selection steps after the first effect
-  int folds = 10;                    // cross-validation folds (stratified by regime); >= n gives leave-one-out
-  int threads = 0;                   // candidate fits in parallel; 0: hardware concurrency
-  double alpha = 0.01;               // family-wise false-detection rate of one selection step
+  int folds = 10;       // cross-validation folds (stratified by regime); >= n gives leave-one-out
+  int threads = 0;      // candidate fits in parallel; 0: hardware concurrency
+  double alpha = 0.01;  // family-wise false-detection rate of one selection step
 };
 
 struct Diagnosis {
@@ -27,7 +27,7 @@ struct Diagnosis {
   std::vector<std::string> confused_with;
   std::vector<std::string> added;
   std::vector<std::vector<std::string>> added_confused_with;
-  std::vector<Effect> final_effects;                 // fitted, verdict then added
+  std::vector<Effect> final_effects;  // fitted, verdict then added
   std::vector<std::vector<double>> final_sigma;
   double noise_floor_deg = 0;
   double heldout_before_deg = 0, heldout_after_deg = 0;

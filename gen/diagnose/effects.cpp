@@ -6,10 +6,11 @@
 namespace boomtab::diag {
 
 const std::vector<std::string>& effect_names() {
-  static const std::vector<std::string> v{"fuel_asymmetry",     "body_cm_offset", "body_products",
-                                          "mpa_bias",           "boom_density_scale", "tip_mass_scale",
-                                          "attachment_height",  "undeployed_on_spool", "lumped_hardware",
-                                          "none"};
+  static const std::vector<std::string> v{"fuel_asymmetry",     "body_cm_offset",
+                                          "body_products",      "mpa_bias",
+                                          "boom_density_scale", "tip_mass_scale",
+                                          "attachment_height",  "undeployed_on_spool",
+                                          "lumped_hardware",    "none"};
   return v;
 }
 
@@ -90,9 +91,12 @@ Applied apply_effects(const Spacecraft& nominal, const std::vector<Effect>& effe
       need(e, sc.tanks.size());
       double sum = 0;
       for (double d : p) sum += d;
-      if (std::fabs(sum) > 1e-9) throw InputError("effect fuel_asymmetry: d1..dK must sum to 0 (sum " + std::to_string(sum) + ")");
+      if (std::fabs(sum) > 1e-9)
+        throw InputError("effect fuel_asymmetry: d1..dK must sum to 0 (sum " + std::to_string(sum) +
+                         ")");
       for (size_t k = 0; k < sc.tanks.size(); ++k) {
-        if (!(p[k] > -1)) throw InputError("effect fuel_asymmetry: d" + std::to_string(k + 1) + " must be > -1");
+        if (!(p[k] > -1))
+          throw InputError("effect fuel_asymmetry: d" + std::to_string(k + 1) + " must be > -1");
         sc.tanks[k].capacity_kg *= 1 + p[k];
       }
     } else if (e.name == "body_cm_offset") {
@@ -159,7 +163,8 @@ Vector3d predict_mpa(const Applied& a, const ObsState& s, const SolveOptions& op
   Vector3d m = solve(a.sc, to_state(a.sc, s, a.all_undeployed), opt).mpa;
   if (a.bx_rad != 0 || a.by_rad != 0) {
     // observed = R_y(by) R_x(bx) m, active right-handed rotations
-    m = Eigen::AngleAxisd(a.by_rad, Vector3d::UnitY()) * (Eigen::AngleAxisd(a.bx_rad, Vector3d::UnitX()) * m);
+    m = Eigen::AngleAxisd(a.by_rad, Vector3d::UnitY()) *
+        (Eigen::AngleAxisd(a.bx_rad, Vector3d::UnitX()) * m);
     m.normalize();
   }
   return m;
@@ -195,7 +200,8 @@ std::string describe(const Effect& e, const Spacecraft& sc) {
   const auto names = effect_param_names(e.name, sc);
   if (!names.empty()) {
     os << "(";
-    for (size_t i = 0; i < names.size() && i < e.params.size(); ++i) os << (i ? ", " : "") << names[i] << "=" << e.params[i];
+    for (size_t i = 0; i < names.size() && i < e.params.size(); ++i)
+      os << (i ? ", " : "") << names[i] << "=" << e.params[i];
     os << ")";
   }
   return os.str();

@@ -23,7 +23,8 @@ std::vector<double> effect_param_scales(const std::string& name, const Spacecraf
 // Number of free parameters (fuel_asymmetry: K-1, the last dk is -sum).
 int effect_free_dim(const std::string& name, const Spacecraft& sc);
 // Full parameter vector from the free one, and its Jacobian (full x free).
-std::vector<double> full_from_free(const std::string& name, const Spacecraft& sc, const double* free);
+std::vector<double> full_from_free(const std::string& name, const Spacecraft& sc,
+                                   const double* free);
 Eigen::MatrixXd full_from_free_jacobian(const std::string& name, const Spacecraft& sc);
 
 struct Effect {
@@ -35,7 +36,7 @@ struct Effect {
 // parameters that make no physical sense (negative masses, sum of d != 0).
 struct Applied {
   Spacecraft sc;
-  bool all_undeployed = false;  // undeployed_on_spool
+  bool all_undeployed = false;    // undeployed_on_spool
   double bx_rad = 0, by_rad = 0;  // mpa_bias
 };
 Applied apply_effects(const Spacecraft& nominal, const std::vector<Effect>& effects);

@@ -43,7 +43,8 @@ struct Residuals {
       const SolveOptions o = fit_solve_options();
       for (size_t k = 0; k < rows->size(); ++k) {
         const int i = (*rows)[k];
-        const Vector2d e = tangent_residual(predict_mpa(a, d->states[i], o), d->obs[i]) / d->sigma_rad[i];
+        const Vector2d e =
+            tangent_residual(predict_mpa(a, d->states[i], o), d->obs[i]) / d->sigma_rad[i];
         r[2 * k] = e.x();
         r[2 * k + 1] = e.y();
       }
@@ -77,21 +78,23 @@ std::vector<Effect> model_effects(const Spacecraft& sc, const std::vector<std::s
   return out;
 }
 
-bool model_residuals(const FitData& d, const std::vector<std::string>& effects, const std::vector<double>& u,
-                     std::vector<Vector2d>& out) {
+bool model_residuals(const FitData& d, const std::vector<std::string>& effects,
+                     const std::vector<double>& u, std::vector<Vector2d>& out) {
   out.assign(d.states.size(), Vector2d::Zero());
   try {
     const Applied a = apply_effects(*d.sc, model_effects(*d.sc, effects, u));
     const SolveOptions o = fit_solve_options();
-    for (size_t i = 0; i < d.states.size(); ++i) out[i] = tangent_residual(predict_mpa(a, d.states[i], o), d.obs[i]);
+    for (size_t i = 0; i < d.states.size(); ++i)
+      out[i] = tangent_residual(predict_mpa(a, d.states[i], o), d.obs[i]);
   } catch (const std::runtime_error&) {
     return false;
   }
   return true;
 }
 
-FitResult fit_model(const FitData& d, const std::vector<std::string>& effects, const std::vector<int>& rows,
-                    const std::vector<double>& u0, bool covariance, bool loose) {
+FitResult fit_model(const FitData& d, const std::vector<std::string>& effects,
+                    const std::vector<int>& rows, const std::vector<double>& u0, bool covariance,
+                    bool loose) {
   FitResult fr;
   const int dim = model_dim(*d.sc, effects);
   fr.u.assign(dim, 0.0);
@@ -123,7 +126,8 @@ FitResult fit_model(const FitData& d, const std::vector<std::string>& effects, c
       const int k = effect_free_dim(name, *d.sc);
       const std::vector<double> s = effect_param_scales(name, *d.sc);
       if (name == "boom_density_scale" || name == "tip_mass_scale" || name == "fuel_asymmetry")
-        for (int i = 0; i < k; ++i) problem.SetParameterLowerBound(x.data(), (int)at + i, kOffset - 0.9 / s[i]);
+        for (int i = 0; i < k; ++i)
+          problem.SetParameterLowerBound(x.data(), (int)at + i, kOffset - 0.9 / s[i]);
       at += k;
     }
   }

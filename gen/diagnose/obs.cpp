@@ -41,8 +41,10 @@ double number(const std::string& field, const std::string& col) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != field.size()) throw RowError{"column " + col + ": \"" + field + "\" is not a number"};
-  if (!std::isfinite(v)) throw RowError{"column " + col + ": value must be finite (got " + field + ")"};
+  if (used == 0 || used != field.size())
+    throw RowError{"column " + col + ": \"" + field + "\" is not a number"};
+  if (!std::isfinite(v))
+    throw RowError{"column " + col + ": value must be finite (got " + field + ")"};
   return v;
 }
 
@@ -58,7 +60,8 @@ bool parse_plain_number(const std::string& s, double* v) {
 
 }  // namespace
 
-ObsSet read_obs_text(const std::string& text, const std::string& source, size_t n_booms, const ReadOptions& opt) {
+ObsSet read_obs_text(const std::string& text, const std::string& source, size_t n_booms,
+                     const ReadOptions& opt) {
   ObsSet set;
   set.source = source;
   std::istringstream in(text);
@@ -83,22 +86,29 @@ ObsSet read_obs_text(const std::string& text, const std::string& source, size_t 
       std::set<std::string> booms_seen;
       for (size_t i = 0; i < fields.size(); ++i) {
         const std::string& h = fields[i];
-        if (h.empty()) throw InputError(where(lineno) + "header: column " + std::to_string(i + 1) + " has no name");
-        if (col.count(h)) throw InputError(where(lineno) + "header: duplicate column \"" + h + "\"");
+        if (h.empty())
+          throw InputError(where(lineno) + "header: column " + std::to_string(i + 1) +
+                           " has no name");
+        if (col.count(h))
+          throw InputError(where(lineno) + "header: duplicate column \"" + h + "\"");
         col[h] = i;
-        bool known = h == "id" || h == "fuel_fraction" || h == "undeployed" || h == "spin_rate_rpm" || h == "time" ||
-                     h.rfind("x-", 0) == 0;
-        if (opt.require_mpa) known = known || h == "mpa_x" || h == "mpa_y" || h == "mpa_z" || h == "sigma_deg";
-        if (h.size() > 1 && h[0] == 'f' && h.find_first_not_of("0123456789", 1) == std::string::npos) {
+        bool known = h == "id" || h == "fuel_fraction" || h == "undeployed" ||
+                     h == "spin_rate_rpm" || h == "time" || h.rfind("x-", 0) == 0;
+        if (opt.require_mpa)
+          known = known || h == "mpa_x" || h == "mpa_y" || h == "mpa_z" || h == "sigma_deg";
+        if (h.size() > 1 && h[0] == 'f' &&
+            h.find_first_not_of("0123456789", 1) == std::string::npos) {
           const long k = std::stol(h.substr(1));
           if (k < 1 || k > (long)n_booms)
-            throw InputError(where(lineno) + "header: column \"" + h + "\" but the spacecraft has " +
-                             std::to_string(n_booms) + " booms (boom count mismatch)");
+            throw InputError(where(lineno) + "header: column \"" + h +
+                             "\" but the spacecraft has " + std::to_string(n_booms) +
+                             " booms (boom count mismatch)");
           known = true;
         }
         if (!known)
-          throw InputError(where(lineno) + "header: unknown column \"" + h + "\"" +
-                           (opt.require_mpa ? "" : " (a state file has no mpa_* or sigma_deg columns)"));
+          throw InputError(
+              where(lineno) + "header: unknown column \"" + h + "\"" +
+              (opt.require_mpa ? "" : " (a state file has no mpa_* or sigma_deg columns)"));
       }
       std::vector<std::string> required{"id", "fuel_fraction"};
       for (size_t k = 1; k <= n_booms; ++k) required.push_back("f" + std::to_string(k));
@@ -108,7 +118,9 @@ ObsSet read_obs_text(const std::string& text, const std::string& source, size_t 
         if (!col.count(r)) {
           const bool boom = r[0] == 'f' && r != "fuel_fraction";
           throw InputError(where(lineno) + "header: required column \"" + r + "\" is missing" +
-                           (boom ? " (boom count mismatch: the spacecraft has " + std::to_string(n_booms) + " booms)" : ""));
+                           (boom ? " (boom count mismatch: the spacecraft has " +
+                                       std::to_string(n_booms) + " booms)"
+                                 : ""));
         }
       set.has_time = col.count("time");
       set.has_spin = col.count("spin_rate_rpm");
@@ -117,17 +129,20 @@ ObsSet read_obs_text(const std::string& text, const std::string& source, size_t 
     }
     try {
       if (fields.size() != n_fields)
-        throw RowError{std::to_string(fields.size()) + " fields, the header has " + std::to_string(n_fields)};
+        throw RowError{std::to_string(fields.size()) + " fields, the header has " +
+                       std::to_string(n_fields)};
       ObsRow r;
       r.line = lineno;
       r.id = fields[col["id"]];
       if (r.id.empty()) throw RowError{"column id: empty field"};
       r.state.fuel = number(fields[col["fuel_fraction"]], "fuel_fraction");
-      if (!(r.state.fuel >= 0 && r.state.fuel <= 1)) throw RowError{"column fuel_fraction: must be in [0, 1]"};
+      if (!(r.state.fuel >= 0 && r.state.fuel <= 1))
+        throw RowError{"column fuel_fraction: must be in [0, 1]"};
       for (size_t k = 1; k <= n_booms; ++k) {
         const std::string c = "f" + std::to_string(k);
         const double f = number(fields[col[c]], c);
-        if (!(f >= 0 && f <= 1)) throw RowError{"column " + c + ": boom fraction must be in [0, 1]"};
+        if (!(f >= 0 && f <= 1))
+          throw RowError{"column " + c + ": boom fraction must be in [0, 1]"};
         r.state.f.push_back(f);
       }
       if (col.count("undeployed")) {
@@ -137,8 +152,10 @@ ObsSet read_obs_text(const std::string& text, const std::string& source, size_t 
         while (us >> tok) {
           double v = 0;
           if (!parse_plain_number(tok, &v) || v != std::floor(v) || v < 1 || v > (double)n_booms)
-            throw RowError{"column undeployed: \"" + tok + "\" is not a boom index 1.." + std::to_string(n_booms)};
-          if (!seen.insert((int)v).second) throw RowError{"column undeployed: boom " + tok + " listed twice"};
+            throw RowError{"column undeployed: \"" + tok + "\" is not a boom index 1.." +
+                           std::to_string(n_booms)};
+          if (!seen.insert((int)v).second)
+            throw RowError{"column undeployed: boom " + tok + " listed twice"};
           r.state.undeployed.push_back((int)v - 1);
         }
       }
@@ -168,13 +185,14 @@ ObsSet read_obs_text(const std::string& text, const std::string& source, size_t 
           double a = 0, b = 0;
           const bool num = parse_plain_number(prev.time, &a) && parse_plain_number(r.time, &b);
           if (num ? b < a : r.time < prev.time)
-            throw RowError{"column time: \"" + r.time + "\" is earlier than \"" + prev.time + "\" on line " +
-                           std::to_string(prev.line) + " (time must be monotone)"};
+            throw RowError{"column time: \"" + r.time + "\" is earlier than \"" + prev.time +
+                           "\" on line " + std::to_string(prev.line) + " (time must be monotone)"};
         }
       }
       auto it = id_line.find(r.id);
       if (it != id_line.end())
-        throw RowError{"duplicate id \"" + r.id + "\" (first on line " + std::to_string(it->second) + ")"};
+        throw RowError{"duplicate id \"" + r.id + "\" (first on line " +
+                       std::to_string(it->second) + ")"};
       id_line[r.id] = lineno;
       set.rows.push_back(r);
       if (!r.time.empty()) last_timed = (int)set.rows.size() - 1;
@@ -188,7 +206,8 @@ ObsSet read_obs_text(const std::string& text, const std::string& source, size_t 
   }
   if (!have_header) throw InputError(source + ": no header line (formats README sec. 4)");
   if (!errors.empty()) {
-    std::string m = std::to_string(errors.size()) + " bad row(s) (use --skip-bad-rows to drop them):";
+    std::string m =
+        std::to_string(errors.size()) + " bad row(s) (use --skip-bad-rows to drop them):";
     for (size_t i = 0; i < errors.size() && i < 20; ++i) m += "\n  " + errors[i];
     if (errors.size() > 20) m += "\n  ...";
     throw InputError(m);
@@ -205,8 +224,8 @@ ObsSet read_obs_file(const std::string& path, size_t n_booms, const ReadOptions&
   return read_obs_text(ss.str(), path, n_booms, opt);
 }
 
-std::string write_obs_text(const std::vector<ObsRow>& rows, size_t n_booms, const std::vector<std::string>& comment,
-                           bool with_mpa) {
+std::string write_obs_text(const std::vector<ObsRow>& rows, size_t n_booms,
+                           const std::vector<std::string>& comment, bool with_mpa) {
   std::ostringstream os;
   for (const auto& c : comment) os << "# " << c << "\n";
   bool spin = false, time = false;
@@ -228,10 +247,14 @@ std::string write_obs_text(const std::vector<ObsRow>& rows, size_t n_booms, cons
   };
   for (const auto& r : rows) {
     os << r.id << "," << num(r.state.fuel);
-    for (size_t k = 0; k < n_booms; ++k) os << "," << num(k < r.state.f.size() ? r.state.f[k] : 1.0);
+    for (size_t k = 0; k < n_booms; ++k)
+      os << "," << num(k < r.state.f.size() ? r.state.f[k] : 1.0);
     os << ",";
-    for (size_t i = 0; i < r.state.undeployed.size(); ++i) os << (i ? " " : "") << r.state.undeployed[i] + 1;
-    if (with_mpa) os << "," << num(r.mpa.x()) << "," << num(r.mpa.y()) << "," << num(r.mpa.z()) << "," << num(r.sigma_deg);
+    for (size_t i = 0; i < r.state.undeployed.size(); ++i)
+      os << (i ? " " : "") << r.state.undeployed[i] + 1;
+    if (with_mpa)
+      os << "," << num(r.mpa.x()) << "," << num(r.mpa.y()) << "," << num(r.mpa.z()) << ","
+         << num(r.sigma_deg);
     if (spin) os << "," << (r.has_spin ? num(r.spin_rate_rpm) : "");
     if (time) os << "," << r.time;
     os << "\n";

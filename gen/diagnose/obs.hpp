@@ -34,11 +34,12 @@ struct ReadOptions {
 
 // Throws InputError naming `source`, the line and the rule. Header problems
 // (missing, duplicate or unknown column, boom count mismatch) always fail.
-ObsSet read_obs_text(const std::string& text, const std::string& source, size_t n_booms, const ReadOptions& opt = {});
+ObsSet read_obs_text(const std::string& text, const std::string& source, size_t n_booms,
+                     const ReadOptions& opt = {});
 ObsSet read_obs_file(const std::string& path, size_t n_booms, const ReadOptions& opt = {});
 
 // Full-precision text; `comment` lines are written first, each prefixed "# ".
-std::string write_obs_text(const std::vector<ObsRow>& rows, size_t n_booms, const std::vector<std::string>& comment = {},
-                           bool with_mpa = true);
+std::string write_obs_text(const std::vector<ObsRow>& rows, size_t n_booms,
+                           const std::vector<std::string>& comment = {}, bool with_mpa = true);
 
 }  // namespace boomtab::diag

@@ -26,13 +26,14 @@ std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, co
           x = r.state.f[b] * sc.booms[b].parts.length();
           break;
         }
-      f << r.id << " " << r.state.fuel << " " << boom << " " << x << " " << d.before_deg[i] << " " << d.after_deg[i]
-        << "\n";
+      f << r.id << " " << r.state.fuel << " " << boom << " " << x << " " << d.before_deg[i] << " "
+        << d.after_deg[i] << "\n";
     }
   }
   std::string model = d.verdict;
   for (const auto& a : d.added) model += " + " + a;
-  const std::string png_fuel = dir + "/diagnosis_vs_fuel.png", png_break = dir + "/diagnosis_vs_break.png";
+  const std::string png_fuel = dir + "/diagnosis_vs_fuel.png",
+                    png_break = dir + "/diagnosis_vs_break.png";
   const std::string gp = dir + "/diagnosis_plots.gp";
   {
     std::ofstream g(gp);
@@ -40,14 +41,19 @@ std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, co
       << "set grid\nset key top left\nset ylabel 'residual angle (deg)'\n"
       << "floor = " << d.noise_floor_deg * std::sqrt(2.0) << "\n"
       << "set output '" << png_fuel << "'\n"
-      << "set title 'MPA residual vs fuel fraction: nominal vs nominal + " << model << " (held-out)'\n"
+      << "set title 'MPA residual vs fuel fraction: nominal vs nominal + " << model
+      << " (held-out)'\n"
       << "set xlabel 'fuel fill fraction'\n"
-      << "plot '" << dat << "' u 2:5 w p pt 7 ps 0.8 t 'before (nominal)', '' u 2:6 w p pt 5 ps 0.8 t 'after', "
+      << "plot '" << dat
+      << "' u 2:5 w p pt 7 ps 0.8 t 'before (nominal)', '' u 2:6 w p pt 5 ps 0.8 t 'after', "
       << "floor w l dt 2 lc rgb 'gray' t 'noise floor sigma*sqrt(2)'\n"
       << "set output '" << png_break << "'\n"
-      << "set title 'MPA residual vs break location (broken rows): before and after " << model << "'\n"
+      << "set title 'MPA residual vs break location (broken rows): before and after " << model
+      << "'\n"
       << "set xlabel 'break location along the boom (m from the attachment)'\n"
-      << "plot '" << dat << "' u ($3>0?$4:1/0):5 w p pt 7 ps 0.8 t 'before (nominal)', '' u ($3>0?$4:1/0):6 w p pt 5 ps 0.8 t 'after', "
+      << "plot '" << dat
+      << "' u ($3>0?$4:1/0):5 w p pt 7 ps 0.8 t 'before (nominal)', '' u ($3>0?$4:1/0):6 w p pt 5 "
+         "ps 0.8 t 'after', "
       << "floor w l dt 2 lc rgb 'gray' t 'noise floor'\n";
   }
   io::run_gnuplot("diagnose", gp);

@@ -37,7 +37,8 @@ ObsState random_state(const Spacecraft& sc, const StateDraw& d, std::mt19937_64&
   return s;
 }
 
-std::vector<ObsRow> random_rows(const Spacecraft& sc, int n, const StateDraw& d, std::mt19937_64& rng) {
+std::vector<ObsRow> random_rows(const Spacecraft& sc, int n, const StateDraw& d,
+                                std::mt19937_64& rng) {
   std::vector<ObsRow> rows(n);
   for (int i = 0; i < n; ++i) {
     rows[i].id = "r" + std::to_string(i + 1);
@@ -46,8 +47,8 @@ std::vector<ObsRow> random_rows(const Spacecraft& sc, int n, const StateDraw& d,
   return rows;
 }
 
-void synth_rows(const Spacecraft& nominal, const std::vector<Effect>& effects, std::vector<ObsRow>& rows,
-                double noise_deg, std::mt19937_64& rng) {
+void synth_rows(const Spacecraft& nominal, const std::vector<Effect>& effects,
+                std::vector<ObsRow>& rows, double noise_deg, std::mt19937_64& rng) {
   if (!(noise_deg > 0)) throw InputError("--noise-deg must be > 0 (sigma_deg of the observations)");
   const Applied a = apply_effects(nominal, effects);
   std::normal_distribution<double> N(0, noise_deg * M_PI / 180);
@@ -65,7 +66,8 @@ std::vector<Effect> effects_from_args(const Spacecraft& sc, const std::vector<st
   std::vector<Effect> out;
   std::vector<std::vector<bool>> set;
   for (const auto& n : names) {
-    if (!is_effect(n)) throw InputError("--effect: unknown effect \"" + n + "\" (see formats README sec. 5)");
+    if (!is_effect(n))
+      throw InputError("--effect: unknown effect \"" + n + "\" (see formats README sec. 5)");
     for (const auto& e : out)
       if (e.name == n) throw InputError("--effect: " + n + " given twice");
     out.push_back({n, std::vector<double>(effect_param_names(n, sc).size(), 0.0)});
@@ -101,8 +103,10 @@ std::vector<Effect> effects_from_args(const Spacecraft& sc, const std::vector<st
           ++hits;
         }
     }
-    if (hits == 0) throw InputError("--param: no effect given takes parameter \"" + as.substr(0, eq) + "\"");
-    if (hits > 1) throw InputError("--param: \"" + key + "\" is ambiguous, write effect." + key + "=v");
+    if (hits == 0)
+      throw InputError("--param: no effect given takes parameter \"" + as.substr(0, eq) + "\"");
+    if (hits > 1)
+      throw InputError("--param: \"" + key + "\" is ambiguous, write effect." + key + "=v");
   }
   for (size_t e = 0; e < out.size(); ++e) {
     const auto pn = effect_param_names(out[e].name, sc);

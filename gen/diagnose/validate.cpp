@@ -20,7 +20,8 @@ double time_one_solve(const Spacecraft& sc, const ObsSet& obs) {
   const auto t0 = std::chrono::steady_clock::now();
   int n = 0;
   double sink = 0;
-  while (n < 2000 || std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 0.2) {
+  while (n < 2000 ||
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 0.2) {
     sink += predict_mpa(a, obs.rows[n % obs.rows.size()].state).z();
     ++n;
   }
@@ -31,14 +32,17 @@ double time_one_solve(const Spacecraft& sc, const ObsSet& obs) {
 namespace {
 
 constexpr double kSigmaDeg = 0.001;  // the gap chi2 is stated at this sigma
-constexpr double kMaxAmp = 50;       // amplitude cap, in effect scales, before rows are made more sensitive
+constexpr double kMaxAmp =
+    50;  // amplitude cap, in effect scales, before rows are made more sensitive
 
 // Noise-free gap chi2 of `truth` against the nominal model on `rows`.
-double gap_chi2(const Spacecraft& sc, const std::vector<Effect>& truth, const std::vector<ObsRow>& rows) {
+double gap_chi2(const Spacecraft& sc, const std::vector<Effect>& truth,
+                const std::vector<ObsRow>& rows) {
   const Applied t = apply_effects(sc, truth), n = apply_effects(sc, {});
   const double s = kSigmaDeg * M_PI / 180;
   double c = 0;
-  for (const auto& r : rows) c += tangent_residual(predict_mpa(n, r.state), predict_mpa(t, r.state)).squaredNorm() / (s * s);
+  for (const auto& r : rows)
+    c += tangent_residual(predict_mpa(n, r.state), predict_mpa(t, r.state)).squaredNorm() / (s * s);
   return c;
 }
 
@@ -67,15 +71,18 @@ ObsState hardware_cut_state(const Spacecraft& sc, const ObsState& base, std::mt1
 
 // Draws the effect's parameters (or, for parameter-free effects, adjusts the
 // rows) so that its noise-free gap chi2 on the rows is about `target`.
-Effect calibrate(const Spacecraft& sc, const std::string& name, double target, std::vector<ObsRow>& rows,
-                 std::mt19937_64& rng) {
+Effect calibrate(const Spacecraft& sc, const std::string& name, double target,
+                 std::vector<ObsRow>& rows, std::mt19937_64& rng) {
   std::normal_distribution<double> N(0, 1);
   std::uniform_real_distribution<double> U(0, 1);
   const auto scales = effect_param_scales(name, sc);
   if (!scales.empty()) {
     std::vector<double> v(scales.size());
     double nn = 0, mean = 0;
-    for (double& x : v) { x = N(rng); mean += x / v.size(); }
+    for (double& x : v) {
+      x = N(rng);
+      mean += x / v.size();
+    }
     if (name == "fuel_asymmetry")
       for (double& x : v) x -= mean;  // sum zero
     for (double x : v) nn += x * x;
@@ -89,7 +96,10 @@ Effect calibrate(const Spacecraft& sc, const std::string& name, double target, s
       double a = 1;
       for (int it = 0; it < 4; ++it) {
         const double g = gap_chi2(sc, {make(a)}, rows);
-        if (g <= 0) { a = INFINITY; break; }
+        if (g <= 0) {
+          a = INFINITY;
+          break;
+        }
         a *= std::sqrt(target / g);
         if (a > kMaxAmp) break;
       }
@@ -121,12 +131,15 @@ Effect calibrate(const Spacecraft& sc, const std::string& name, double target, s
       return false;
     }
     for (size_t b = 0; b < s.f.size(); ++b)
-      if (s.f[b] < 1 && std::find(s.undeployed.begin(), s.undeployed.end(), (int)b) == s.undeployed.end()) return true;
+      if (s.f[b] < 1 &&
+          std::find(s.undeployed.begin(), s.undeployed.end(), (int)b) == s.undeployed.end())
+        return true;
     return false;
   };
   for (int tries = 0; tries < 60 && gap_chi2(sc, {e}, rows) < target; ++tries) {
     size_t i = std::uniform_int_distribution<size_t>(0, rows.size() - 1)(rng);
-    for (int k = 0; k < 20 && sensitive(rows[i].state); ++k) i = std::uniform_int_distribution<size_t>(0, rows.size() - 1)(rng);
+    for (int k = 0; k < 20 && sensitive(rows[i].state); ++k)
+      i = std::uniform_int_distribution<size_t>(0, rows.size() - 1)(rng);
     if (name == "lumped_hardware") {
       rows[i].state = hardware_cut_state(sc, rows[i].state, rng);
     } else {
@@ -211,8 +224,10 @@ nlohmann::json truth_json(const Spacecraft& sc, const std::vector<Effect>& truth
   return t;
 }
 
-SetResult make_and_diagnose(const Spacecraft& sc, const std::string& kind, const std::vector<std::string>& names,
-                            const std::vector<double>& targets, uint64_t seed, const std::string& dump) {
+SetResult make_and_diagnose(const Spacecraft& sc, const std::string& kind,
+                            const std::vector<std::string>& names,
+                            const std::vector<double>& targets, uint64_t seed,
+                            const std::string& dump) {
   SetResult r;
   r.kind = kind;
   std::mt19937_64 rng(seed);
@@ -245,10 +260,14 @@ SetResult make_and_diagnose(const Spacecraft& sc, const std::string& kind, const
   const std::string text = write_obs_text(rows, sc.booms.size());
   if (!dump.empty()) {
     std::ofstream(dump + ".csv") << text;
-    std::ofstream(dump + ".truth.json") << nlohmann::json{{"effects", truth_json(sc, r.truth)}, {"noise_deg", kSigmaDeg},
-                                                          {"gap_chi2", r.gap}}.dump(2) << "\n";
+    std::ofstream(dump + ".truth.json") << nlohmann::json{{"effects", truth_json(sc, r.truth)},
+                                                          {"noise_deg", kSigmaDeg},
+                                                          {"gap_chi2", r.gap}}
+                                               .dump(2)
+                                        << "\n";
   }
-  diagnose_set(sc, [&] { return read_obs_text(text, "validation.csv", sc.booms.size()); }, r);
+  diagnose_set(
+      sc, [&] { return read_obs_text(text, "validation.csv", sc.booms.size()); }, r);
   return r;
 }
 
@@ -269,7 +288,8 @@ SetResult load_and_diagnose(const Spacecraft& sc, const std::string& csv) {
   for (const auto& e : t.at("effects")) {
     Effect x{e.at("name").get<std::string>(), {}};
     if (x.name == "none") continue;
-    for (const auto& pn : effect_param_names(x.name, sc)) x.params.push_back(e.at("params").at(pn).get<double>());
+    for (const auto& pn : effect_param_names(x.name, sc))
+      x.params.push_back(e.at("params").at(pn).get<double>());
     r.truth.push_back(x);
   }
   r.kind = r.truth.empty() ? "none" : r.truth.size() == 1 ? "single" : "two";
@@ -287,15 +307,19 @@ SetResult load_and_diagnose(const Spacecraft& sc, const std::string& csv) {
   const double s2 = std::pow(obs.rows[0].sigma_deg / kSigmaDeg, 2);
   r.gap = gap_chi2(sc, r.truth, obs.rows) / s2;
   for (const auto& e : r.truth) r.gap_each.push_back(gap_chi2(sc, {e}, obs.rows) / s2);
-  diagnose_set(sc, [&] { return obs; }, r);
+  diagnose_set(
+      sc, [&] { return obs; }, r);
   return r;
 }
 
-bool in(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+bool in(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
 
 bool found_single(const SetResult& r) {
   const std::string& t = r.truth[0].name;
-  return r.d.verdict != "none" && r.d.verdict != "error" && (r.d.verdict == t || in(r.d.confused_with, t));
+  return r.d.verdict != "none" && r.d.verdict != "error" &&
+         (r.d.verdict == t || in(r.d.confused_with, t));
 }
 
 bool found_any(const SetResult& r, const std::string& t) {
@@ -330,13 +354,20 @@ int run_validation(const ValidateOptions& opt) {
   std::vector<std::string> single;
   for (const auto& e : effect_names())
     if (e != "none") single.push_back(e);
-  const int per_effect = opt.quick ? 2 : 12, n_none = opt.quick ? 4 : 32, n_two = opt.quick ? 4 : 24;
+  const int per_effect = opt.quick ? 2 : 12, n_none = opt.quick ? 4 : 32,
+            n_two = opt.quick ? 4 : 24;
 
   // The job list is drawn from the validation seed alone.
   std::mt19937_64 rng(opt.seed);
   std::uniform_real_distribution<double> U(0, 1);
   auto loguni = [&](double a, double b) { return a * std::pow(b / a, U(rng)); };
-  struct Job { std::string kind; std::vector<std::string> names; std::vector<double> targets; uint64_t seed; std::string file; };
+  struct Job {
+    std::string kind;
+    std::vector<std::string> names;
+    std::vector<double> targets;
+    uint64_t seed;
+    std::string file;
+  };
   std::vector<Job> jobs;
   if (!opt.sets_dir.empty()) {
     std::vector<std::string> files;
@@ -346,22 +377,22 @@ int run_validation(const ValidateOptions& opt) {
     if (files.empty()) throw InputError(opt.sets_dir + ": no .csv observation files");
     for (const auto& f : files) jobs.push_back({"file", {}, {}, 0, f});
   } else {
-  for (const auto& e : single)
-    for (int k = 0; k < per_effect; ++k) {
-      // Every sixth set is a large one; the rest are log-uniform over [10, 300].
-      const double t = (k % 6 == 5) ? loguni(1000, 10000) : loguni(10, 300);
-      jobs.push_back({"single", {e}, {t}, rng()});
+    for (const auto& e : single)
+      for (int k = 0; k < per_effect; ++k) {
+        // Every sixth set is a large one; the rest are log-uniform over [10, 300].
+        const double t = (k % 6 == 5) ? loguni(1000, 10000) : loguni(10, 300);
+        jobs.push_back({"single", {e}, {t}, rng()});
+      }
+    for (int k = 0; k < n_none; ++k) jobs.push_back({"none", {}, {}, rng()});
+    for (int k = 0; k < n_two; ++k) {
+      std::string a, b;
+      do {
+        a = single[std::uniform_int_distribution<size_t>(0, single.size() - 1)(rng)];
+        b = single[std::uniform_int_distribution<size_t>(0, single.size() - 1)(rng)];
+        // Two parameter-free effects would fight over the same rows' lever.
+      } while (a == b || (effect_param_names(a, sc).empty() && effect_param_names(b, sc).empty()));
+      jobs.push_back({"two", {a, b}, {loguni(30, 300), loguni(30, 300)}, rng()});
     }
-  for (int k = 0; k < n_none; ++k) jobs.push_back({"none", {}, {}, rng()});
-  for (int k = 0; k < n_two; ++k) {
-    std::string a, b;
-    do {
-      a = single[std::uniform_int_distribution<size_t>(0, single.size() - 1)(rng)];
-      b = single[std::uniform_int_distribution<size_t>(0, single.size() - 1)(rng)];
-      // Two parameter-free effects would fight over the same rows' lever.
-    } while (a == b || (effect_param_names(a, sc).empty() && effect_param_names(b, sc).empty()));
-    jobs.push_back({"two", {a, b}, {loguni(30, 300), loguni(30, 300)}, rng()});
-  }
   }
 
   if (opt.only >= 0) {
@@ -369,17 +400,20 @@ int run_validation(const ValidateOptions& opt) {
     jobs = {jobs[opt.only]};
   }
   if (!opt.sets_dir.empty())
-    std::printf("validate-diagnosis: %zu data sets from %s (scored against their truth files)\n", jobs.size(),
-                opt.sets_dir.c_str());
+    std::printf("validate-diagnosis: %zu data sets from %s (scored against their truth files)\n",
+                jobs.size(), opt.sets_dir.c_str());
   else
-  std::printf("validate-diagnosis: %zu data sets (seed %llu%s), sigma %.3g deg per axis, 20-60 rows each\n", jobs.size(),
-              (unsigned long long)opt.seed, opt.quick ? ", quick" : "", kSigmaDeg);
+    std::printf(
+        "validate-diagnosis: %zu data sets (seed %llu%s), sigma %.3g deg per axis, 20-60 rows "
+        "each\n",
+        jobs.size(), (unsigned long long)opt.seed, opt.quick ? ", quick" : "", kSigmaDeg);
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
   if (!opt.dump_dir.empty()) std::filesystem::create_directories(opt.dump_dir);
   std::vector<SetResult> res(jobs.size());
   std::atomic<size_t> next{0}, done{0};
-  const int threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int threads =
+      opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
   auto worker = [&] {
     for (size_t i; (i = next++) < jobs.size();) {
       char name[32];
@@ -422,21 +456,37 @@ int run_validation(const ValidateOptions& opt) {
   }
 
   // ---- detection vs gap chi2 (single-effect sets)
-  struct Bin { const char* name; double lo, hi; int n = 0, found = 0, exact = 0; };
-  std::vector<Bin> bins{{"10-30", 10, 30}, {"30-100", 30, 100}, {"100-300", 100, 300}, {">300", 300, 1e300},
+  struct Bin {
+    const char* name;
+    double lo, hi;
+    int n = 0, found = 0, exact = 0;
+  };
+  std::vector<Bin> bins{{"10-30", 10, 30},
+                        {"30-100", 30, 100},
+                        {"100-300", 100, 300},
+                        {">300", 300, 1e300},
                         {"<10", 0, 10}};
-  int f30 = 0, e30 = 0, n30 = 0, spurious = 0, nsingle = 0, floor_ok = 0, nfound = 0, pin = 0, npar = 0;
+  int f30 = 0, e30 = 0, n30 = 0, spurious = 0, nsingle = 0, floor_ok = 0, nfound = 0, pin = 0,
+      npar = 0;
   std::map<std::string, std::array<int, 3>> per_effect_stats;  // n, found, exact (gap >= 30)
   for (const auto& r : res) {
     if (r.kind != "single") continue;
     ++nsingle;
     const bool f = found_single(r), x = r.d.verdict == r.truth[0].name;
     for (auto& b : bins)
-      if (r.gap >= b.lo && r.gap < b.hi) { b.n++; b.found += f; b.exact += x; }
+      if (r.gap >= b.lo && r.gap < b.hi) {
+        b.n++;
+        b.found += f;
+        b.exact += x;
+      }
     if (r.gap >= 30) {
-      ++n30; f30 += f; e30 += x;
+      ++n30;
+      f30 += f;
+      e30 += x;
       auto& s = per_effect_stats[r.truth[0].name];
-      s[0]++; s[1] += f; s[2] += x;
+      s[0]++;
+      s[1] += f;
+      s[2] += x;
     }
     spurious += !r.d.added.empty();
     if (f) {
@@ -445,13 +495,19 @@ int run_validation(const ValidateOptions& opt) {
     }
     if (x) {
       const int p = params_within(r, sc);
-      if (p >= 0) { ++npar; pin += p; }
+      if (p >= 0) {
+        ++npar;
+        pin += p;
+      }
     }
   }
-  std::printf("\ndetection vs noise-free gap chi2 (single-effect sets, sigma %.3g deg)\n", kSigmaDeg);
+  std::printf("\ndetection vs noise-free gap chi2 (single-effect sets, sigma %.3g deg)\n",
+              kSigmaDeg);
   std::printf("  %-8s %4s  %-20s %-20s\n", "chi2", "n", "found", "exact");
   for (const auto& b : bins)
-    if (b.n) std::printf("  %-8s %4d  %-20s %-20s\n", b.name, b.n, pct(b.found, b.n).c_str(), pct(b.exact, b.n).c_str());
+    if (b.n)
+      std::printf("  %-8s %4d  %-20s %-20s\n", b.name, b.n, pct(b.found, b.n).c_str(),
+                  pct(b.exact, b.n).c_str());
   {
     // Exactness by data-set type: which effects the data can tell apart
     // depends on the spread of fill fractions and of boom states.
@@ -466,15 +522,20 @@ int run_validation(const ValidateOptions& opt) {
     }
     std::printf("\nby data-set type, gap chi2 >= 30: found / exact\n");
     for (const auto& [k, s] : by_type)
-      std::printf("  %-34s %-20s %-20s\n", k.c_str(), pct(s[1], s[0]).c_str(), pct(s[2], s[0]).c_str());
+      std::printf("  %-34s %-20s %-20s\n", k.c_str(), pct(s[1], s[0]).c_str(),
+                  pct(s[2], s[0]).c_str());
   }
   std::printf("\nper effect, gap chi2 >= 30: found / exact\n");
   for (const auto& [e, s] : per_effect_stats)
-    std::printf("  %-20s %-20s %-20s\n", e.c_str(), pct(s[1], s[0]).c_str(), pct(s[2], s[0]).c_str());
+    std::printf("  %-20s %-20s %-20s\n", e.c_str(), pct(s[1], s[0]).c_str(),
+                pct(s[2], s[0]).c_str());
 
   int none_ok = 0, nnone = 0, two_ok = 0, ntwo = 0, two_floor = 0;
   for (const auto& r : res) {
-    if (r.kind == "none") { ++nnone; none_ok += r.d.verdict == "none" && r.d.added.empty(); }
+    if (r.kind == "none") {
+      ++nnone;
+      none_ok += r.d.verdict == "none" && r.d.added.empty();
+    }
     if (r.kind == "two") {
       ++ntwo;
       const bool both = found_any(r, r.truth[0].name) && found_any(r, r.truth[1].name);
@@ -484,7 +545,11 @@ int run_validation(const ValidateOptions& opt) {
   }
 
   // ---- goals
-  struct Goal { std::string what; int a, b; double need; };
+  struct Goal {
+    std::string what;
+    int a, b;
+    double need;
+  };
   const std::vector<Goal> goals{
       {"found, gap chi2 >= 30 (single)", f30, n30, 0.98},
       {"exact, gap chi2 >= 30 (single)", e30, n30, 0.85},
@@ -498,22 +563,24 @@ int run_validation(const ValidateOptions& opt) {
   for (const auto& g : goals) {
     const bool ok = g.b > 0 && g.a >= g.need * g.b;
     all = all && ok;
-    std::printf("  %-44s %-20s goal >= %4.0f %%  %s\n", g.what.c_str(), pct(g.a, g.b).c_str(), 100 * g.need,
-                ok ? "met" : "MISSED");
+    std::printf("  %-44s %-20s goal >= %4.0f %%  %s\n", g.what.c_str(), pct(g.a, g.b).c_str(),
+                100 * g.need, ok ? "met" : "MISSED");
   }
   const bool spur_ok = spurious <= 0.05 * nsingle;
   all = all && spur_ok;
-  std::printf("  %-44s %-20s goal <= %4.0f %%  %s\n", "spurious second effect (single)", pct(spurious, nsingle).c_str(),
-              5.0, spur_ok ? "met" : "MISSED");
-  std::printf("  (two-effect sets with both found and held-out RMS <= 1.2 x floor: %s)\n", pct(two_floor, ntwo).c_str());
+  std::printf("  %-44s %-20s goal <= %4.0f %%  %s\n", "spurious second effect (single)",
+              pct(spurious, nsingle).c_str(), 5.0, spur_ok ? "met" : "MISSED");
+  std::printf("  (two-effect sets with both found and held-out RMS <= 1.2 x floor: %s)\n",
+              pct(two_floor, ntwo).c_str());
 
   // ---- failures, for the record
   std::printf("\nmisses (single, gap chi2 >= 30) and other failures\n");
   for (const auto& r : res) {
-    const bool bad = (r.kind == "single" && r.gap >= 30 && r.d.verdict != r.truth[0].name) ||
-                     (r.kind == "none" && (r.d.verdict != "none" || !r.d.added.empty())) ||
-                     (r.kind == "two" && !(found_any(r, r.truth[0].name) && found_any(r, r.truth[1].name))) ||
-                     !r.error.empty();
+    const bool bad =
+        (r.kind == "single" && r.gap >= 30 && r.d.verdict != r.truth[0].name) ||
+        (r.kind == "none" && (r.d.verdict != "none" || !r.d.added.empty())) ||
+        (r.kind == "two" && !(found_any(r, r.truth[0].name) && found_any(r, r.truth[1].name))) ||
+        !r.error.empty();
     if (!bad) continue;
     std::string t;
     for (const auto& e : r.truth) t += (t.empty() ? "" : "+") + describe(e, sc);
@@ -526,8 +593,8 @@ int run_validation(const ValidateOptions& opt) {
     }
     for (const auto& a : r.d.added) v += " + " + a;
     std::printf("  %-5s gap %8.1f n=%2d %s %s  truth %s -> %s%s%s\n", r.kind.c_str(), r.gap, r.n,
-                r.narrow ? "narrow" : "spread", r.broken_heavy ? "broken" : "intact", t.c_str(), v.c_str(),
-                r.error.empty() ? "" : "  error: ", r.error.c_str());
+                r.narrow ? "narrow" : "spread", r.broken_heavy ? "broken" : "intact", t.c_str(),
+                v.c_str(), r.error.empty() ? "" : "  error: ", r.error.c_str());
   }
 
   // ---- timing: one 60-observation set against the whole vocabulary
@@ -537,7 +604,8 @@ int run_validation(const ValidateOptions& opt) {
     std::vector<ObsRow> rows = random_rows(sc, 60, d, brng);
     std::vector<Effect> truth{calibrate(sc, "body_cm_offset", 200, rows, brng)};
     synth_rows(sc, truth, rows, kSigmaDeg, brng);
-    const ObsSet obs = read_obs_text(write_obs_text(rows, sc.booms.size()), "bench.csv", sc.booms.size());
+    const ObsSet obs =
+        read_obs_text(write_obs_text(rows, sc.booms.size()), "bench.csv", sc.booms.size());
     const double solve_s = time_one_solve(sc, obs);
     double best[2] = {1e30, 1e30};
     Diagnosis last;
@@ -547,14 +615,19 @@ int run_validation(const ValidateOptions& opt) {
         o.threads = th;
         const auto a = std::chrono::steady_clock::now();
         last = diagnose(sc, obs, o);
-        best[th - 1] = std::min(best[th - 1], std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+        best[th - 1] =
+            std::min(best[th - 1],
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
       }
-    std::printf("\ntiming: diagnose of 60 observations, whole vocabulary: %.3f s (1 thread), %.3f s (2 threads); "
-                "one full model solve %.2f us; ratio diagnose/solve %.3g (2 threads); goal < 10 s %s\n",
-                best[0], best[1], solve_s * 1e6, best[1] / solve_s, best[1] < 10 ? "met" : "MISSED");
+    std::printf(
+        "\ntiming: diagnose of 60 observations, whole vocabulary: %.3f s (1 thread), %.3f s (2 "
+        "threads); "
+        "one full model solve %.2f us; ratio diagnose/solve %.3g (2 threads); goal < 10 s %s\n",
+        best[0], best[1], solve_s * 1e6, best[1] / solve_s, best[1] < 10 ? "met" : "MISSED");
     std::printf("validation wall time %.1f s on %d threads\n", wall, threads);
     if (!opt.plots_dir.empty())
-      for (const auto& p : write_plots(sc, obs, last, opt.plots_dir)) std::printf("plot: %s\n", p.c_str());
+      for (const auto& p : write_plots(sc, obs, last, opt.plots_dir))
+        std::printf("plot: %s\n", p.c_str());
   }
 
   if (!opt.json_out.empty()) {
@@ -562,8 +635,14 @@ int run_validation(const ValidateOptions& opt) {
     for (const auto& r : res) {
       nlohmann::json t = nlohmann::json::array();
       for (const auto& e : r.truth) t.push_back({{"name", e.name}, {"params", e.params}});
-      j.push_back({{"kind", r.kind}, {"truth", t}, {"n", r.n}, {"narrow", r.narrow}, {"broken_heavy", r.broken_heavy},
-                   {"gap_chi2", r.gap}, {"gap_chi2_each", r.gap_each}, {"error", r.error},
+      j.push_back({{"kind", r.kind},
+                   {"truth", t},
+                   {"n", r.n},
+                   {"narrow", r.narrow},
+                   {"broken_heavy", r.broken_heavy},
+                   {"gap_chi2", r.gap},
+                   {"gap_chi2_each", r.gap_each},
+                   {"error", r.error},
                    {"diagnosis", r.d.json}});
     }
     std::ofstream f(opt.json_out);

@@ -18,7 +18,8 @@ struct ValidateOptions {
   std::string plots_dir, json_out;
   std::string dump_dir;
   std::string sets_dir;  // instead of generating: score every NAME.csv with a NAME.truth.json here
-  int only = -1;  // run just this set (index in the job list), for debugging  // write every generated set (obs CSV + truth JSON) here
+  int only = -1;         // run just this set (index in the job list), for debugging  // write every
+                         // generated set (obs CSV + truth JSON) here
 };
 
 // Prints the report; returns 0 when every goal is met, 1 otherwise.

@@ -12,7 +12,8 @@ namespace boomtab {
 void load(Loaded& L, const std::vector<std::string>& files) {
   L.bytes.resize(files.size());
   L.t.resize(files.size());
-  for (size_t i = 0; i < files.size(); i++) load_table_file("locate", files[i], L.bytes[i], &L.t[i]);
+  for (size_t i = 0; i < files.size(); i++)
+    load_table_file("locate", files[i], L.bytes[i], &L.t[i]);
   for (auto& t : L.t) L.ptr.push_back(&t);
 }
 
@@ -34,8 +35,8 @@ void fuel_neighbours(const Loaded& L, double fuel, size_t& on, size_t& lo, size_
   }
 }
 
-void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2, double vf,
-         double& w_fuel, double& w_nofuel) {
+void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2,
+         double vf, double& w_fuel, double& w_nofuel) {
   auto tilt_d = [&](const bt_table& t, double xx, double d[2], double dd[2]) {
     double t1, t2, d1, d2;
     bt_curve_eval(&t, k, m, BT_Q_TAU1, xx, &t1, &d1);

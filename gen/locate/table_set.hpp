@@ -27,7 +27,7 @@ void fuel_neighbours(const Loaded& L, double fuel, size_t& on, size_t& lo, size_
 // Cramer-Rao 3-sigma full width of X for boom k, mode m at x from the
 // tables at the nominal fuel: I = d'^T C^-1 d', C = s2 I + vf g g^T (g from
 // the neighbouring tables); with and without the fuel term, capped at L.
-void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2, double vf,
-         double& w_fuel, double& w_nofuel);
+void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2,
+         double vf, double& w_fuel, double& w_nofuel);
 
 }  // namespace boomtab

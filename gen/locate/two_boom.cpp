@@ -96,8 +96,19 @@ double golden(F f, double a, double b, double& fmin) {
   const double r = 0.6180339887498949;
   double x1 = b - r * (b - a), x2 = a + r * (b - a), f1 = f(x1), f2 = f(x2);
   for (int i = 0; i < 48 && b - a > 1e-6; ++i) {
-    if (f1 < f2) { b = x2; x2 = x1; f2 = f1; x1 = b - r * (b - a); f1 = f(x1); }
-    else { a = x1; x1 = x2; f1 = f2; x2 = a + r * (b - a); f2 = f(x2); }
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - r * (b - a);
+      f1 = f(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + r * (b - a);
+      f2 = f(x2);
+    }
   }
   fmin = std::min(f1, f2);
   return f1 < f2 ? x1 : x2;
@@ -145,7 +156,9 @@ std::vector<PairHypothesis> pair_hypotheses(int n_booms, bool sequence, int only
   for (int i = 0; i < n_booms; ++i)
     for (int j = 0; j < n_booms; ++j) {
       if (i == j || (!sequence && j < i)) continue;
-      if (only_i >= 0 && !((i == only_i && j == only_j) || (!sequence && i == only_j && j == only_i))) continue;
+      if (only_i >= 0 &&
+          !((i == only_i && j == only_j) || (!sequence && i == only_j && j == only_i)))
+        continue;
       for (BoomMode mi : modes)
         for (BoomMode mj : modes) hs.push_back({i, j, mi, mj});
     }
@@ -160,23 +173,29 @@ Eigen::Vector2d ocs_tilt(const Vector3d& m, const char* what) {
   return Eigen::Vector2d(m.x() / m.z(), m.y() / m.z());
 }
 
-PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
-                               const PairHypothesis& h)
+PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& obs,
+                               const TwoBoomOptions& opt, const PairHypothesis& h)
     : sc_(&sc), opt_(opt), h_(h) {
   const int nb = static_cast<int>(sc.booms.size());
-  require(h.first >= 0 && h.first < nb && h.second >= 0 && h.second < nb, "boom index outside 1.." + std::to_string(nb));
+  require(h.first >= 0 && h.first < nb && h.second >= 0 && h.second < nb,
+          "boom index outside 1.." + std::to_string(nb));
   require(h.first != h.second, "the two booms must differ");
-  require(obs.after.size() == 1 || obs.after.size() == 2, "after: give one MPA (one event) or two (a sequence)");
+  require(obs.after.size() == 1 || obs.after.size() == 2,
+          "after: give one MPA (one event) or two (a sequence)");
   require(std::isfinite(opt.sigma_rad) && opt.sigma_rad > 0, "sigma must be > 0 and finite");
-  require(std::isfinite(opt.model_sigma_rad) && opt.model_sigma_rad >= 0, "model sigma must be >= 0");
+  require(std::isfinite(opt.model_sigma_rad) && opt.model_sigma_rad >= 0,
+          "model sigma must be >= 0");
   require(std::isfinite(opt.fuel) && opt.fuel >= 0 && opt.fuel <= 1, "fuel must be in [0, 1]");
   require(std::isfinite(opt.fuel_sigma) && opt.fuel_sigma >= 0, "fuel sigma must be >= 0");
-  require(std::isfinite(opt.fuel_step) && opt.fuel_step > 0 && opt.fuel_step <= 0.2, "fuel step must be in (0, 0.2]");
+  require(std::isfinite(opt.fuel_step) && opt.fuel_step > 0 && opt.fuel_step <= 0.2,
+          "fuel step must be in (0, 0.2]");
   const Eigen::Vector2d tb = ocs_tilt(obs.before, "before");
   const int n = static_cast<int>(obs.after.size());
   s_.resize(2 * n);
-  for (int k = 0; k < n; ++k) s_.segment<2>(2 * k) = ocs_tilt(obs.after[k], k ? "second after" : "after") - tb;
-  const double v = opt.sigma_rad * opt.sigma_rad, s2 = 2 * v + opt.model_sigma_rad * opt.model_sigma_rad;
+  for (int k = 0; k < n; ++k)
+    s_.segment<2>(2 * k) = ocs_tilt(obs.after[k], k ? "second after" : "after") - tb;
+  const double v = opt.sigma_rad * opt.sigma_rad,
+               s2 = 2 * v + opt.model_sigma_rad * opt.model_sigma_rad;
   c0_ = Eigen::MatrixXd::Identity(2 * n, 2 * n) * s2;
   if (n == 2) {  // both shifts share the "before" observation
     c0_.block<2, 2>(0, 2) = Eigen::Matrix2d::Identity() * v;
@@ -216,7 +235,8 @@ bool PairLikelihood::predict(double xi, double xj, Eigen::VectorXd& d, Eigen::Ve
     d = tilts(xi, xj, opt_.fuel) - minus(t0_mid_);
     if (g) {
       if (opt_.fuel_sigma > 0 && fuel_hi_ > fuel_lo_)
-        *g = ((tilts(xi, xj, fuel_hi_) - minus(t0_hi_)) - (tilts(xi, xj, fuel_lo_) - minus(t0_lo_))) /
+        *g = ((tilts(xi, xj, fuel_hi_) - minus(t0_hi_)) -
+              (tilts(xi, xj, fuel_lo_) - minus(t0_lo_))) /
              (fuel_hi_ - fuel_lo_);
       else
         *g = Eigen::VectorXd::Zero(m);
@@ -263,16 +283,20 @@ Eigen::Matrix2d PairLikelihood::fisher(double xi, double xj) const {
   return J.transpose() * llt.solve(J);
 }
 
-PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
-                       const PairHypothesis& h) {
-  require(opt.main_cells >= 2 && opt.part_cells >= 1 && opt.curve_refine >= 1 && opt.max_starts >= 1,
-          "grid sizes must be positive");
+PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
+                       const TwoBoomOptions& opt, const PairHypothesis& h) {
+  require(
+      opt.main_cells >= 2 && opt.part_cells >= 1 && opt.curve_refine >= 1 && opt.max_starts >= 1,
+      "grid sizes must be positive");
   require(std::isfinite(opt.dchi2) && opt.dchi2 > 0, "dchi2 must be > 0");
   const PairLikelihood like(sc, obs, opt, h);
   PairResult r;
   r.h = h;
   int evals = 0;
-  auto f = [&](double xi, double xj) { ++evals; return like.neg2ll(xi, xj); };
+  auto f = [&](double xi, double xj) {
+    ++evals;
+    return like.neg2ll(xi, xj);
+  };
   const std::vector<double> gi = nodes(sc.booms[h.first].parts, opt.main_cells, opt.part_cells);
   const std::vector<double> gj = nodes(sc.booms[h.second].parts, opt.main_cells, opt.part_cells);
   const int ni = static_cast<int>(gi.size()), nj = static_cast<int>(gj.size());
@@ -288,12 +312,14 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
       for (int da = -1; da <= 1 && low; ++da)
         for (int db = -1; db <= 1 && low; ++db) {
           const int aa = a + da, bb = b + db;
-          if ((da || db) && aa >= 0 && aa < ni && bb >= 0 && bb < nj && grid(aa, bb) < grid(a, b)) low = false;
+          if ((da || db) && aa >= 0 && aa < ni && bb >= 0 && bb < nj && grid(aa, bb) < grid(a, b))
+            low = false;
         }
       if (low) starts.push_back({grid(a, b), Vector2d(gi[a], gj[b])});
     }
   require(!starts.empty(), "the model did not converge anywhere on the grid");
-  std::sort(starts.begin(), starts.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  std::sort(starts.begin(), starts.end(),
+            [](const auto& p, const auto& q) { return p.first < q.first; });
   if (static_cast<int>(starts.size()) > opt.max_starts) starts.resize(opt.max_starts);
 
   for (const auto& s : starts) {
@@ -311,7 +337,8 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
       if ((o.x_m - sol.x_m).cwiseAbs().maxCoeff() < 1e-3) dup = true;
     if (!dup) r.solutions.push_back(sol);
   }
-  std::sort(r.solutions.begin(), r.solutions.end(), [](const auto& p, const auto& q) { return p.neg2ll < q.neg2ll; });
+  std::sort(r.solutions.begin(), r.solutions.end(),
+            [](const auto& p, const auto& q) { return p.neg2ll < q.neg2ll; });
 
   auto set_best = [&](const PairSolution& s) {
     r.x_m = s.x_m;
@@ -346,7 +373,10 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
     double fb = kInf;
     for (size_t k = 0; k < ws.size(); ++k) {
       const double fk = node >= 0 ? (ua == 0 ? grid(node, k) : grid(k, node)) : fw(ws[k]);
-      if (fk < fb) { fb = fk; kb = k; }
+      if (fk < fb) {
+        fb = fk;
+        kb = k;
+      }
     }
     if (!std::isfinite(fb)) return;
     double fm;
@@ -367,20 +397,25 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
     const double fmin = lowest();
     for (const auto& s : prof)
       if (s.p.neg2ll <= fmin + opt.dchi2) {
-        lo[0] = std::min(lo[0], s.p.xi); hi[0] = std::max(hi[0], s.p.xi);
-        lo[1] = std::min(lo[1], s.p.xj); hi[1] = std::max(hi[1], s.p.xj);
+        lo[0] = std::min(lo[0], s.p.xi);
+        hi[0] = std::max(hi[0], s.p.xi);
+        lo[1] = std::min(lo[1], s.p.xj);
+        hi[1] = std::max(hi[1], s.p.xj);
       }
     return std::max(hi[0] - lo[0], hi[1] - lo[1]);
   };
   for (size_t k = 0; k < ug.size(); ++k) slice(ug[k], static_cast<int>(k));
   if (span() > 2 * reach || !(r.rank == 2 && r.weak_extent_m <= reach))
     for (size_t k = 0; k + 1 < ug.size(); ++k)
-      for (int m = 1; m < opt.curve_refine; ++m) slice(ug[k] + (ug[k + 1] - ug[k]) * m / opt.curve_refine, -1);
-  std::sort(prof.begin(), prof.end(), [&](const Slice& a2, const Slice& b2) { return ucoord(a2.p) < ucoord(b2.p); });
+      for (int m = 1; m < opt.curve_refine; ++m)
+        slice(ug[k] + (ug[k + 1] - ug[k]) * m / opt.curve_refine, -1);
+  std::sort(prof.begin(), prof.end(),
+            [&](const Slice& a2, const Slice& b2) { return ucoord(a2.p) < ucoord(b2.p); });
 
   if (lowest() < r.neg2ll_min) {  // the profile found a lower point than the starts
-    const auto it = std::min_element(prof.begin(), prof.end(),
-                                     [](const Slice& p, const Slice& q) { return p.p.neg2ll < q.p.neg2ll; });
+    const auto it = std::min_element(prof.begin(), prof.end(), [](const Slice& p, const Slice& q) {
+      return p.p.neg2ll < q.p.neg2ll;
+    });
     PairSolution s{Vector2d(it->p.xi, it->p.xj), it->p.neg2ll, 0};
     like.neg2ll(it->p.xi, it->p.xj, &s.chi2);
     r.solutions.insert(r.solutions.begin(), s);
@@ -411,34 +446,38 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, cons
   for (const auto& sl : prof)
     if (sl.p.neg2ll <= r.neg2ll_min + opt.dchi2) r.curve.push_back(sl.p);
   // keep the minima inside the 3-sigma set only
-  r.solutions.erase(std::remove_if(r.solutions.begin(), r.solutions.end(),
-                                   [&](const PairSolution& s) { return s.neg2ll > r.neg2ll_min + opt.dchi2; }),
-                    r.solutions.end());
+  r.solutions.erase(
+      std::remove_if(r.solutions.begin(), r.solutions.end(),
+                     [&](const PairSolution& s) { return s.neg2ll > r.neg2ll_min + opt.dchi2; }),
+      r.solutions.end());
   r.evaluations = evals;
   return r;
 }
 
-std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
+std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservation& obs,
+                                     const TwoBoomOptions& opt,
                                      const std::vector<PairHypothesis>& hyps) {
   require(!hyps.empty(), "no pair hypotheses");
   std::vector<PairResult> out(hyps.size());
   std::vector<std::string> errors(hyps.size());
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const int n = static_cast<int>(hyps.size());
-  parallel_for(n, std::min(n, opt.threads > 0 ? opt.threads : static_cast<int>(std::min(hw, 8u))), [&](int k) {
-    try {
-      out[k] = locate_pair(sc, obs, opt, hyps[k]);
-    } catch (const std::exception& e) {
-      errors[k] = e.what();
-    }
-  });
+  parallel_for(n, std::min(n, opt.threads > 0 ? opt.threads : static_cast<int>(std::min(hw, 8u))),
+               [&](int k) {
+                 try {
+                   out[k] = locate_pair(sc, obs, opt, hyps[k]);
+                 } catch (const std::exception& e) {
+                   errors[k] = e.what();
+                 }
+               });
   for (const auto& e : errors)
     if (!e.empty()) throw InputError(e);
   std::vector<double> le;
   for (const auto& r : out) le.push_back(r.log_evidence);
   const double z = log_sum_exp(le);
   for (auto& r : out) r.probability = std::isfinite(z) ? std::exp(r.log_evidence - z) : 0.0;
-  std::stable_sort(out.begin(), out.end(), [](const auto& p, const auto& q) { return p.probability > q.probability; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& p, const auto& q) { return p.probability > q.probability; });
   return out;
 }
 

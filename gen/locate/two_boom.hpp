@@ -30,7 +30,8 @@ struct PairHypothesis {
 // All (i, j, mode_i, mode_j): unordered pairs (i < j) for one observation,
 // ordered pairs (i != j) for a sequence.  `only` (if >= 0 both) restricts to
 // that pair of booms.
-std::vector<PairHypothesis> pair_hypotheses(int n_booms, bool sequence, int only_i = -1, int only_j = -1);
+std::vector<PairHypothesis> pair_hypotheses(int n_booms, bool sequence, int only_i = -1,
+                                            int only_j = -1);
 
 struct TwoBoomObservation {
   Vector3d before = Vector3d::UnitZ();
@@ -41,12 +42,12 @@ struct TwoBoomOptions {
   double sigma_rad = 1.7453292519943295e-5;  // MPA 1-sigma per axis per observation
   double model_sigma_rad = 0;                // extra 1-sigma per axis of each shift
   double fuel = 0.3, fuel_sigma = 0, fuel_step = 0.01;
-  double dchi2 = 11.829158;        // 99.73 % likelihood-ratio level, 2 dof
-  double identifiable_extent = 0.1;  // weak-axis 3-sigma half-extent / shorter boom length
+  double dchi2 = 11.829158;             // 99.73 % likelihood-ratio level, 2 dof
+  double identifiable_extent = 0.1;     // weak-axis 3-sigma half-extent / shorter boom length
   int main_cells = 24, part_cells = 4;  // coarse grid: cells per main wire / other part
-  int curve_refine = 3;            // curve samples per coarse cell
-  int max_starts = 8;              // grid minima refined by Ceres
-  int threads = 0;                 // hypotheses in parallel (0: one per core, at most 8)
+  int curve_refine = 3;                 // curve samples per coarse cell
+  int max_starts = 8;                   // grid minima refined by Ceres
+  int threads = 0;                      // hypotheses in parallel (0: one per core, at most 8)
 };
 
 struct PairSolution {
@@ -69,7 +70,7 @@ struct PairResult {
   double condition = 0;                 // largest / smallest eigenvalue (inf at rank < 2)
   Vector2d sigma_m = Vector2d::Zero();  // sqrt(diag F^-1) (inf at rank < 2)
   double correlation = 0;
-  double weak_extent_m = 0;             // 3-sigma half-extent along the weak eigenvector
+  double weak_extent_m = 0;  // 3-sigma half-extent along the weak eigenvector
   Eigen::Matrix2d interval_m = Eigen::Matrix2d::Zero();  // rows i, j: [lo, hi], Fisher, clipped
   bool identifiable = false;
   std::vector<PairSolution> solutions;  // distinct minima inside the 3-sigma set, best first
@@ -122,11 +123,12 @@ Eigen::Vector2d ocs_tilt(const Vector3d& m, const char* what);
 
 // Estimates every hypothesis, sorted by probability (descending).  Throws
 // InputError for bad options or observations (naming the field).
-std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
+std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservation& obs,
+                                     const TwoBoomOptions& opt,
                                      const std::vector<PairHypothesis>& hyps);
 
 // One hypothesis (probability left 0).
-PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
-                       const PairHypothesis& h);
+PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
+                       const TwoBoomOptions& opt, const PairHypothesis& h);
 
 }  // namespace boomtab

@@ -13,7 +13,8 @@ namespace boomtab {
 
 struct PairValidationOptions {
   int trials = 400;  // spread evenly over the four classes
-  int search_trials = 80;  // the same draws, every pair and mode searched (slow: 24 or 48 hypotheses)
+  int search_trials =
+      80;  // the same draws, every pair and mode searched (slow: 24 or 48 hypotheses)
   int threads = 2;
   double fuel = 0.3, fuel_sigma = 0.01, sigma_rad = 1.7453292519943295e-5, model_sigma_rad = 0;
   unsigned seed = 20240612;
@@ -22,10 +23,10 @@ struct PairValidationOptions {
 struct PairClassStats {
   std::string name;
   int n = 0, identifiable = 0, covered = 0, covered_identifiable = 0, failed = 0;
-  int flat_unidentified = 0;         // not identifiable with a break where dPhi/dX is flat
-                                     // (X < 12 m or on the thin wire)
-  double median_error_m = 0;         // identifiable: max |X_ml - X_true| over the two booms
-  double median_sigma_m = 0;         // identifiable: max Fisher 1-sigma
+  int flat_unidentified = 0;           // not identifiable with a break where dPhi/dX is flat
+                                       // (X < 12 m or on the thin wire)
+  double median_error_m = 0;           // identifiable: max |X_ml - X_true| over the two booms
+  double median_sigma_m = 0;           // identifiable: max Fisher 1-sigma
   double median_curve_distance_m = 0;  // not identifiable: truth to the nearest curve sample
   double median_seconds = 0;
 };
@@ -42,7 +43,8 @@ struct PairSearchStats {
   int n = 0, right = 0;
   double median_p_true = 0;  // probability of the true pair
 };
-std::vector<PairSearchStats> validate_pair_search(const Spacecraft& sc, const PairValidationOptions& opt);
+std::vector<PairSearchStats> validate_pair_search(const Spacecraft& sc,
+                                                  const PairValidationOptions& opt);
 void print_pair_search(const std::vector<PairSearchStats>& s, const PairValidationOptions& opt);
 
 }  // namespace boomtab

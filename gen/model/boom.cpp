@@ -5,7 +5,9 @@
 
 namespace boomtab {
 
-double BoomParts::length() const { return part_start(parts.size()); }
+double BoomParts::length() const {
+  return part_start(parts.size());
+}
 
 double BoomParts::part_start(size_t i) const {
   double s = 0;
@@ -33,9 +35,12 @@ std::string BoomParts::region_name(double x) const {
     const bool last = i + 1 == parts.size();
     if (x < part_start(i + 1) || last) {
       switch (p.kind) {
-        case PartKind::Rod: return rods == 1 ? "main wire" : "thin wire";
-        case PartKind::Cylinder: return "preamplifier";
-        case PartKind::Sphere: return "sphere";
+        case PartKind::Rod:
+          return rods == 1 ? "main wire" : "thin wire";
+        case PartKind::Cylinder:
+          return "preamplifier";
+        case PartKind::Sphere:
+          return "sphere";
       }
     }
   }
@@ -82,7 +87,9 @@ BoomMass BoomParts::kept(double x, HardwareCut cut) const {
   // Gather the kept portion of every part, then combine about the boom CM
   // (parallel-axis theorem along the boom axis, the paper's Eqs. 24-25).
   double m = 0, s1 = 0, ja = 0;
-  struct Piece { double m, c, jt; };
+  struct Piece {
+    double m, c, jt;
+  };
   std::vector<Piece> pieces;
   pieces.reserve(parts.size());
   for (size_t i = 0; i < parts.size(); ++i) {

@@ -28,10 +28,10 @@ enum class HardwareCut {
 // Mass properties of a kept portion along the boom axis (BDCS: x along the
 // boom, origin at the attachment). Axial symmetry: J = diag(ja, jt, jt).
 struct BoomMass {
-  double mass = 0;   // kg
-  double cm = 0;     // m from the attachment along the boom
-  double ja = 0;     // axial moment about the boom CM, kg m^2
-  double jt = 0;     // transverse moment about the boom CM, kg m^2
+  double mass = 0;  // kg
+  double cm = 0;    // m from the attachment along the boom
+  double ja = 0;    // axial moment about the boom CM, kg m^2
+  double jt = 0;    // transverse moment about the boom CM, kg m^2
 };
 
 // Boom geometry helper: part start positions and total length.

@@ -11,12 +11,15 @@
 
 namespace boomtab::kernels {
 
-template <class T> using Vec3 = Eigen::Matrix<T, 3, 1>;
-template <class T> using Mat3 = Eigen::Matrix<T, 3, 3>;
+template <class T>
+using Vec3 = Eigen::Matrix<T, 3, 1>;
+template <class T>
+using Mat3 = Eigen::Matrix<T, 3, 3>;
 
 constexpr int kMaxBooms = 8;  // the spacecraft reader's bound
 
-template <class T> using Dirs = Vec3<T>[kMaxBooms];
+template <class T>
+using Dirs = Vec3<T>[kMaxBooms];
 
 // Eqs. 8-10: unit boom directions for spin axis `w` and spacecraft CM `c`.
 template <class T>
@@ -50,7 +53,8 @@ Mat3<T> shift(double m, const Vec3<T>& r) {
 // Eqs. 21-26: total inertia about the spacecraft CM `c`.
 template <class T>
 Mat3<T> total_inertia(const Assembly& a, const Vec3<T>& c, const Vec3<T>* dirs) {
-  Mat3<T> J = a.body.inertia.cast<T>() + shift<T>(a.body.mass, a.body.cm.cast<T>() - c);  // Eq. 26, body
+  Mat3<T> J =
+      a.body.inertia.cast<T>() + shift<T>(a.body.mass, a.body.cm.cast<T>() - c);  // Eq. 26, body
   for (size_t i = 0; i < a.sc->booms.size(); ++i) {
     const BoomMass& bm = a.booms[i];
     if (bm.mass <= 0) continue;

@@ -34,8 +34,8 @@ struct OuterMap {
     Eval e;
     e.inner = inner_iteration(a, spin, opt.inner, warm);
     if (!e.inner.converged)
-      throw ConvergenceError("inner iteration did not converge in " + std::to_string(opt.inner.max_iterations) +
-                             " iterations");
+      throw ConvergenceError("inner iteration did not converge in " +
+                             std::to_string(opt.inner.max_iterations) + " iterations");
     inner_total += e.inner.iterations;
     ++evaluations;
     if (first_contraction < 0) first_contraction = e.inner.contraction;
@@ -52,7 +52,8 @@ Vector3d from_xy(double x, double y) {
 }
 
 [[noreturn]] void fail(Solver s, const State& st, const std::string& why) {
-  throw ConvergenceError(std::string(solver_name(s)) + " solver failed for state (" + describe_state(st) + "): " + why);
+  throw ConvergenceError(std::string(solver_name(s)) + " solver failed for state (" +
+                         describe_state(st) + "): " + why);
 }
 
 struct Outcome {
@@ -75,7 +76,8 @@ Outcome run_plain(OuterMap& g, const State& st, const SolveOptions& opt) {
     prev_step = step;
     w = ev.pr.mpa;
   }
-  fail(Solver::Plain, st, "no convergence within " + std::to_string(opt.max_outer) + " outer iterations");
+  fail(Solver::Plain, st,
+       "no convergence within " + std::to_string(opt.max_outer) + " outer iterations");
 }
 
 Outcome run_aitken(OuterMap& g, const State& st, const SolveOptions& opt) {
@@ -85,7 +87,8 @@ Outcome run_aitken(OuterMap& g, const State& st, const SolveOptions& opt) {
   // One normal step: returns true when spin axis and MPA agree.
   auto normal = [&](Vector3d& spin, Eval& ev) {
     if (++k > opt.max_outer)
-      fail(Solver::Aitken, st, "no convergence within " + std::to_string(opt.max_outer) + " outer iterations");
+      fail(Solver::Aitken, st,
+           "no convergence within " + std::to_string(opt.max_outer) + " outer iterations");
     ev = g(spin, nullptr);
     last_step = angle_between(spin, ev.pr.mpa);
     if (last_step < opt.tol_rad) return true;
@@ -103,20 +106,21 @@ Outcome run_aitken(OuterMap& g, const State& st, const SolveOptions& opt) {
     const Vector3d w2 = w;  // w_{i+1}
     double xy[2];
     for (int c = 0; c < 2; ++c) {
-      const double e1 = w1[c] - w0[c], e2 = w2[c] - w1[c];  // Eq. 27
-      const double alpha = e2 / e1;                          // Eq. 30
+      const double e1 = w1[c] - w0[c], e2 = w2[c] - w1[c];        // Eq. 27
+      const double alpha = e2 / e1;                               // Eq. 30
       const double xinf = (w2[c] - alpha * w1[c]) / (1 - alpha);  // Eq. 33
       if (!std::isfinite(alpha) || !std::isfinite(xinf) || std::fabs(alpha) >= 1) {
         std::ostringstream os;
         os.precision(3);
-        os << "Eq. 30 breaks down in the " << (c ? 'y' : 'x') << " component (e_i = " << e1 << ", e_i+1 = " << e2
-           << ", alpha = " << alpha << ") after " << k << " steps";
+        os << "Eq. 30 breaks down in the " << (c ? 'y' : 'x') << " component (e_i = " << e1
+           << ", e_i+1 = " << e2 << ", alpha = " << alpha << ") after " << k << " steps";
         fail(Solver::Aitken, st, os.str());
       }
       xy[c] = xinf;
     }
     w = from_xy(xy[0], xy[1]);  // Eq. 34
-    if (!std::isfinite(w.z())) fail(Solver::Aitken, st, "extrapolated spin axis left the unit sphere");
+    if (!std::isfinite(w.z()))
+      fail(Solver::Aitken, st, "extrapolated spin axis left the unit sphere");
   }
 }
 
@@ -191,7 +195,9 @@ Linearization linearize(const Assembly& a, const V5& x) {
 // boom attachment (metres over the attachment radius).
 struct Scale {
   double inv_radius = 1;
-  double operator()(const V5& d) const { return d.tail<2>().norm() + inv_radius * d.head<3>().norm(); }
+  double operator()(const V5& d) const {
+    return d.tail<2>().norm() + inv_radius * d.head<3>().norm();
+  }
 };
 
 Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
@@ -208,7 +214,8 @@ Outcome run_fast(OuterMap& g, const State& st, const SolveOptions& opt) {
   int evals = 0;
   auto count = [&]() {
     if (++evals > bound)
-      fail(Solver::Fast, st, "no convergence within " + std::to_string(bound) + " outer iterations");
+      fail(Solver::Fast, st,
+           "no convergence within " + std::to_string(bound) + " outer iterations");
   };
   auto lin = [&](const V5& x, Linearization& L) {
     if (!(x.tail<2>().squaredNorm() < 1)) return false;  // spin axis off the hemisphere
@@ -282,8 +289,10 @@ Eigen::Matrix2d outer_map_jacobian(const Spacecraft& sc, const State& st, const 
   x << fp.cm, fp.mpa.x(), fp.mpa.y();
   const M5 A = linearize(a, x).jacobian;
   // Eliminate the CM (inner iteration converged): dC/dp = -A_CC^-1 A_Cp.
-  const Eigen::Matrix<double, 3, 2> dCdp = -A.topLeftCorner<3, 3>().partialPivLu().solve(A.topRightCorner<3, 2>());
-  return A.bottomRightCorner<2, 2>() + Eigen::Matrix2d::Identity() + A.bottomLeftCorner<2, 3>() * dCdp;
+  const Eigen::Matrix<double, 3, 2> dCdp =
+      -A.topLeftCorner<3, 3>().partialPivLu().solve(A.topRightCorner<3, 2>());
+  return A.bottomRightCorner<2, 2>() + Eigen::Matrix2d::Identity() +
+         A.bottomLeftCorner<2, 3>() * dCdp;
 }
 
 MassProps solve(const Spacecraft& sc, const State& st, const SolveOptions& opt) {
@@ -291,9 +300,15 @@ MassProps solve(const Spacecraft& sc, const State& st, const SolveOptions& opt) 
   OuterMap g{a, opt};
   Outcome o;
   switch (opt.solver) {
-    case Solver::Plain: o = run_plain(g, st, opt); break;
-    case Solver::Aitken: o = run_aitken(g, st, opt); break;
-    case Solver::Fast: o = run_fast(g, st, opt); break;
+    case Solver::Plain:
+      o = run_plain(g, st, opt);
+      break;
+    case Solver::Aitken:
+      o = run_aitken(g, st, opt);
+      break;
+    case Solver::Fast:
+      o = run_fast(g, st, opt);
+      break;
   }
   MassProps r;
   r.cm = o.ev.inner.cm;

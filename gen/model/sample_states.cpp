@@ -2,7 +2,6 @@
 
 #include <random>
 
-
 namespace boomtab {
 
 std::vector<State> random_boom_states(const Spacecraft& sc, int n, unsigned seed) {

@@ -36,14 +36,17 @@ std::string describe_state(const State& st) {
 
 static void check_state(const Spacecraft& sc, const State& st) {
   if (!(st.fuel >= 0 && st.fuel <= 1))
-    throw InputError("state: fuel fill fraction must be in [0, 1] (got " + std::to_string(st.fuel) + ")");
+    throw InputError("state: fuel fill fraction must be in [0, 1] (got " + std::to_string(st.fuel) +
+                     ")");
   if (st.booms.size() != sc.booms.size())
-    throw InputError("state: " + std::to_string(st.booms.size()) + " boom fractions given, the spacecraft has " +
+    throw InputError("state: " + std::to_string(st.booms.size()) +
+                     " boom fractions given, the spacecraft has " +
                      std::to_string(sc.booms.size()) + " booms");
   for (size_t i = 0; i < st.booms.size(); ++i)
     if (!(st.booms[i].fraction >= 0 && st.booms[i].fraction <= 1))
-      throw InputError("state: boom " + std::to_string(i + 1) + " fraction must be in [0, 1] (got " +
-                       std::to_string(st.booms[i].fraction) + ")");
+      throw InputError("state: boom " + std::to_string(i + 1) +
+                       " fraction must be in [0, 1] (got " + std::to_string(st.booms[i].fraction) +
+                       ")");
 }
 
 std::vector<BoomMass> boom_masses(const Spacecraft& sc, const State& st) {
@@ -56,7 +59,11 @@ std::vector<BoomMass> boom_masses(const Spacecraft& sc, const State& st) {
 }
 
 BodyMass central_body(const Spacecraft& sc, const State& st) {
-  struct Piece { double m; Vector3d c; Matrix3d J; };
+  struct Piece {
+    double m;
+    Vector3d c;
+    Matrix3d J;
+  };
   std::vector<Piece> pcs;
   pcs.push_back({sc.dry_mass_kg, sc.dry_cm_m, sc.dry_inertia});
   for (const Tank& t : sc.tanks) {
@@ -69,12 +76,16 @@ BodyMass central_body(const Spacecraft& sc, const State& st) {
   for (size_t i = 0; i < sc.booms.size(); ++i) {
     if (st.booms[i].mode != BoomMode::Undeployed) continue;
     const BoomParts& bp = sc.booms[i].parts;
-    const double missing = bp.total_mass() - bp.kept(st.booms[i].fraction * bp.length(), sc.hardware_cut).mass;
+    const double missing =
+        bp.total_mass() - bp.kept(st.booms[i].fraction * bp.length(), sc.hardware_cut).mass;
     if (missing > 0) pcs.push_back({missing, sc.booms[i].spool_m, Matrix3d::Zero()});
   }
   BodyMass b;
   Vector3d s1 = Vector3d::Zero();
-  for (const Piece& p : pcs) { b.mass += p.m; s1 += p.m * p.c; }
+  for (const Piece& p : pcs) {
+    b.mass += p.m;
+    s1 += p.m * p.c;
+  }
   b.cm = s1 / b.mass;
   for (const Piece& p : pcs) b.inertia += p.J + shift(p.m, p.c - b.cm);
   return b;
@@ -100,14 +111,17 @@ InnerResult inner_iteration(const Assembly& a, const Vector3d& spin, const Inner
   double prev = 0;
   std::vector<double> ratios;
   for (int it = 1; it <= opt.max_iterations; ++it) {
-    kernels::boom_directions(a, spin, C, dirs);              // Eqs. 8-9
+    kernels::boom_directions(a, spin, C, dirs);                // Eqs. 8-9
     const Vector3d Cn = kernels::cm_from_directions(a, dirs);  // Eq. 4 with Eq. 5
     const double step = (Cn - C).norm();
     C = Cn;
     r.iterations = it;
     if (prev > 1e-12 && step > 1e-13) ratios.push_back(step / prev);
     prev = step;
-    if (step <= opt.tol_m) { r.converged = true; break; }
+    if (step <= opt.tol_m) {
+      r.converged = true;
+      break;
+    }
   }
   kernels::boom_directions(a, spin, C, dirs);
   r.boom_dirs.assign(dirs, dirs + n);
@@ -124,14 +138,14 @@ Matrix3d total_inertia(const Assembly& a, const InnerResult& in) {
 }
 
 Matrix3d boom_inertia_ocs_eq21(const BoomMass& bm, const Vector3d& b) {
-  const double th1 = std::atan2(b.y(), b.x());                        // Eq. 17
-  const double th2 = std::atan2(-b.z(), std::hypot(b.x(), b.y()));    // Eq. 18
-  Matrix3d R2, R1;                                                    // Eq. 19
+  const double th1 = std::atan2(b.y(), b.x());                      // Eq. 17
+  const double th2 = std::atan2(-b.z(), std::hypot(b.x(), b.y()));  // Eq. 18
+  Matrix3d R2, R1;                                                  // Eq. 19
   R2 << std::cos(th2), 0, -std::sin(th2), 0, 1, 0, std::sin(th2), 0, std::cos(th2);
   R1 << std::cos(th1), std::sin(th1), 0, -std::sin(th1), std::cos(th1), 0, 0, 0, 1;
-  const Matrix3d A = (R2 * R1).transpose();                           // Eq. 20
+  const Matrix3d A = (R2 * R1).transpose();  // Eq. 20
   const Matrix3d Jb = Eigen::Vector3d(bm.ja, bm.jt, bm.jt).asDiagonal();
-  return A * Jb * A.transpose();                                      // Eq. 21
+  return A * Jb * A.transpose();  // Eq. 21
 }
 
 Principal principal(const Matrix3d& J) {
@@ -170,9 +184,12 @@ double eq16_factor(const Spacecraft& sc, double fuel) {
 
 const char* solver_name(Solver s) {
   switch (s) {
-    case Solver::Plain: return "plain";
-    case Solver::Aitken: return "aitken";
-    case Solver::Fast: return "fast";
+    case Solver::Plain:
+      return "plain";
+    case Solver::Aitken:
+      return "aitken";
+    case Solver::Fast:
+      return "fast";
   }
   return "?";
 }

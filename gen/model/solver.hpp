@@ -19,8 +19,8 @@ struct BoomState {
 };
 
 struct State {
-  double fuel = 0.3;                // fill fraction in [0, 1]
-  std::vector<BoomState> booms;     // one per boom of the spacecraft
+  double fuel = 0.3;             // fill fraction in [0, 1]
+  std::vector<BoomState> booms;  // one per boom of the spacecraft
 };
 
 State intact_state(const Spacecraft& sc, double fuel);
@@ -47,7 +47,7 @@ struct InnerResult {
 };
 
 struct InnerOptions {
-  double tol_m = 1e-14;   // stop when the CM moves less than this
+  double tol_m = 1e-14;  // stop when the CM moves less than this
   int max_iterations = 60;
 };
 
@@ -62,8 +62,8 @@ Assembly assemble(const Spacecraft& sc, const State& st);
 
 // Eqs. 4-10. `warm` (optional) starts from a previous CM instead of the body
 // CM (the paper starts from the body CM and the nominal boom directions).
-InnerResult inner_iteration(const Assembly& a, const Vector3d& spin,
-                            const InnerOptions& opt = {}, const Vector3d* warm = nullptr);
+InnerResult inner_iteration(const Assembly& a, const Vector3d& spin, const InnerOptions& opt = {},
+                            const Vector3d* warm = nullptr);
 
 // Eqs. 17-26: total inertia about the spacecraft CM.
 Matrix3d total_inertia(const Assembly& a, const InnerResult& in);
@@ -118,7 +118,9 @@ MassProps solve(const Spacecraft& sc, const State& st, const SolveOptions& opt =
 Eigen::Matrix2d outer_map_jacobian(const Spacecraft& sc, const State& st, const MassProps& fp);
 
 // Tilt angles of an MPA direction about reference boom k (0-based).
-struct Tilt { double phi1_deg, phi2_deg; };
+struct Tilt {
+  double phi1_deg, phi2_deg;
+};
 Tilt tilt_angles(const Spacecraft& sc, const Vector3d& mpa, int ref_boom = 0);
 double angle_between(const Vector3d& a, const Vector3d& b);  // rad, robust
 

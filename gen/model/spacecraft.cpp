@@ -33,7 +33,8 @@ struct Reader {
     for (auto it = j.begin(); it != j.end(); ++it) {
       const std::string& k = it.key();
       if (k.rfind("x-", 0) == 0) continue;  // extension keys are kept and ignored
-      if (!allowed.count(k)) fail(path + "." + k, "unknown key (extension keys must begin with \"x-\")");
+      if (!allowed.count(k))
+        fail(path + "." + k, "unknown key (extension keys must begin with \"x-\")");
     }
     for (const std::string& k : required)
       if (!j.contains(k)) fail(path + "." + k, "required key is missing");
@@ -79,8 +80,9 @@ void check_inertia(const Reader& rd, const Matrix3d& J, const std::string& path)
     rd.fail(path, "must be symmetric");
   Eigen::SelfAdjointEigenSolver<Matrix3d> es(J);
   const Vector3d ev = es.eigenvalues();
-  if (!(ev.minCoeff() > 0)) rd.fail(path, "must be positive definite (smallest eigenvalue " +
-                                              std::to_string(ev.minCoeff()) + ")");
+  if (!(ev.minCoeff() > 0))
+    rd.fail(path, "must be positive definite (smallest eigenvalue " +
+                      std::to_string(ev.minCoeff()) + ")");
   // Triangle inequalities on the principal moments: each at most the sum of
   // the other two (a physical mass distribution cannot violate them).
   for (int i = 0; i < 3; ++i)
@@ -95,13 +97,16 @@ Part read_part(const Reader& rd, const json& j, const std::string& path) {
   const std::string kind = j["kind"].get<std::string>();
   Part p;
   if (kind == "rod") {
-    rd.keys(j, path, {"kind", "length_m", "linear_density_kg_per_m"}, {"length_m", "linear_density_kg_per_m"});
+    rd.keys(j, path, {"kind", "length_m", "linear_density_kg_per_m"},
+            {"length_m", "linear_density_kg_per_m"});
     p.kind = PartKind::Rod;
     p.length_m = rd.positive(j["length_m"], path + ".length_m");
-    p.linear_density = rd.non_negative(j["linear_density_kg_per_m"], path + ".linear_density_kg_per_m");
+    p.linear_density =
+        rd.non_negative(j["linear_density_kg_per_m"], path + ".linear_density_kg_per_m");
     p.mass_kg = p.linear_density * p.length_m;
   } else if (kind == "cylinder") {
-    rd.keys(j, path, {"kind", "length_m", "radius_m", "mass_kg"}, {"length_m", "radius_m", "mass_kg"});
+    rd.keys(j, path, {"kind", "length_m", "radius_m", "mass_kg"},
+            {"length_m", "radius_m", "mass_kg"});
     p.kind = PartKind::Cylinder;
     p.length_m = rd.positive(j["length_m"], path + ".length_m");
     p.radius_m = rd.positive(j["radius_m"], path + ".radius_m");
@@ -113,7 +118,8 @@ Part read_part(const Reader& rd, const json& j, const std::string& path) {
     p.radius_m = p.length_m / 2;
     p.mass_kg = rd.non_negative(j["mass_kg"], path + ".mass_kg");
   } else {
-    rd.fail(path + ".kind", "must be one of \"rod\", \"cylinder\", \"sphere\" (got \"" + kind + "\")");
+    rd.fail(path + ".kind",
+            "must be one of \"rod\", \"cylinder\", \"sphere\" (got \"" + kind + "\")");
   }
   return p;
 }
@@ -128,7 +134,8 @@ Spacecraft spacecraft_from_json_text(const std::string& text, const std::string&
     throw InputError(source + ": not valid JSON: " + e.what());
   }
   const Reader rd{source};
-  rd.keys(j, "$", {"format", "name", "body", "tanks", "booms"}, {"format", "name", "body", "booms"});
+  rd.keys(j, "$", {"format", "name", "body", "tanks", "booms"},
+          {"format", "name", "body", "booms"});
   if (!j["format"].is_string() || j["format"].get<std::string>() != "boomtab.spacecraft/1")
     rd.fail("$.format", "must be \"boomtab.spacecraft/1\"");
   if (!j["name"].is_string() || j["name"].get<std::string>().empty())
@@ -137,7 +144,8 @@ Spacecraft spacecraft_from_json_text(const std::string& text, const std::string&
   Spacecraft sc;
   sc.name = j["name"].get<std::string>();
   const json& b = j["body"];
-  rd.keys(b, "$.body", {"dry_mass_kg", "dry_cm_m", "dry_inertia_kgm2"}, {"dry_mass_kg", "dry_cm_m", "dry_inertia_kgm2"});
+  rd.keys(b, "$.body", {"dry_mass_kg", "dry_cm_m", "dry_inertia_kgm2"},
+          {"dry_mass_kg", "dry_cm_m", "dry_inertia_kgm2"});
   sc.dry_mass_kg = rd.positive(b["dry_mass_kg"], "$.body.dry_mass_kg");
   sc.dry_cm_m = rd.vec3(b["dry_cm_m"], "$.body.dry_cm_m");
   sc.dry_inertia = rd.mat3(b["dry_inertia_kgm2"], "$.body.dry_inertia_kgm2");
@@ -158,7 +166,8 @@ Spacecraft spacecraft_from_json_text(const std::string& text, const std::string&
   }
 
   if (!j["booms"].is_array() || j["booms"].empty()) rd.fail("$.booms", "must be a non-empty array");
-  if (j["booms"].size() > 8) rd.fail("$.booms", "at most 8 booms are supported (the C library's BT_MAX_BOOMS)");
+  if (j["booms"].size() > 8)
+    rd.fail("$.booms", "at most 8 booms are supported (the C library's BT_MAX_BOOMS)");
   for (size_t k = 0; k < j["booms"].size(); ++k) {
     const std::string p = "$.booms[" + std::to_string(k) + "]";
     const json& bj = j["booms"][k];
@@ -166,12 +175,15 @@ Spacecraft spacecraft_from_json_text(const std::string& text, const std::string&
     Boom bm;
     bm.attachment_m = rd.vec3(bj["attachment_m"], p + ".attachment_m");
     if (std::hypot(bm.attachment_m.x(), bm.attachment_m.y()) < 1e-3)
-      rd.fail(p + ".attachment_m", "must lie off the Z axis (a radial boom needs a radial direction)");
+      rd.fail(p + ".attachment_m",
+              "must lie off the Z axis (a radial boom needs a radial direction)");
     bm.spool_m = bj.contains("spool_m") ? rd.vec3(bj["spool_m"], p + ".spool_m") : bm.attachment_m;
-    if (!bj["parts"].is_array() || bj["parts"].empty()) rd.fail(p + ".parts", "must be a non-empty array (empty boom)");
+    if (!bj["parts"].is_array() || bj["parts"].empty())
+      rd.fail(p + ".parts", "must be a non-empty array (empty boom)");
     if (bj["parts"].size() > 16) rd.fail(p + ".parts", "at most 16 parts per boom");
     for (size_t i = 0; i < bj["parts"].size(); ++i)
-      bm.parts.parts.push_back(read_part(rd, bj["parts"][i], p + ".parts[" + std::to_string(i) + "]"));
+      bm.parts.parts.push_back(
+          read_part(rd, bj["parts"][i], p + ".parts[" + std::to_string(i) + "]"));
     if (!(bm.parts.total_mass() > 0)) rd.fail(p + ".parts", "boom has no mass");
     sc.booms.push_back(bm);
   }
@@ -192,8 +204,10 @@ std::string spacecraft_to_json_text(const Spacecraft& sc) {
   j["format"] = "boomtab.spacecraft/1";
   j["name"] = sc.name;
   json m = json::array();
-  for (int r = 0; r < 3; ++r) m.push_back(json::array({sc.dry_inertia(r, 0), sc.dry_inertia(r, 1), sc.dry_inertia(r, 2)}));
-  j["body"] = {{"dry_mass_kg", sc.dry_mass_kg}, {"dry_cm_m", v3(sc.dry_cm_m)}, {"dry_inertia_kgm2", m}};
+  for (int r = 0; r < 3; ++r)
+    m.push_back(json::array({sc.dry_inertia(r, 0), sc.dry_inertia(r, 1), sc.dry_inertia(r, 2)}));
+  j["body"] = {
+      {"dry_mass_kg", sc.dry_mass_kg}, {"dry_cm_m", v3(sc.dry_cm_m)}, {"dry_inertia_kgm2", m}};
   j["tanks"] = json::array();
   for (const Tank& t : sc.tanks) {
     json tj = {{"position_m", v3(t.position_m)}, {"capacity_kg", t.capacity_kg}};
@@ -206,17 +220,23 @@ std::string spacecraft_to_json_text(const Spacecraft& sc) {
     for (const Part& p : b.parts.parts) {
       switch (p.kind) {
         case PartKind::Rod:
-          parts.push_back({{"kind", "rod"}, {"length_m", p.length_m}, {"linear_density_kg_per_m", p.linear_density}});
+          parts.push_back({{"kind", "rod"},
+                           {"length_m", p.length_m},
+                           {"linear_density_kg_per_m", p.linear_density}});
           break;
         case PartKind::Cylinder:
-          parts.push_back({{"kind", "cylinder"}, {"length_m", p.length_m}, {"radius_m", p.radius_m}, {"mass_kg", p.mass_kg}});
+          parts.push_back({{"kind", "cylinder"},
+                           {"length_m", p.length_m},
+                           {"radius_m", p.radius_m},
+                           {"mass_kg", p.mass_kg}});
           break;
         case PartKind::Sphere:
           parts.push_back({{"kind", "sphere"}, {"diameter_m", p.length_m}, {"mass_kg", p.mass_kg}});
           break;
       }
     }
-    j["booms"].push_back({{"attachment_m", v3(b.attachment_m)}, {"spool_m", v3(b.spool_m)}, {"parts", parts}});
+    j["booms"].push_back(
+        {{"attachment_m", v3(b.attachment_m)}, {"spool_m", v3(b.spool_m)}, {"parts", parts}});
   }
   return j.dump(2) + "\n";
 }
@@ -224,7 +244,10 @@ std::string spacecraft_to_json_text(const Spacecraft& sc) {
 uint64_t spacecraft_hash(const Spacecraft& sc) {
   const std::string s = spacecraft_to_json_text(sc);
   uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) { h ^= c; h *= 1099511628211ull; }
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
   return h;
 }
 

@@ -8,9 +8,13 @@ namespace boomtab {
 namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
-struct Point { Tilt t; double Phi_deg; };
+struct Point {
+  Tilt t;
+  double Phi_deg;
+};
 
-Point at(const Spacecraft& sc, int boom, double fuel, double x, BoomMode mode, const Vector3d& intact) {
+Point at(const Spacecraft& sc, int boom, double fuel, double x, BoomMode mode,
+         const Vector3d& intact) {
   State st = intact_state(sc, fuel);
   st.booms[boom].fraction = std::clamp(x / sc.booms[boom].parts.length(), 0.0, 1.0);
   st.booms[boom].mode = mode;
@@ -21,7 +25,8 @@ Point at(const Spacecraft& sc, int boom, double fuel, double x, BoomMode mode, c
 }
 }  // namespace
 
-std::vector<SweepRow> sweep_boom(const Spacecraft& sc, int boom, double fuel, int n, double sigma3_deg, BoomMode mode) {
+std::vector<SweepRow> sweep_boom(const Spacecraft& sc, int boom, double fuel, int n,
+                                 double sigma3_deg, BoomMode mode) {
   if (boom < 0 || boom >= (int)sc.booms.size())
     throw InputError("--boom: boom " + std::to_string(boom + 1) + " does not exist");
   if (n < 2 || n > 100000) throw InputError("--n: must be in 2..100000");
@@ -39,11 +44,13 @@ std::vector<SweepRow> sweep_boom(const Spacecraft& sc, int boom, double fuel, in
     // Slope by differences inside the part that holds x (PHI has kinks at
     // the part boundaries, where the one-sided slope of the part is used).
     size_t part = size_t(std::upper_bound(bounds.begin(), bounds.end(), x) - bounds.begin());
-    part = std::min(std::max<size_t>(part, 1), bounds.size() - 1);  // bounds[part-1] <= x <= bounds[part]
+    part = std::min(std::max<size_t>(part, 1),
+                    bounds.size() - 1);  // bounds[part-1] <= x <= bounds[part]
     const double b0 = bounds[part - 1], b1 = bounds[part];
     const double h = std::min(1e-4, 0.25 * (b1 - b0));
     const double xa = std::max(b0, x - h), xb = std::min(b1, x + h);
-    const double slope = (at(sc, boom, fuel, xb, mode, intact).Phi_deg - at(sc, boom, fuel, xa, mode, intact).Phi_deg) /
+    const double slope = (at(sc, boom, fuel, xb, mode, intact).Phi_deg -
+                          at(sc, boom, fuel, xa, mode, intact).Phi_deg) /
                          (xb - xa);
     const double dx = std::fabs(slope) > 0 ? 2 * sigma3_deg / std::fabs(slope) : INFINITY;
     rows.push_back({x, x / L, p.t.phi1_deg, p.t.phi2_deg, p.Phi_deg, slope, dx});

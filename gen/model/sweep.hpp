@@ -13,7 +13,7 @@ struct SweepRow {
 
 // n points evenly over [0, L] of boom `boom` (0-based), severed or
 // undeployed; MPA 3-sigma `sigma3_deg` per observation, Delta PHI = 2x that.
-std::vector<SweepRow> sweep_boom(const Spacecraft& sc, int boom, double fuel, int n, double sigma3_deg,
-                                 BoomMode mode = BoomMode::Severed);
+std::vector<SweepRow> sweep_boom(const Spacecraft& sc, int boom, double fuel, int n,
+                                 double sigma3_deg, BoomMode mode = BoomMode::Severed);
 
 }  // namespace boomtab

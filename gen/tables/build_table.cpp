@@ -26,9 +26,12 @@ SolveOptions table_solve() {
 // Linear mass density at the start (right = true) or end of a part.
 double edge_density(const Part& p, bool start) {
   switch (p.kind) {
-    case PartKind::Rod: return p.linear_density;
-    case PartKind::Cylinder: return p.mass_kg / p.length_m;
-    case PartKind::Sphere: return 0.0;  // a cap grows as h^2 at either pole
+    case PartKind::Rod:
+      return p.linear_density;
+    case PartKind::Cylinder:
+      return p.mass_kg / p.length_m;
+    case PartKind::Sphere:
+      return 0.0;  // a cap grows as h^2 at either pole
   }
   (void)start;
   return 0.0;
@@ -43,16 +46,20 @@ std::array<double, TQ_COUNT> from_massprops(const Spacecraft& sc, int boom, cons
   q[TQ_PHI] = angle_between(mp.mpa, intact_mpa);
   for (int c = 0; c < 3; ++c) q[TQ_CMX + c] = mp.cm[c];
   const Matrix3d& J = mp.inertia;
-  q[TQ_JXX] = J(0, 0); q[TQ_JYY] = J(1, 1); q[TQ_JZZ] = J(2, 2);
-  q[TQ_JXY] = J(0, 1); q[TQ_JXZ] = J(0, 2); q[TQ_JYZ] = J(1, 2);
+  q[TQ_JXX] = J(0, 0);
+  q[TQ_JYY] = J(1, 1);
+  q[TQ_JZZ] = J(2, 2);
+  q[TQ_JXY] = J(0, 1);
+  q[TQ_JXZ] = J(0, 2);
+  q[TQ_JYZ] = J(1, 2);
   return q;
 }
 
 // Residual scale per quantity: what one unit of the budget is.
 double quantity_scale(int q) {
-  if (q <= TQ_PHI) return 1e-6;   // rad
-  if (q <= TQ_CMZ) return 1e-7;   // m
-  return 1e-4;                    // kg m^2
+  if (q <= TQ_PHI) return 1e-6;  // rad
+  if (q <= TQ_CMZ) return 1e-7;  // m
+  return 1e-4;                   // kg m^2
 }
 
 }  // namespace
@@ -63,8 +70,8 @@ std::string table_stem(const std::string& name, double fuel) {
   return name + buf;
 }
 
-std::array<double, TQ_COUNT> model_quantities(const Spacecraft& sc, double fuel, int boom, int mode, double x_m,
-                                              const Vector3d& intact_mpa) {
+std::array<double, TQ_COUNT> model_quantities(const Spacecraft& sc, double fuel, int boom, int mode,
+                                              double x_m, const Vector3d& intact_mpa) {
   State st = intact_state(sc, fuel);
   const double L = sc.booms[boom].parts.length();
   st.booms[boom].fraction = std::clamp(x_m / L, 0.0, 1.0);
@@ -72,7 +79,8 @@ std::array<double, TQ_COUNT> model_quantities(const Spacecraft& sc, double fuel,
   return from_massprops(sc, boom, solve(sc, st, table_solve()), intact_mpa);
 }
 
-std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt, const std::vector<int>& steep_right) {
+std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt,
+                               const std::vector<int>& steep_right) {
   std::vector<double> k;
   const std::vector<double> b = bp.boundaries();
   int rods = 0;
@@ -81,12 +89,21 @@ std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt, const
     const Part& p = bp.parts[i];
     int n = 0;
     switch (p.kind) {
-      case PartKind::Rod: n = (rods++ == 0) ? opt.knots_main_wire : opt.knots_thin_wire; break;
-      case PartKind::Cylinder: n = opt.knots_cylinder; break;
-      case PartKind::Sphere: n = opt.knots_sphere; break;
+      case PartKind::Rod:
+        n = (rods++ == 0) ? opt.knots_main_wire : opt.knots_thin_wire;
+        break;
+      case PartKind::Cylinder:
+        n = opt.knots_cylinder;
+        break;
+      case PartKind::Sphere:
+        n = opt.knots_sphere;
+        break;
     }
     double a = b[i], e = b[i + 1];
-    if (i > 0 && steep_right[i]) { k.push_back(a); a += eps; }
+    if (i > 0 && steep_right[i]) {
+      k.push_back(a);
+      a += eps;
+    }
     k.push_back(a);
     const bool dbl_end = i + 1 < bp.parts.size() && !steep_right[i + 1];
     const double e_in = dbl_end ? e - eps : e;
@@ -109,8 +126,12 @@ PairVec pair_vec(const MassProps& mp) {
   v[PQ_TY] = mp.mpa.y() / mp.mpa.z();
   for (int c = 0; c < 3; ++c) v[PQ_CMX + c] = mp.cm[c];
   const Matrix3d& J = mp.inertia;
-  v[PQ_JXX] = J(0, 0); v[PQ_JYY] = J(1, 1); v[PQ_JZZ] = J(2, 2);
-  v[PQ_JXY] = J(0, 1); v[PQ_JXZ] = J(0, 2); v[PQ_JYZ] = J(1, 2);
+  v[PQ_JXX] = J(0, 0);
+  v[PQ_JYY] = J(1, 1);
+  v[PQ_JZZ] = J(2, 2);
+  v[PQ_JXY] = J(0, 1);
+  v[PQ_JXZ] = J(0, 2);
+  v[PQ_JYZ] = J(1, 2);
   return v;
 }
 
@@ -144,8 +165,10 @@ double bicubic(const PairGrid& g, int q, double xi, double xj) {
   seg(g.xj_m, xj, kj, tj, hj);
   auto basis = [](double t, double h, double v[2], double d[2]) {
     const double t2 = t * t, t3 = t2 * t;
-    v[0] = 2 * t3 - 3 * t2 + 1; v[1] = -2 * t3 + 3 * t2;
-    d[0] = (t3 - 2 * t2 + t) * h; d[1] = (t3 - t2) * h;
+    v[0] = 2 * t3 - 3 * t2 + 1;
+    v[1] = -2 * t3 + 3 * t2;
+    d[0] = (t3 - 2 * t2 + t) * h;
+    d[1] = (t3 - t2) * h;
   };
   double vi[2], di[2], vj[2], dj[2], sum = 0;
   basis(ti, hi, vi, di);
@@ -153,7 +176,8 @@ double bicubic(const PairGrid& g, int q, double xi, double xj) {
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
       const double* c = &g.d[q][4 * ((ki + a) * g.xj_m.size() + kj + b)];
-      sum += vi[a] * vj[b] * c[0] + di[a] * vj[b] * c[1] + vi[a] * dj[b] * c[2] + di[a] * dj[b] * c[3];
+      sum +=
+          vi[a] * vj[b] * c[0] + di[a] * vj[b] * c[1] + vi[a] * dj[b] * c[2] + di[a] * dj[b] * c[3];
     }
   return sum;
 }
@@ -171,8 +195,9 @@ PairVec single_from_table(const BoomSection& b, double x) {
   return v;
 }
 
-PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOptions& opt, const PairVec& v0,
-                    const std::vector<int>& steep_i, const std::vector<int>& steep_j, int& solves) {
+PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOptions& opt,
+                    const PairVec& v0, const std::vector<int>& steep_i,
+                    const std::vector<int>& steep_j, int& solves) {
   GenOptions g = opt;
   g.knots_main_wire = opt.pair_nodes;
   g.knots_sphere = 2;
@@ -191,15 +216,18 @@ PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOp
   std::vector<std::array<PairVec, 2>> row(ni), col(nj);
   for (size_t a = 0; a < ni; ++a) {
     fd_side(pg.xi_m, a, di[a], hi_[a]);
-    row[a] = {pair_model(sc, fuel, i, j, pg.xi_m[a], Lj), pair_model(sc, fuel, i, j, pg.xi_m[a] + di[a] * hi_[a], Lj)};
+    row[a] = {pair_model(sc, fuel, i, j, pg.xi_m[a], Lj),
+              pair_model(sc, fuel, i, j, pg.xi_m[a] + di[a] * hi_[a], Lj)};
   }
   for (size_t b = 0; b < nj; ++b) {
     fd_side(pg.xj_m, b, dj[b], hj_[b]);
-    col[b] = {pair_model(sc, fuel, i, j, Li, pg.xj_m[b]), pair_model(sc, fuel, i, j, Li, pg.xj_m[b] + dj[b] * hj_[b])};
+    col[b] = {pair_model(sc, fuel, i, j, Li, pg.xj_m[b]),
+              pair_model(sc, fuel, i, j, Li, pg.xj_m[b] + dj[b] * hj_[b])};
   }
   solves += 2 * static_cast<int>(ni + nj);
   auto interaction = [&](size_t a, int ea, size_t b, int eb) {
-    const PairVec v = pair_model(sc, fuel, i, j, pg.xi_m[a] + ea * di[a] * hi_[a], pg.xj_m[b] + eb * dj[b] * hj_[b]);
+    const PairVec v = pair_model(sc, fuel, i, j, pg.xi_m[a] + ea * di[a] * hi_[a],
+                                 pg.xj_m[b] + eb * dj[b] * hj_[b]);
     PairVec d{};
     for (int q = 0; q < PQ_COUNT; ++q) d[q] = v[q] - row[a][ea][q] - col[b][eb][q] + v0[q];
     return d;
@@ -209,8 +237,8 @@ PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOp
     const double si = di[a], hi = hi_[a];
     for (size_t b = 0; b < nj; ++b) {
       const double sj = dj[b], hj = hj_[b];
-      const PairVec d00 = interaction(a, 0, b, 0), d10 = interaction(a, 1, b, 0), d01 = interaction(a, 0, b, 1),
-                    d11 = interaction(a, 1, b, 1);
+      const PairVec d00 = interaction(a, 0, b, 0), d10 = interaction(a, 1, b, 0),
+                    d01 = interaction(a, 0, b, 1), d11 = interaction(a, 1, b, 1);
       solves += 4;
       for (int q = 0; q < PQ_COUNT; ++q) {
         double* c = &pg.d[q][4 * (a * nj + b)];
@@ -226,7 +254,8 @@ PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOp
 
 }  // namespace
 
-TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt, GenReport* report) {
+TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
+                       GenReport* report) {
   const auto t0 = std::chrono::steady_clock::now();
   TableImage img;
   img.spacecraft_name = sc.name;
@@ -264,7 +293,8 @@ TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
       // Fit samples: the knots and evenly spaced points inside each interval.
       std::vector<double> xs;
       for (size_t i = 0; i + 1 < kn.size(); ++i)
-        for (int j = 0; j < opt.fit_per_interval; ++j) xs.push_back(kn[i] + (kn[i + 1] - kn[i]) * j / opt.fit_per_interval);
+        for (int j = 0; j < opt.fit_per_interval; ++j)
+          xs.push_back(kn[i] + (kn[i + 1] - kn[i]) * j / opt.fit_per_interval);
       xs.push_back(kn.back());
       std::vector<std::array<double, TQ_COUNT>> ys;
       for (double x : xs) ys.push_back(model_quantities(sc, fuel, int(k), m, x, intact.mpa));
@@ -303,12 +333,14 @@ TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
           for (int q : {TQ_TAU1, TQ_TAU2}) {
             const double e = std::fabs(std::atan(H(q)) - std::atan(y[q])) * kRad2Deg;
             if (std::getenv("BT_FITDEBUG") && e > 3e-4)
-              std::fprintf(stderr, "boom %zu mode %d q %d x %.6f err %.2e mono %d\n", k, m, q, x, e, sec.mode[m].q[q].monotone);
+              std::fprintf(stderr, "boom %zu mode %d q %d x %.6f err %.2e mono %d\n", k, m, q, x, e,
+                           sec.mode[m].q[q].monotone);
             bud.tilt_deg = std::max(bud.tilt_deg, e);
           }
           bud.tilt_deg = std::max(bud.tilt_deg, std::fabs(H(TQ_PHI) - y[TQ_PHI]) * kRad2Deg);
-          const double dcm = std::sqrt(std::pow(H(TQ_CMX) - y[TQ_CMX], 2) + std::pow(H(TQ_CMY) - y[TQ_CMY], 2) +
-                                       std::pow(H(TQ_CMZ) - y[TQ_CMZ], 2));
+          const double dcm =
+              std::sqrt(std::pow(H(TQ_CMX) - y[TQ_CMX], 2) + std::pow(H(TQ_CMY) - y[TQ_CMY], 2) +
+                        std::pow(H(TQ_CMZ) - y[TQ_CMZ], 2));
           bud.cm_m = std::max(bud.cm_m, dcm);
           for (int q = TQ_JXX; q <= TQ_JYZ; ++q)
             bud.inertia_rel = std::max(bud.inertia_rel, std::fabs(H(q) - y[q]) / jscale);
@@ -331,10 +363,12 @@ TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
             const double xi = pg.xi_m[a] + (pg.xi_m[a + 1] - pg.xi_m[a]) * u(rng);
             const double xj = pg.xj_m[b] + (pg.xj_m[b + 1] - pg.xj_m[b]) * u(rng);
             const PairVec m = pair_model(sc, fuel, i, j, xi, xj);
-            const PairVec vi = single_from_table(img.booms[i], xi), vj = single_from_table(img.booms[j], xj);
+            const PairVec vi = single_from_table(img.booms[i], xi),
+                          vj = single_from_table(img.booms[j], xj);
             const double tx = vi[PQ_TX] + vj[PQ_TX] - v0[PQ_TX] + bicubic(pg, PQ_TX, xi, xj);
             const double ty = vi[PQ_TY] + vj[PQ_TY] - v0[PQ_TY] + bicubic(pg, PQ_TY, xi, xj);
-            const double err = angle_between(Vector3d(tx, ty, 1), Vector3d(m[PQ_TX], m[PQ_TY], 1)) * kRad2Deg;
+            const double err =
+                angle_between(Vector3d(tx, ty, 1), Vector3d(m[PQ_TX], m[PQ_TY], 1)) * kRad2Deg;
             bud.pair_tilt_deg = std::max(bud.pair_tilt_deg, err);
             ++solves;
           }

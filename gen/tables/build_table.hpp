@@ -24,13 +24,14 @@ struct GenOptions {
 
 // Model quantities of table_image.hpp (TQ_*) for boom k (0-based) broken at
 // X in `mode`, all other booms intact.
-std::array<double, TQ_COUNT> model_quantities(const Spacecraft& sc, double fuel, int boom, int mode, double x_m,
-                                              const Vector3d& intact_mpa);
+std::array<double, TQ_COUNT> model_quantities(const Spacecraft& sc, double fuel, int boom, int mode,
+                                              double x_m, const Vector3d& intact_mpa);
 
 // Knot vector of a boom: part boundaries, interior knots per part, and a
 // second knot 10 um beside each interior boundary, on its steeper side, so
 // that the slope can jump there (real hardware boundaries are kinks).
-std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt, const std::vector<int>& steep_right);
+std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt,
+                               const std::vector<int>& steep_right);
 
 struct GenReport {
   ErrorBudget budget;
@@ -38,7 +39,8 @@ struct GenReport {
   double seconds = 0;
 };
 
-TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt, GenReport* report = nullptr);
+TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
+                       GenReport* report = nullptr);
 
 // Canonical file stem of a table: "<name>-f0.30".
 std::string table_stem(const std::string& name, double fuel);

@@ -12,7 +12,8 @@ namespace {
 template <typename T>
 T hermite_t(double h, double t, const T& y0, const T& y1, const T& d0, const T& d1) {
   const double t2 = t * t, t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * d0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * d1;
+  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * d0 + (-2 * t3 + 3 * t2) * y1 +
+         (t3 - t2) * h * d1;
 }
 
 size_t interval(const std::vector<double>& k, double x) {
@@ -26,8 +27,8 @@ size_t interval(const std::vector<double>& k, double x) {
 // v_0..v_{n-1}]; increments u^2 >= 0; slopes a fraction 0.5 + 0.5 tanh(v/2)
 // of 3 x the smaller neighbouring secant (tanh: no inf * 0 for large v).
 template <typename T>
-void monotone_curve(const std::vector<double>& k, int sign, const T& a, const T* p, std::vector<T>& y,
-                    std::vector<T>& d) {
+void monotone_curve(const std::vector<double>& k, int sign, const T& a, const T* p,
+                    std::vector<T>& y, std::vector<T>& d) {
   using std::tanh;
   const size_t n = k.size();
   y.resize(n);
@@ -40,7 +41,8 @@ void monotone_curve(const std::vector<double>& k, int sign, const T& a, const T*
     sec[i] = delta / (k[i + 1] - k[i]);
   }
   for (size_t i = 0; i < n; ++i) {
-    const T lim = i == 0 ? sec[0] : (i + 1 == n ? sec[n - 2] : (sec[i - 1] < sec[i] ? sec[i - 1] : sec[i]));
+    const T lim =
+        i == 0 ? sec[0] : (i + 1 == n ? sec[n - 2] : (sec[i - 1] < sec[i] ? sec[i - 1] : sec[i]));
     const T frac = 0.5 + 0.5 * tanh(0.5 * p[n - 1 + i]);
     d[i] = double(sign) * 3.0 * lim * frac;
   }
@@ -58,7 +60,8 @@ struct MonotoneCost {
     for (size_t j = 0; j < s->x.size(); ++j) {
       const size_t i = interval(*k, s->x[j]);
       const double h = (*k)[i + 1] - (*k)[i];
-      r[j] = (hermite_t(h, (s->x[j] - (*k)[i]) / h, y[i], y[i + 1], d[i], d[i + 1]) - s->y[j]) / scale;
+      r[j] =
+          (hermite_t(h, (s->x[j] - (*k)[i]) / h, y[i], y[i + 1], d[i], d[i + 1]) - s->y[j]) / scale;
     }
     return true;
   }
@@ -88,14 +91,15 @@ ceres::Solver::Options options() {
 
 }  // namespace
 
-double hermite_eval(const std::vector<double>& knots, const HermiteCurve& c, double x, double* dydx) {
+double hermite_eval(const std::vector<double>& knots, const HermiteCurve& c, double x,
+                    double* dydx) {
   x = std::clamp(x, knots.front(), knots.back());
   const size_t i = interval(knots, x);
   const double h = knots[i + 1] - knots[i], t = (x - knots[i]) / h;
   if (dydx) {
     const double t2 = t * t;
-    *dydx = (6 * t2 - 6 * t) / h * c.y[i] + (3 * t2 - 4 * t + 1) * c.dy[i] + (-6 * t2 + 6 * t) / h * c.y[i + 1] +
-            (3 * t2 - 2 * t) * c.dy[i + 1];
+    *dydx = (6 * t2 - 6 * t) / h * c.y[i] + (3 * t2 - 4 * t + 1) * c.dy[i] +
+            (-6 * t2 + 6 * t) / h * c.y[i + 1] + (3 * t2 - 2 * t) * c.dy[i + 1];
   }
   return hermite_t(h, t, c.y[i], c.y[i + 1], c.dy[i], c.dy[i + 1]);
 }
@@ -117,8 +121,8 @@ HermiteCurve hermite_start(const std::vector<double>& knots, const FitSamples& s
   return c;
 }
 
-HermiteCurve fit_hermite(const std::vector<double>& knots, const FitSamples& s, int monotone, double scale,
-                         const HermiteCurve& init, bool pin_last) {
+HermiteCurve fit_hermite(const std::vector<double>& knots, const FitSamples& s, int monotone,
+                         double scale, const HermiteCurve& init, bool pin_last) {
   const size_t n = knots.size();
   HermiteCurve out;
   out.monotone = monotone;
@@ -137,7 +141,8 @@ HermiteCurve fit_hermite(const std::vector<double>& knots, const FitSamples& s, 
       const double frac = lim > 0 ? std::clamp(monotone * init.dy[i] / (3 * lim), 0.02, 0.98) : 0.5;
       p[n - 1 + i] = 2 * std::atanh(2 * frac - 1);
     }
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<MonotoneCost, 8>(new MonotoneCost{&knots, &s, monotone, scale});
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<MonotoneCost, 8>(
+        new MonotoneCost{&knots, &s, monotone, scale});
     cost->AddParameterBlock(1);
     cost->AddParameterBlock(int(2 * n - 1));
     cost->SetNumResiduals(int(s.x.size()));

@@ -8,7 +8,8 @@
 namespace boomtab {
 
 // Value and d/dx of a cubic Hermite curve at x (clamped to the knot range).
-double hermite_eval(const std::vector<double>& knots, const HermiteCurve& c, double x, double* dydx = nullptr);
+double hermite_eval(const std::vector<double>& knots, const HermiteCurve& c, double x,
+                    double* dydx = nullptr);
 
 struct FitSamples {
   std::vector<double> x, y;
@@ -21,8 +22,8 @@ struct FitSamples {
 // whatever the optimiser does. monotone = 0: values and derivatives free.
 // `scale` normalises the residuals (units of y). `init` gives a start;
 // pin_last (monotone only) holds the value at the last knot at init's.
-HermiteCurve fit_hermite(const std::vector<double>& knots, const FitSamples& s, int monotone, double scale,
-                         const HermiteCurve& init, bool pin_last = false);
+HermiteCurve fit_hermite(const std::vector<double>& knots, const FitSamples& s, int monotone,
+                         double scale, const HermiteCurve& init, bool pin_last = false);
 
 // A start for the fit: the samples at the knots (nearest sample) with
 // derivatives from the neighbouring samples.

@@ -11,15 +11,18 @@
 
 namespace boomtab {
 
-void load_table_file(const std::string& cmd, const std::string& path, std::vector<unsigned char>& bytes,
-                     bt_table* t) {
-  auto fail = [&](const std::string& what) { throw std::runtime_error(cmd + ": " + path + ": " + what); };
+void load_table_file(const std::string& cmd, const std::string& path,
+                     std::vector<unsigned char>& bytes, bt_table* t) {
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error(cmd + ": " + path + ": " + what);
+  };
   std::ifstream in(path, std::ios::binary);
   if (!in) fail("cannot open the file");
   bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   if (bytes.empty()) fail("empty file, not a table");
   const int rc = bt_table_load(t, bytes.data(), bytes.size());
-  if (rc != BT_OK) fail(std::string(bt_strerror(rc)) + " (at byte " + std::to_string(t->fail_offset) + ")");
+  if (rc != BT_OK)
+    fail(std::string(bt_strerror(rc)) + " (at byte " + std::to_string(t->fail_offset) + ")");
 }
 
 std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name) {

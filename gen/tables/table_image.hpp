@@ -13,11 +13,18 @@ namespace boomtab {
 // Quantities tabulated per boom and mode, as functions of the break location
 // X in [0, L] (metres from the attachment). Order is part of the format.
 enum TableQuantity : int {
-  TQ_TAU1 = 0,   // tan(phi1) of the MPA about this boom (formats README sec. 3)
-  TQ_TAU2,       // tan(phi2) of the MPA about this boom
-  TQ_PHI,        // net MPA change from the intact state, rad (monotone)
-  TQ_CMX, TQ_CMY, TQ_CMZ,                // spacecraft CM, m, OCS
-  TQ_JXX, TQ_JYY, TQ_JZZ, TQ_JXY, TQ_JXZ, TQ_JYZ,  // inertia about CM, kg m^2
+  TQ_TAU1 = 0,  // tan(phi1) of the MPA about this boom (formats README sec. 3)
+  TQ_TAU2,      // tan(phi2) of the MPA about this boom
+  TQ_PHI,       // net MPA change from the intact state, rad (monotone)
+  TQ_CMX,
+  TQ_CMY,
+  TQ_CMZ,  // spacecraft CM, m, OCS
+  TQ_JXX,
+  TQ_JYY,
+  TQ_JZZ,
+  TQ_JXY,
+  TQ_JXZ,
+  TQ_JYZ,  // inertia about CM, kg m^2
   TQ_COUNT
 };
 
@@ -37,8 +44,8 @@ enum TableMode : int { TM_SEVERED = 0, TM_UNDEPLOYED = 1, TM_COUNT = 2 };
 struct BoomSection {
   double length_m = 0;
   std::array<double, 3> attachment_m{};  // OCS, for the tilt frame u, v
-  std::vector<double> part_ends_m;        // part boundaries (excluding 0), ascending
-  std::vector<double> knots_m;            // strictly increasing, knots_m.front() = 0, back() = L
+  std::vector<double> part_ends_m;       // part boundaries (excluding 0), ascending
+  std::vector<double> knots_m;           // strictly increasing, knots_m.front() = 0, back() = L
   std::array<ModeCurves, TM_COUNT> mode;
 };
 
@@ -47,14 +54,24 @@ struct BoomSection {
 // with D stored as bicubic Hermite data (value, d/dXi, d/dXj, d2/dXidXj).
 // Pair quantities: tilt in OCS (tx = mx/mz, ty = my/mz), CM (3), inertia (6).
 enum PairQuantity : int {
-  PQ_TX = 0, PQ_TY, PQ_CMX, PQ_CMY, PQ_CMZ,
-  PQ_JXX, PQ_JYY, PQ_JZZ, PQ_JXY, PQ_JXZ, PQ_JYZ, PQ_COUNT
+  PQ_TX = 0,
+  PQ_TY,
+  PQ_CMX,
+  PQ_CMY,
+  PQ_CMZ,
+  PQ_JXX,
+  PQ_JYY,
+  PQ_JZZ,
+  PQ_JXY,
+  PQ_JXZ,
+  PQ_JYZ,
+  PQ_COUNT
 };
 
 struct PairGrid {
-  int boom_i = 0, boom_j = 1;        // 0-based, boom_i < boom_j
+  int boom_i = 0, boom_j = 1;  // 0-based, boom_i < boom_j
   int mode_i = TM_SEVERED, mode_j = TM_SEVERED;
-  std::vector<double> xi_m, xj_m;    // grid nodes, strictly increasing, cover [0, L]
+  std::vector<double> xi_m, xj_m;  // grid nodes, strictly increasing, cover [0, L]
   // [quantity][4 * (a * xj_m.size() + b) + c], c = value, d/dXi, d/dXj, d2/dXidXj
   std::array<std::vector<double>, PQ_COUNT> d;
 };
@@ -79,7 +96,7 @@ struct TableImage {
   std::array<double, 2> intact_tilt{};     // tx, ty (OCS)
   double total_mass_kg = 0;                // intact
   std::vector<BoomSection> booms;
-  std::vector<PairGrid> pairs;             // optional section
+  std::vector<PairGrid> pairs;  // optional section
 };
 
 }  // namespace boomtab

@@ -35,16 +35,32 @@ std::string idx(const std::string& base, std::size_t i) {
 struct Out {
   std::vector<uint8_t> b;
   void u8(uint8_t v) { b.push_back(v); }
-  void u16(uint16_t v) { for (int i = 0; i < 2; i++) b.push_back(uint8_t(v >> (8 * i))); }
-  void u32(uint32_t v) { for (int i = 0; i < 4; i++) b.push_back(uint8_t(v >> (8 * i))); }
-  void u64(uint64_t v) { for (int i = 0; i < 8; i++) b.push_back(uint8_t(v >> (8 * i))); }
-  void f64(double d) { uint64_t u; std::memcpy(&u, &d, 8); u64(u); }
-  void f32(float f) { uint32_t u; std::memcpy(&u, &f, 4); u32(u); }
+  void u16(uint16_t v) {
+    for (int i = 0; i < 2; i++) b.push_back(uint8_t(v >> (8 * i)));
+  }
+  void u32(uint32_t v) {
+    for (int i = 0; i < 4; i++) b.push_back(uint8_t(v >> (8 * i)));
+  }
+  void u64(uint64_t v) {
+    for (int i = 0; i < 8; i++) b.push_back(uint8_t(v >> (8 * i)));
+  }
+  void f64(double d) {
+    uint64_t u;
+    std::memcpy(&u, &d, 8);
+    u64(u);
+  }
+  void f32(float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    u32(u);
+  }
   void text(const std::string& s) {
     b.insert(b.end(), s.begin(), s.end());
     b.insert(b.end(), kTextBytes - s.size(), 0);
   }
-  void put_u32(std::size_t at, uint32_t v) { for (int i = 0; i < 4; i++) b[at + i] = uint8_t(v >> (8 * i)); }
+  void put_u32(std::size_t at, uint32_t v) {
+    for (int i = 0; i < 4; i++) b[at + i] = uint8_t(v >> (8 * i));
+  }
 };
 
 void finite(double v, const std::string& field) {
@@ -62,16 +78,19 @@ void text_field(const std::string& s, const std::string& field) {
 // Float32 of a finite double; refuses values float32 cannot hold.
 float to_f32(double v, const std::string& field) {
   finite(v, field);
-  if (std::fabs(v) > double(std::numeric_limits<float>::max())) bad(field, "exceeds the float32 range");
+  if (std::fabs(v) > double(std::numeric_limits<float>::max()))
+    bad(field, "exceeds the float32 range");
   return float(v);
 }
 
 // Strictly increasing, finite; first == 0 and last == span exactly.
-void check_nodes(const std::vector<double>& x, double span, std::size_t max_n, const std::string& f) {
+void check_nodes(const std::vector<double>& x, double span, std::size_t max_n,
+                 const std::string& f) {
   if (x.size() < 2 || x.size() > max_n) bad(f, "needs 2.." + std::to_string(max_n) + " nodes");
   for (std::size_t k = 0; k < x.size(); k++) {
     finite(x[k], idx(f, k));
-    if (k > 0 && !(x[k] - x[k - 1] >= BT_MIN_SPACING_M)) bad(idx(f, k), "must exceed the previous node by >= 1e-6 m");
+    if (k > 0 && !(x[k] - x[k - 1] >= BT_MIN_SPACING_M))
+      bad(idx(f, k), "must exceed the previous node by >= 1e-6 m");
   }
   if (x.front() != 0.0) bad(idx(f, 0), "must be exactly 0");
   if (x.back() != span) bad(idx(f, x.size() - 1), "must equal the boom length exactly");
@@ -82,8 +101,10 @@ void check_nodes(const std::vector<double>& x, double span, std::size_t max_n, c
 template <class Y>
 double fc_bound(const std::vector<double>& x, const std::vector<Y>& y, std::size_t k) {
   double b = std::numeric_limits<double>::infinity();
-  if (k + 1 < y.size()) b = std::min(b, 3.0 * std::fabs((double(y[k + 1]) - double(y[k])) / (x[k + 1] - x[k])));
-  if (k > 0) b = std::min(b, 3.0 * std::fabs((double(y[k]) - double(y[k - 1])) / (x[k] - x[k - 1])));
+  if (k + 1 < y.size())
+    b = std::min(b, 3.0 * std::fabs((double(y[k + 1]) - double(y[k])) / (x[k + 1] - x[k])));
+  if (k > 0)
+    b = std::min(b, 3.0 * std::fabs((double(y[k]) - double(y[k - 1])) / (x[k] - x[k - 1])));
   return b;
 }
 
@@ -116,7 +137,8 @@ void round_curve(const HermiteCurve& c, const std::vector<double>& x, bool is_ph
     y[k] = to_f32(v, idx(f + ".y", k));
     dy[k] = to_f32(c.dy[k], idx(f + ".dy", k));
     if (s != 0 && k > 0) {
-      if (s * (c.y[k] - c.y[k - 1]) < -tol) bad(idx(f + ".y", k), "breaks the curve's monotone flag");
+      if (s * (c.y[k] - c.y[k - 1]) < -tol)
+        bad(idx(f + ".y", k), "breaks the curve's monotone flag");
       if (s * (double(y[k]) - double(y[k - 1])) < 0) y[k] = y[k - 1];  // within slack: flatten
     }
   }
@@ -125,7 +147,8 @@ void round_curve(const HermiteCurve& c, const std::vector<double>& x, bool is_ph
     double a = s * c.dy[k];
     const double bound = fc_bound(x, y, k), exact = fc_bound(x, c.y, k);
     if (a < -tol) bad(idx(f + ".dy", k), "slope of the wrong sign for a monotone curve");
-    if (a > exact * (1 + kMonoRelSlack) + tol) bad(idx(f + ".dy", k), "slope beyond 3x a neighbouring secant (Fritsch-Carlson)");
+    if (a > exact * (1 + kMonoRelSlack) + tol)
+      bad(idx(f + ".dy", k), "slope beyond 3x a neighbouring secant (Fritsch-Carlson)");
     a = std::clamp(a, 0.0, bound);
     float fa = float(a);
     for (int i = 0; i < 4 && double(fa) > bound; i++) fa = std::nextafter(fa, 0.0f);
@@ -154,9 +177,11 @@ void check_image(const TableImage& img) {
     const BoomSection& s = img.booms[b];
     const std::string f = idx("booms", b);
     finite(s.length_m, f + ".length_m");
-    if (!(s.length_m > 0 && s.length_m <= BT_MAX_LENGTH_M)) bad(f + ".length_m", "must be in (0, 1e6] m");
+    if (!(s.length_m > 0 && s.length_m <= BT_MAX_LENGTH_M))
+      bad(f + ".length_m", "must be in (0, 1e6] m");
     for (int i = 0; i < 3; i++) finite(s.attachment_m[i], idx(f + ".attachment_m", i));
-    if (!(std::hypot(s.attachment_m[0], s.attachment_m[1]) > 0)) bad(f + ".attachment_m", "must not lie on the spin axis");
+    if (!(std::hypot(s.attachment_m[0], s.attachment_m[1]) > 0))
+      bad(f + ".attachment_m", "must not lie on the spin axis");
     if (s.part_ends_m.size() > BT_MAX_PARTS) bad(f + ".part_ends_m", "at most 64 part ends");
     for (std::size_t k = 0; k < s.part_ends_m.size(); k++) {
       const double e = s.part_ends_m[k];
@@ -171,14 +196,17 @@ void check_image(const TableImage& img) {
     const std::string f = idx("pairs", p);
     if (!(g.boom_i >= 0 && g.boom_i < g.boom_j && std::size_t(g.boom_j) < img.booms.size()))
       bad(f, "needs 0 <= boom_i < boom_j < boom count");
-    if (g.mode_i < 0 || g.mode_i >= TM_COUNT || g.mode_j < 0 || g.mode_j >= TM_COUNT) bad(f, "mode must be 0 or 1");
+    if (g.mode_i < 0 || g.mode_i >= TM_COUNT || g.mode_j < 0 || g.mode_j >= TM_COUNT)
+      bad(f, "mode must be 0 or 1");
     check_nodes(g.xi_m, img.booms[g.boom_i].length_m, BT_MAX_GRID, f + ".xi_m");
     check_nodes(g.xj_m, img.booms[g.boom_j].length_m, BT_MAX_GRID, f + ".xj_m");
     for (int q = 0; q < PQ_COUNT; q++)
-      if (g.d[q].size() != 4 * g.xi_m.size() * g.xj_m.size()) bad(idx(f + ".d", q), "needs 4 values per grid node");
+      if (g.d[q].size() != 4 * g.xi_m.size() * g.xj_m.size())
+        bad(idx(f + ".d", q), "needs 4 values per grid node");
     for (std::size_t o = 0; o < p; o++) {
       const PairGrid& h = img.pairs[o];
-      if (h.boom_i == g.boom_i && h.boom_j == g.boom_j && h.mode_i == g.mode_i && h.mode_j == g.mode_j)
+      if (h.boom_i == g.boom_i && h.boom_j == g.boom_j && h.mode_i == g.mode_i &&
+          h.mode_j == g.mode_j)
         bad(f, "duplicates " + idx("pairs", o));
     }
   }
@@ -215,14 +243,15 @@ void write_pair(Out& o, const PairGrid& g, const std::string& f) {
   for (double x : g.xi_m) o.f64(x);
   for (double x : g.xj_m) o.f64(x);
   for (int q = 0; q < PQ_COUNT; q++)
-    for (std::size_t i = 0; i < g.d[q].size(); i++) o.f32(to_f32(g.d[q][i], idx(idx(f + ".d", q), i)));
+    for (std::size_t i = 0; i < g.d[q].size(); i++)
+      o.f32(to_f32(g.d[q][i], idx(idx(f + ".d", q), i)));
 }
 
 }  // namespace
 
 const char* table_quantity_name(int q) {
   static const char* const names[TQ_COUNT] = {"TAU1", "TAU2", "PHI", "CMX", "CMY", "CMZ",
-                                              "JXX", "JYY", "JZZ", "JXY", "JXZ", "JYZ"};
+                                              "JXX",  "JYY",  "JZZ", "JXY", "JXZ", "JYZ"};
   return q >= 0 && q < TQ_COUNT ? names[q] : "?";
 }
 
@@ -243,7 +272,8 @@ std::vector<uint8_t> table_bytes(const TableImage& img) {
   Out o;
   const std::size_t nb = img.booms.size(), np = img.pairs.size();
   std::size_t total = kHeaderBytes + 8 * (nb + np) + 4;
-  for (const auto& b : img.booms) total += boom_section_bytes(b.knots_m.size(), b.part_ends_m.size());
+  for (const auto& b : img.booms)
+    total += boom_section_bytes(b.knots_m.size(), b.part_ends_m.size());
   for (const auto& p : img.pairs) total += pair_section_bytes(p.xi_m.size(), p.xj_m.size());
   if (total > 0xFFFFFFF0u) bad("table", "larger than 4 GiB");
   o.b.reserve(total);
@@ -274,8 +304,10 @@ std::vector<uint8_t> table_bytes(const TableImage& img) {
   o.b.resize(dir + 8 * (nb + np), 0);
   for (std::size_t i = 0; i < nb + np; i++) {
     const std::size_t at = o.b.size();
-    if (i < nb) write_boom(o, img.booms[i], idx("booms", i));
-    else write_pair(o, img.pairs[i - nb], idx("pairs", i - nb));
+    if (i < nb)
+      write_boom(o, img.booms[i], idx("booms", i));
+    else
+      write_pair(o, img.pairs[i - nb], idx("pairs", i - nb));
     o.put_u32(dir + 8 * i, uint32_t(at));
     o.put_u32(dir + 8 * i + 4, uint32_t(o.b.size() - at));
   }
@@ -287,7 +319,8 @@ std::vector<uint8_t> table_bytes(const TableImage& img) {
 std::string table_c_source(const std::vector<uint8_t>& bytes, const std::string& symbol) {
   bool ok = !symbol.empty() && !std::isdigit(static_cast<unsigned char>(symbol[0]));
   for (char c : symbol) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-  if (!ok) throw std::invalid_argument("table_c_source: symbol '" + symbol + "' is not a C identifier");
+  if (!ok)
+    throw std::invalid_argument("table_c_source: symbol '" + symbol + "' is not a C identifier");
   if (bytes.empty()) throw std::invalid_argument("table_c_source: no table bytes");
   std::ostringstream s;
   s << "/* boomtab table (tables/FORMAT.md), " << bytes.size()

@@ -10,7 +10,10 @@
 
 #include "boomtab.h"
 
-#define CHECK(c) do { if (!(c)) __builtin_trap(); } while (0)
+#define CHECK(c)                \
+  do {                          \
+    if (!(c)) __builtin_trap(); \
+  } while (0)
 
 static double pick(const uint8_t *d, size_t n, size_t i) {
   return n ? (double)d[i % n] / 255.0 : 0.5;
@@ -26,7 +29,8 @@ static void check_eval(const bt_table *t, const bt_state *s) {
   }
   CHECK(r.mpa[2] > 0.0);
   CHECK(fabs(r.mpa[0] * r.mpa[0] + r.mpa[1] * r.mpa[1] + r.mpa[2] * r.mpa[2] - 1.0) < 1e-9);
-  CHECK(r.principal_moments[0] >= r.principal_moments[1] && r.principal_moments[1] >= r.principal_moments[2]);
+  CHECK(r.principal_moments[0] >= r.principal_moments[1] &&
+        r.principal_moments[1] >= r.principal_moments[2]);
   CHECK(isfinite(r.phi1_deg) && isfinite(r.phi2_deg));
 }
 
@@ -61,7 +65,8 @@ static void check_locate(const bt_table *t, const uint8_t *d, size_t n) {
     CHECK(c->x_m >= 0.0 && c->x_m <= L);
     CHECK(c->n_segments >= 1u && c->n_segments <= BT_LOCATE_MAX_SEGMENTS);
     for (k = 0; k < c->n_segments; k++)
-      CHECK(c->segment_m[k][0] >= 0.0 && c->segment_m[k][0] <= c->segment_m[k][1] && c->segment_m[k][1] <= L);
+      CHECK(c->segment_m[k][0] >= 0.0 && c->segment_m[k][0] <= c->segment_m[k][1] &&
+            c->segment_m[k][1] <= L);
     sum += c->probability;
     CHECK(bt_locate_neg2ll(tp, 1, before, after, &o, c->boom, c->mode, 1, &c->x_m, &f) == BT_OK);
     CHECK(!isnan(f));
@@ -111,13 +116,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (copy == NULL) return 0;
     memcpy(copy, data, size);
     crc = bt_crc32(0, copy, size - 4);
-    copy[size - 4] = (uint8_t)crc; copy[size - 3] = (uint8_t)(crc >> 8);
-    copy[size - 2] = (uint8_t)(crc >> 16); copy[size - 1] = (uint8_t)(crc >> 24);
+    copy[size - 4] = (uint8_t)crc;
+    copy[size - 3] = (uint8_t)(crc >> 8);
+    copy[size - 2] = (uint8_t)(crc >> 16);
+    copy[size - 1] = (uint8_t)(crc >> 24);
     if (bt_table_load(&t, copy, size) == BT_OK) exercise(&t, data, size);
     free(copy);
     return 0;
   }
-  if (rc == BT_OK) exercise(&t, data, size);
-  else CHECK(t.loaded == 0 && bt_strerror(rc)[0] != 0);
+  if (rc == BT_OK)
+    exercise(&t, data, size);
+  else
+    CHECK(t.loaded == 0 && bt_strerror(rc)[0] != 0);
   return 0;
 }

@@ -29,7 +29,8 @@ static Diagnosis run(const std::vector<Effect>& truth, uint64_t seed) {
   d.p_tip_cut = 0.5;
   std::vector<ObsRow> rows = random_rows(sc, 30, d, rng);
   synth_rows(sc, truth, rows, 0.001, rng);
-  const ObsSet obs = read_obs_text(write_obs_text(rows, sc.booms.size()), "roundtrip.csv", sc.booms.size());
+  const ObsSet obs =
+      read_obs_text(write_obs_text(rows, sc.booms.size()), "roundtrip.csv", sc.booms.size());
   DiagnoseOptions opt;
   opt.threads = 2;
   return diagnose(sc, obs, opt);
@@ -54,15 +55,42 @@ static void round_trip(const Effect& truth) {
   assert_true(d.heldout_after_deg < 1.3 * d.noise_floor_deg * std::sqrt(2.0));
 }
 
-static void fuel_asymmetry(void** s) { (void)s; round_trip({"fuel_asymmetry", {0.05, -0.02, -0.04, 0.01}}); }
-static void body_cm_offset(void** s) { (void)s; round_trip({"body_cm_offset", {0.004, -0.003}}); }
-static void body_products(void** s) { (void)s; round_trip({"body_products", {0.05, -0.04}}); }
-static void mpa_bias(void** s) { (void)s; round_trip({"mpa_bias", {0.01, -0.006}}); }
-static void boom_density_scale(void** s) { (void)s; round_trip({"boom_density_scale", {0.1}}); }
-static void tip_mass_scale(void** s) { (void)s; round_trip({"tip_mass_scale", {0.15}}); }
-static void attachment_height(void** s) { (void)s; round_trip({"attachment_height", {0.03}}); }
-static void undeployed_on_spool(void** s) { (void)s; round_trip({"undeployed_on_spool", {}}); }
-static void lumped_hardware(void** s) { (void)s; round_trip({"lumped_hardware", {}}); }
+static void fuel_asymmetry(void** s) {
+  (void)s;
+  round_trip({"fuel_asymmetry", {0.05, -0.02, -0.04, 0.01}});
+}
+static void body_cm_offset(void** s) {
+  (void)s;
+  round_trip({"body_cm_offset", {0.004, -0.003}});
+}
+static void body_products(void** s) {
+  (void)s;
+  round_trip({"body_products", {0.05, -0.04}});
+}
+static void mpa_bias(void** s) {
+  (void)s;
+  round_trip({"mpa_bias", {0.01, -0.006}});
+}
+static void boom_density_scale(void** s) {
+  (void)s;
+  round_trip({"boom_density_scale", {0.1}});
+}
+static void tip_mass_scale(void** s) {
+  (void)s;
+  round_trip({"tip_mass_scale", {0.15}});
+}
+static void attachment_height(void** s) {
+  (void)s;
+  round_trip({"attachment_height", {0.03}});
+}
+static void undeployed_on_spool(void** s) {
+  (void)s;
+  round_trip({"undeployed_on_spool", {}});
+}
+static void lumped_hardware(void** s) {
+  (void)s;
+  round_trip({"lumped_hardware", {}});
+}
 
 static void pure_noise(void** s) {
   (void)s;
@@ -86,12 +114,14 @@ static void report_shape(void** s) {
   for (const char* k : {"rms_deg", "chi2_per_dof", "by_regime"}) assert_true(j["gap"].contains(k));
   assert_true(j["effects"].size() == effect_names().size());  // the whole vocabulary and none
   for (const auto& e : j["effects"])
-    for (const char* k : {"name", "params", "sigma", "delta_bic", "heldout_rms_before_deg", "heldout_rms_after_deg",
-                          "shrink", "confused_with"})
+    for (const char* k : {"name", "params", "sigma", "delta_bic", "heldout_rms_before_deg",
+                          "heldout_rms_after_deg", "shrink", "confused_with"})
       assert_true(e.contains(k));
   for (size_t i = 1; i < j["effects"].size(); ++i)  // best first
-    assert_true(j["effects"][i - 1]["delta_bic"].get<double>() <= j["effects"][i]["delta_bic"].get<double>());
-  for (const char* k : {"effect", "evidence", "confused_with", "added"}) assert_true(j["verdict"].contains(k));
+    assert_true(j["effects"][i - 1]["delta_bic"].get<double>() <=
+                j["effects"][i]["delta_bic"].get<double>());
+  for (const char* k : {"effect", "evidence", "confused_with", "added"})
+    assert_true(j["verdict"].contains(k));
 }
 
 // The tail probabilities against closed forms: chi2(2) is exp(-x/2),

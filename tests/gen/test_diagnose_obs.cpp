@@ -22,7 +22,8 @@ using namespace boomtab::diag;
 static const std::string kDir = "tests/gen/data/";
 
 // Reading `file` fails and the message holds every one of `parts`.
-static void expect_error(const char* file, std::initializer_list<const char*> parts, bool skip = false) {
+static void expect_error(const char* file, std::initializer_list<const char*> parts,
+                         bool skip = false) {
   ReadOptions ro;
   ro.skip_bad_rows = skip;
   try {
@@ -73,7 +74,8 @@ static void duplicate_id(void** state) {
 static void boom_count(void** state) {
   (void)state;
   expect_error("obs_boom_count.csv", {"obs_boom_count.csv:1:", "f4", "boom count mismatch"});
-  expect_error("obs_boom_count_extra.csv", {"obs_boom_count_extra.csv:1:", "f5", "boom count mismatch"});
+  expect_error("obs_boom_count_extra.csv",
+               {"obs_boom_count_extra.csv:1:", "f5", "boom count mismatch"});
 }
 static void sigma_not_positive(void** state) {
   (void)state;
@@ -87,7 +89,8 @@ static void fraction_out_of_range(void** state) {
 }
 static void every_bad_row_reported(void** state) {
   (void)state;
-  expect_error("obs_two_bad.csv", {"2 bad row(s)", "obs_two_bad.csv:3:", "obs_two_bad.csv:5:", "--skip-bad-rows"});
+  expect_error("obs_two_bad.csv",
+               {"2 bad row(s)", "obs_two_bad.csv:3:", "obs_two_bad.csv:5:", "--skip-bad-rows"});
 }
 static void skip_bad_rows(void** state) {
   (void)state;
@@ -116,7 +119,8 @@ static void write_read_round_trip(void** state) {
   }
   ReadOptions st;
   st.require_mpa = false;  // a state file for synth --states
-  assert_int_equal(read_obs_text(write_obs_text(rows, 4, {}, false), "s.csv", 4, st).rows.size(), rows.size());
+  assert_int_equal(read_obs_text(write_obs_text(rows, 4, {}, false), "s.csv", 4, st).rows.size(),
+                   rows.size());
 }
 static void tangent_plane(void** state) {
   (void)state;
@@ -139,7 +143,8 @@ static void effect_arguments(void** state) {
     threw = true;  // ambiguous: write boom_density_scale.s=...
   }
   assert_true(threw);
-  e = effects_from_args(sc, {"boom_density_scale", "tip_mass_scale"}, {"boom_density_scale.s=0.1", "tip_mass_scale.s=-0.2"});
+  e = effects_from_args(sc, {"boom_density_scale", "tip_mass_scale"},
+                        {"boom_density_scale.s=0.1", "tip_mass_scale.s=-0.2"});
   assert_near(e[1].params[0], -0.2, 0);
   threw = false;
   try {
@@ -152,12 +157,18 @@ static void effect_arguments(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(good_file),          cmocka_unit_test(missing_column),
-      cmocka_unit_test(nan_value),          cmocka_unit_test(non_unit),
-      cmocka_unit_test(duplicate_id),       cmocka_unit_test(boom_count),
-      cmocka_unit_test(sigma_not_positive), cmocka_unit_test(fraction_out_of_range),
-      cmocka_unit_test(every_bad_row_reported), cmocka_unit_test(skip_bad_rows),
-      cmocka_unit_test(write_read_round_trip), cmocka_unit_test(tangent_plane),
+      cmocka_unit_test(good_file),
+      cmocka_unit_test(missing_column),
+      cmocka_unit_test(nan_value),
+      cmocka_unit_test(non_unit),
+      cmocka_unit_test(duplicate_id),
+      cmocka_unit_test(boom_count),
+      cmocka_unit_test(sigma_not_positive),
+      cmocka_unit_test(fraction_out_of_range),
+      cmocka_unit_test(every_bad_row_reported),
+      cmocka_unit_test(skip_bad_rows),
+      cmocka_unit_test(write_read_round_trip),
+      cmocka_unit_test(tangent_plane),
       cmocka_unit_test(effect_arguments),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

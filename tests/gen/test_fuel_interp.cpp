@@ -42,13 +42,19 @@ static bool load_all(Tables& T) {
     char path[64];
     std::snprintf(path, sizeof path, "tables/mms-like-f%.2f.btab", 0.1 * i);
     std::ifstream in(path, std::ios::binary);
-    if (!in) { std::fprintf(stderr, "cannot open %s\n", path); return false; }
+    if (!in) {
+      std::fprintf(stderr, "cannot open %s\n", path);
+      return false;
+    }
     T.bytes.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   T.t.resize(T.bytes.size());
   for (size_t i = 0; i < T.bytes.size(); i++) {
     const int rc = bt_table_load(&T.t[i], T.bytes[i].data(), T.bytes[i].size());
-    if (rc != BT_OK) { std::fprintf(stderr, "table %zu: %s\n", i, bt_strerror(rc)); return false; }
+    if (rc != BT_OK) {
+      std::fprintf(stderr, "table %zu: %s\n", i, bt_strerror(rc));
+      return false;
+    }
   }
   // Shuffled order: bt_eval_fuel must not depend on the tables being sorted.
   const int order[10] = {3, 7, 0, 9, 5, 1, 8, 2, 6, 4};
@@ -59,7 +65,11 @@ static bool load_all(Tables& T) {
 static int setup(void** state) {
   (void)state;
   g_tables = new Tables;
-  if (!load_all(*g_tables)) { delete g_tables; g_tables = nullptr; return -1; }
+  if (!load_all(*g_tables)) {
+    delete g_tables;
+    g_tables = nullptr;
+    return -1;
+  }
   return 0;
 }
 static int teardown(void** state) {
@@ -69,7 +79,11 @@ static int teardown(void** state) {
   return 0;
 }
 
-struct Case { int boom; double f; int mode; };
+struct Case {
+  int boom;
+  double f;
+  int mode;
+};
 
 static std::vector<Case> cases() {
   std::vector<Case> c = {{-1, 1.0, 0}};
@@ -79,18 +93,23 @@ static std::vector<Case> cases() {
   return c;
 }
 
-struct Err { double mpa_deg = 0, cm_m = 0, j_rel = 0; };
+struct Err {
+  double mpa_deg = 0, cm_m = 0, j_rel = 0;
+};
 
 static Err compare(const bt_eval_result& r, const MassProps& mp) {
   Err e;
   double phi = 0;
   const double a[3] = {mp.mpa[0], mp.mpa[1], mp.mpa[2]};
-  if (bt_phi_from_mpa(r.mpa, a, &phi) == BT_OK) e.mpa_deg = phi * kDeg;
-  else e.mpa_deg = INFINITY;
+  if (bt_phi_from_mpa(r.mpa, a, &phi) == BT_OK)
+    e.mpa_deg = phi * kDeg;
+  else
+    e.mpa_deg = INFINITY;
   double jn = mp.inertia.norm();
   for (int i = 0; i < 3; i++) {
     e.cm_m = std::max(e.cm_m, std::fabs(r.cm_m[i] - mp.cm[i]));
-    for (int j = 0; j < 3; j++) e.j_rel = std::max(e.j_rel, std::fabs(r.inertia[i][j] - mp.inertia(i, j)) / jn);
+    for (int j = 0; j < 3; j++)
+      e.j_rel = std::max(e.j_rel, std::fabs(r.inertia[i][j] - mp.inertia(i, j)) / jn);
   }
   return e;
 }
@@ -124,7 +143,8 @@ static bt_state lib_state(const Case& c) {
 // bt_eval, only for the comparison.
 static bt_eval_result linear(const Tables& T, double fuel, const bt_state& s) {
   int lo = int(std::floor(fuel * 10 + 1e-9)) - 1;
-  const double w = (fuel - T.t[lo].fuel_fraction) / (T.t[lo + 1].fuel_fraction - T.t[lo].fuel_fraction);
+  const double w =
+      (fuel - T.t[lo].fuel_fraction) / (T.t[lo + 1].fuel_fraction - T.t[lo].fuel_fraction);
   bt_eval_result a, b, r;
   assert_int_equal(bt_eval(&T.t[lo], &s, &a), BT_OK);
   assert_int_equal(bt_eval(&T.t[lo + 1], &s, &b), BT_OK);
@@ -132,7 +152,9 @@ static bt_eval_result linear(const Tables& T, double fuel, const bt_state& s) {
   double tx = (1 - w) * a.mpa[0] / a.mpa[2] + w * b.mpa[0] / b.mpa[2];
   double ty = (1 - w) * a.mpa[1] / a.mpa[2] + w * b.mpa[1] / b.mpa[2];
   double n = std::sqrt(tx * tx + ty * ty + 1);
-  r.mpa[0] = tx / n; r.mpa[1] = ty / n; r.mpa[2] = 1 / n;
+  r.mpa[0] = tx / n;
+  r.mpa[1] = ty / n;
+  r.mpa[2] = 1 / n;
   for (int i = 0; i < 3; i++) {
     r.cm_m[i] = (1 - w) * a.cm_m[i] + w * b.cm_m[i];
     for (int j = 0; j < 3; j++) r.inertia[i][j] = (1 - w) * a.inertia[i][j] + w * b.inertia[i][j];
@@ -177,24 +199,31 @@ static void fuel_interpolation_error(void** state) {
       x.mpa_deg = e.mpa_deg - std::max(a.mpa_deg, b.mpa_deg);
       x.cm_m = e.cm_m - std::max(a.cm_m, b.cm_m);
       x.j_rel = e.j_rel - std::max(a.j_rel, b.j_rel);
-      if (x.mpa_deg > excess.mpa_deg) { worst_fuel = fuel; worst = &cs[k]; }
+      if (x.mpa_deg > excess.mpa_deg) {
+        worst_fuel = fuel;
+        worst = &cs[k];
+      }
       upd(excess, x);
       const double phi1_ref = tilt_angles(sc, mp.mpa, 0).phi1_deg;
       assert_near(r.phi1_deg, phi1_ref, 0.01);
     }
   }
-  std::printf("fuel interpolation, %zu states x 9 fuels (0.15..0.95), max over the grid:\n", cs.size());
+  std::printf("fuel interpolation, %zu states x 9 fuels (0.15..0.95), max over the grid:\n",
+              cs.size());
   std::printf("  %-34s %12s %12s %12s\n", "", "MPA deg", "CM m", "J rel");
-  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "tables alone (at table fuels)", tab.mpa_deg, tab.cm_m, tab.j_rel);
-  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "bt_eval_fuel (cubic, 4 tables)", cub.mpa_deg, cub.cm_m, cub.j_rel);
-  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "linear between 2 tables", lin.mpa_deg, lin.cm_m, lin.j_rel);
-  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "cubic minus tables' own error", excess.mpa_deg, excess.cm_m,
-              excess.j_rel);
+  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "tables alone (at table fuels)", tab.mpa_deg,
+              tab.cm_m, tab.j_rel);
+  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "bt_eval_fuel (cubic, 4 tables)", cub.mpa_deg,
+              cub.cm_m, cub.j_rel);
+  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "linear between 2 tables", lin.mpa_deg, lin.cm_m,
+              lin.j_rel);
+  std::printf("  %-34s %12.3e %12.3e %12.3e\n", "cubic minus tables' own error", excess.mpa_deg,
+              excess.cm_m, excess.j_rel);
   if (worst)
-    std::printf("  largest added MPA error at fuel %.2f, boom %d f %.2f mode %d\n", worst_fuel, worst->boom + 1,
-                worst->f, worst->mode);
-  std::printf("  table budget (f0.10): tilt %.3e deg, cm %.3e m, inertia %.3e rel\n", T.t[0].budget.tilt_deg,
-              T.t[0].budget.cm_m, T.t[0].budget.inertia_rel);
+    std::printf("  largest added MPA error at fuel %.2f, boom %d f %.2f mode %d\n", worst_fuel,
+                worst->boom + 1, worst->f, worst->mode);
+  std::printf("  table budget (f0.10): tilt %.3e deg, cm %.3e m, inertia %.3e rel\n",
+              T.t[0].budget.tilt_deg, T.t[0].budget.cm_m, T.t[0].budget.inertia_rel);
   assert_true(excess.mpa_deg <= kInterpMpaDeg);
   assert_true(excess.cm_m <= kInterpCmM);
   assert_true(excess.j_rel <= kInterpJRel);

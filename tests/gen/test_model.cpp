@@ -22,9 +22,10 @@ static constexpr double kMas = 4.84813681109536e-9;
 // Composite Gauss-Legendre (5 points a panel) on [a, b] with n panels.
 template <class F>
 static double gl(F f, double a, double b, int n) {
-  static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
-  static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
-                              0.2369268850561891};
+  static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                              0.9061798459386640};
+  static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                              0.4786286704993665, 0.2369268850561891};
   double s = 0, h = (b - a) / n;
   for (int i = 0; i < n; ++i) {
     const double c = a + (i + 0.5) * h;
@@ -47,7 +48,9 @@ static double simpson(F f, double a, double b, int n) {
 // Mass properties of the kept portion [0, X] by integrating the density of
 // each part directly (nested quadrature over the solid), independently of
 // the closed forms in boom.cpp.
-struct Moments { double m = 0, s1 = 0, axial = 0, trans_origin = 0; };  // trans about the attachment
+struct Moments {
+  double m = 0, s1 = 0, axial = 0, trans_origin = 0;
+};  // trans about the attachment
 
 static Moments integrate_boom(const BoomParts& bp, double X, int n) {
   Moments M;
@@ -75,18 +78,20 @@ static Moments integrate_boom(const BoomParts& bp, double X, int n) {
       const double R = rad(s);
       // integral over r in [0, R], theta in [0, 2 pi) of rho * g * r dr dtheta
       // theta by the trapezoid rule, exact for the trigonometric integrand.
-      return gl([&](double r) {
-        double acc = 0;
-        for (int k = 0; k < 8; ++k) {
-          const double y = r * std::cos(2 * M_PI * k / 8);
-          double g = 1;
-          if (what == 1) g = s;
-          if (what == 2) g = r * r;          // axial: distance^2 from the boom axis
-          if (what == 3) g = s * s + y * y;  // transverse about the attachment
-          acc += rho * g * r * (2 * M_PI / 8);
-        }
-        return acc;
-      }, 0, R, 2);
+      return gl(
+          [&](double r) {
+            double acc = 0;
+            for (int k = 0; k < 8; ++k) {
+              const double y = r * std::cos(2 * M_PI * k / 8);
+              double g = 1;
+              if (what == 1) g = s;
+              if (what == 2) g = r * r;          // axial: distance^2 from the boom axis
+              if (what == 3) g = s * s + y * y;  // transverse about the attachment
+              acc += rho * g * r * (2 * M_PI / 8);
+            }
+            return acc;
+          },
+          0, R, 2);
     };
     M.m += simpson([&](double s) { return disk(s, 0); }, s0, s1, n);
     M.s1 += simpson([&](double s) { return disk(s, 1); }, s0, s1, n);
@@ -96,7 +101,9 @@ static Moments integrate_boom(const BoomParts& bp, double X, int n) {
   return M;
 }
 
-static double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+static double rel(double a, double b) {
+  return std::fabs(a - b) / std::max(std::fabs(b), 1e-300);
+}
 
 static void test_boom_parts_against_quadrature(void**) {
   const Spacecraft sc = default_spacecraft();
@@ -113,13 +120,15 @@ static void test_boom_parts_against_quadrature(void**) {
       const double jt = M.trans_origin - M.m * cm * cm;  // parallel axis back to the boom CM
       const double err = std::max({rel(k.mass, M.m), rel(k.cm, cm), rel(k.jt, jt),
                                    k.ja > 0 ? rel(k.ja, M.axial) : std::fabs(M.axial)});
-      if (X == 58.861) print_message("sphere cap at its centre, %3d intervals: relative error %.2e\n", n, err);
+      if (X == 58.861)
+        print_message("sphere cap at its centre, %3d intervals: relative error %.2e\n", n, err);
       if (n == 512) {
         if (!(err < 1e-8)) fail_msg("cut X = %.4f: relative error %.3g", X, err);
       }
       // The quadrature converges towards the closed form as it is refined
       // (or is already at round-off).
-      if (!(err <= prev_err * 1.01 || err < 1e-12)) fail_msg("cut X = %.4f: no convergence (%.3g after %.3g)", X, err, prev_err);
+      if (!(err <= prev_err * 1.01 || err < 1e-12))
+        fail_msg("cut X = %.4f: no convergence (%.3g after %.3g)", X, err, prev_err);
       prev_err = err;
     }
   }
@@ -133,7 +142,8 @@ static void test_eq21_rotation_matches_closed_form(void**) {
   const Assembly a = assemble(sc, st);
   for (size_t i = 0; i < sc.booms.size(); ++i) {
     const Vector3d& b = mp.boom_dirs[i];
-    const Matrix3d closed = a.booms[i].ja * b * b.transpose() + a.booms[i].jt * (Matrix3d::Identity() - b * b.transpose());
+    const Matrix3d closed = a.booms[i].ja * b * b.transpose() +
+                            a.booms[i].jt * (Matrix3d::Identity() - b * b.transpose());
     const Matrix3d eq21 = boom_inertia_ocs_eq21(a.booms[i], b);
     assert_near((closed - eq21).cwiseAbs().maxCoeff(), 0.0, 1e-9 * std::max(1.0, a.booms[i].jt));
   }
@@ -175,13 +185,18 @@ static void test_mass_conservation_between_modes(void**) {
   }
 }
 
-static Matrix3d rot(const Vector3d& axis, double ang) { return Eigen::AngleAxisd(ang, axis.normalized()).toRotationMatrix(); }
+static Matrix3d rot(const Vector3d& axis, double ang) {
+  return Eigen::AngleAxisd(ang, axis.normalized()).toRotationMatrix();
+}
 
 static Spacecraft rotated(Spacecraft sc, const Matrix3d& R) {
   sc.dry_cm_m = R * sc.dry_cm_m;
   sc.dry_inertia = R * sc.dry_inertia * R.transpose();
   for (Tank& t : sc.tanks) t.position_m = R * t.position_m;
-  for (Boom& b : sc.booms) { b.attachment_m = R * b.attachment_m; b.spool_m = R * b.spool_m; }
+  for (Boom& b : sc.booms) {
+    b.attachment_m = R * b.attachment_m;
+    b.spool_m = R * b.spool_m;
+  }
   return sc;
 }
 
@@ -194,7 +209,8 @@ static void test_rotation_covariance(void**) {
   SolveOptions o;
   o.tol_rad = 1e-12;
   const MassProps a = solve(sc, st, o);
-  const std::vector<Matrix3d> rots = {rot(Vector3d::UnitZ(), 0.7), rot(Vector3d(1, 2, 0), 0.03) * rot(Vector3d::UnitZ(), -2.0)};
+  const std::vector<Matrix3d> rots = {rot(Vector3d::UnitZ(), 0.7),
+                                      rot(Vector3d(1, 2, 0), 0.03) * rot(Vector3d::UnitZ(), -2.0)};
   for (const Matrix3d& R : rots) {
     const MassProps b = solve(rotated(sc, R), st, o);
     assert_near(angle_between(b.mpa, R * a.mpa), 0.0, 1e-10);
@@ -211,7 +227,11 @@ static Spacecraft symmetric_spacecraft() {
   sc.dry_inertia = Eigen::Vector3d(1600, 1600, 1900).asDiagonal();
   const double R = 1.597, H = 1.051;
   const Vector3d A[4] = {{R, 0, H}, {-R, 0, H}, {0, R, H}, {0, -R, H}};
-  for (int i = 0; i < 4; ++i) { sc.booms[i].attachment_m = A[i]; sc.booms[i].spool_m = 0.85 * A[i]; sc.booms[i].spool_m.z() = H; }
+  for (int i = 0; i < 4; ++i) {
+    sc.booms[i].attachment_m = A[i];
+    sc.booms[i].spool_m = 0.85 * A[i];
+    sc.booms[i].spool_m.z() = H;
+  }
   for (int k = 0; k < 4; ++k) {
     const double a = k * M_PI / 2;
     sc.tanks[k].position_m = Vector3d(0.8 * std::cos(a), 0.8 * std::sin(a), 0.55);
@@ -309,15 +329,18 @@ static void test_solvers_agree_and_iteration_bounds(void**) {
   };
   const double worst_p = *std::max_element(ratio_plain.begin(), ratio_plain.end());
   const double worst_a = *std::max_element(ratio_aitken.begin(), ratio_aitken.end());
-  print_message("fast/plain inner-iteration ratio: median %.3f, worst %.3f; fast/aitken: median %.3f, worst %.3f\n",
-                median(ratio_plain), worst_p, median(ratio_aitken), worst_a);
+  print_message(
+      "fast/plain inner-iteration ratio: median %.3f, worst %.3f; fast/aitken: median %.3f, worst "
+      "%.3f\n",
+      median(ratio_plain), worst_p, median(ratio_aitken), worst_a);
   // Goal: at most 1/10 of plain and 1/2 of aitken on every state
   // (tests/gen/test_solvers.cpp names the state that misses it).
   assert_true(worst_p <= 0.1);
   assert_true(worst_a <= 0.5);
-  print_message("inner iterations over %zu states (aitken failed on %d): plain %ld, aitken %ld, fast %ld; "
-                "worst fast error %.3g mas\n",
-                states.size(), aitken_failures, inner[0], inner[1], inner[2], worst_fast / kMas);
+  print_message(
+      "inner iterations over %zu states (aitken failed on %d): plain %ld, aitken %ld, fast %ld; "
+      "worst fast error %.3g mas\n",
+      states.size(), aitken_failures, inner[0], inner[1], inner[2], worst_fast / kMas);
   assert_true(10 * inner[2] <= inner[0]);
   assert_true(2 * inner[2] <= inner[1]);
 }
@@ -359,7 +382,8 @@ static void test_table1_within_target(void**) {
   const auto& t = paper_table1();
   double worst = 0;
   for (size_t i = 0; i < t.size(); ++i) {
-    worst = std::max({worst, std::fabs(phi[i][0] - t[i].phi1_deg), std::fabs(phi[i][1] - t[i].phi2_deg)});
+    worst = std::max(
+        {worst, std::fabs(phi[i][0] - t[i].phi1_deg), std::fabs(phi[i][1] - t[i].phi2_deg)});
     assert_near(phi[i][0], t[i].phi1_deg, 0.002);
     assert_near(phi[i][1], t[i].phi2_deg, 0.002);
   }

@@ -62,8 +62,10 @@ static void test_fast_on_the_robustness_grid(void**) {
       assert_near((mp.cm - ref.cm).norm(), 0.0, 1e-9);
     }
   }
-  print_message("fast on %zu grid states: max %d inner, %d outer iterations; worst error on the subsample %.3g mas\n",
-                grid.size(), max_inner, max_outer, worst / kMas);
+  print_message(
+      "fast on %zu grid states: max %d inner, %d outer iterations; worst error on the subsample "
+      "%.3g mas\n",
+      grid.size(), max_inner, max_outer, worst / kMas);
   assert_true(max_inner <= 6);
   assert_true(max_outer <= 8);
 }
@@ -78,19 +80,25 @@ static void test_per_state_iteration_ratios(void**) {
     const MassProps f = run(sc, st, Solver::Fast), p = run(sc, st, Solver::Plain);
     const double rp = (double)f.inner_iterations / p.inner_iterations;
     worst_p = std::max(worst_p, rp);
-    if (!(rp <= 0.1)) fail_msg("%s: fast %d vs plain %d inner iterations", describe_state(st).c_str(), f.inner_iterations, p.inner_iterations);
+    if (!(rp <= 0.1))
+      fail_msg("%s: fast %d vs plain %d inner iterations", describe_state(st).c_str(),
+               f.inner_iterations, p.inner_iterations);
     try {
       const MassProps a = run(sc, st, Solver::Aitken);
       ++aitken_ok;
       const double ra = (double)f.inner_iterations / a.inner_iterations;
       worst_a = std::max(worst_a, ra);
-      if (!(ra <= 0.5)) fail_msg("%s: fast %d vs aitken %d inner iterations", describe_state(st).c_str(), f.inner_iterations, a.inner_iterations);
+      if (!(ra <= 0.5))
+        fail_msg("%s: fast %d vs aitken %d inner iterations", describe_state(st).c_str(),
+                 f.inner_iterations, a.inner_iterations);
     } catch (const ConvergenceError&) {
       // test_aitken_fails_cleanly covers these
     }
   }
-  print_message("per state over %zu states: worst fast/plain %.3f, worst fast/aitken %.3f (%d where aitken converged)\n",
-                states.size(), worst_p, worst_a, aitken_ok);
+  print_message(
+      "per state over %zu states: worst fast/plain %.3f, worst fast/aitken %.3f (%d where aitken "
+      "converged)\n",
+      states.size(), worst_p, worst_a, aitken_ok);
 }
 
 static void test_true_error_within_1mas(void**) {
@@ -117,7 +125,8 @@ static void test_aitken_fails_cleanly(void**) {
       ++failures;
       const std::string w = e.what();
       assert_true(w.rfind("aitken solver failed for state (" + describe_state(st) + "): ", 0) == 0);
-      assert_true(w.find("Eq. 30") != std::string::npos || w.find("unit sphere") != std::string::npos ||
+      assert_true(w.find("Eq. 30") != std::string::npos ||
+                  w.find("unit sphere") != std::string::npos ||
                   w.find("no convergence") != std::string::npos);
     }
   }
@@ -135,7 +144,8 @@ static void test_fast_bound_is_an_error(void**) {
   try {
     solve(sc, st, o);
   } catch (const ConvergenceError& e) {
-    thrown = std::strstr(e.what(), "fast solver failed for state (fuel 0.3, booms [1,1,0.25,1])") != nullptr;
+    thrown = std::strstr(e.what(), "fast solver failed for state (fuel 0.3, booms [1,1,0.25,1])") !=
+             nullptr;
   }
   assert_true(thrown);
 }

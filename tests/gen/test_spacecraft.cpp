@@ -30,7 +30,8 @@ static void expect_error(const json& j, const std::vector<std::string>& fragment
   } catch (const InputError& e) {
     const std::string msg = e.what();
     for (const std::string& f : fragments)
-      if (msg.find(f) == std::string::npos) fail_msg("message \"%s\" lacks \"%s\"", msg.c_str(), f.c_str());
+      if (msg.find(f) == std::string::npos)
+        fail_msg("message \"%s\" lacks \"%s\"", msg.c_str(), f.c_str());
     return;
   }
   fail_msg("no error for %s", fragments.back().c_str());
@@ -48,38 +49,84 @@ static void test_default_parses(void**) {
   j["body"]["x-source"] = 3;
   spacecraft_from_json_text(j.dump(), "sc.json");
   // The built-in default is the shipped file.
-  assert_int_equal(spacecraft_hash(default_spacecraft()), spacecraft_hash(spacecraft_from_json_text(base().dump(), "x")));
+  assert_int_equal(spacecraft_hash(default_spacecraft()),
+                   spacecraft_hash(spacecraft_from_json_text(base().dump(), "x")));
 }
 
 static void test_every_rule(void**) {
   json j;
   expect_error(json::parse("[1]"), {"sc.json", "$", "must be an object"});
-  j = base(); j["colour"] = 1;                        expect_error(j, {"sc.json", "$.colour", "unknown key"});
-  j = base(); j["format"] = "boomtab.spacecraft/2";   expect_error(j, {"$.format", "boomtab.spacecraft/1"});
-  j = base(); j.erase("body");                        expect_error(j, {"$.body", "required key is missing"});
-  j = base(); j["name"] = "";                         expect_error(j, {"$.name", "non-empty string"});
-  j = base(); j["body"]["dry_mass_kg"] = -1;          expect_error(j, {"$.body.dry_mass_kg", "must be > 0"});
-  j = base(); j["body"]["dry_mass_kg"] = "heavy";     expect_error(j, {"$.body.dry_mass_kg", "must be a number"});
-  j = base(); j["body"]["dry_cm_m"] = json::array({0, 0}); expect_error(j, {"$.body.dry_cm_m", "3 numbers"});
-  j = base(); j["body"]["dry_inertia_kgm2"][0][1] = 5.0;   expect_error(j, {"$.body.dry_inertia_kgm2", "symmetric"});
-  j = base(); j["body"]["dry_inertia_kgm2"] = json::parse("[[1,0,0],[0,-1,0],[0,0,1]]");
+  j = base();
+  j["colour"] = 1;
+  expect_error(j, {"sc.json", "$.colour", "unknown key"});
+  j = base();
+  j["format"] = "boomtab.spacecraft/2";
+  expect_error(j, {"$.format", "boomtab.spacecraft/1"});
+  j = base();
+  j.erase("body");
+  expect_error(j, {"$.body", "required key is missing"});
+  j = base();
+  j["name"] = "";
+  expect_error(j, {"$.name", "non-empty string"});
+  j = base();
+  j["body"]["dry_mass_kg"] = -1;
+  expect_error(j, {"$.body.dry_mass_kg", "must be > 0"});
+  j = base();
+  j["body"]["dry_mass_kg"] = "heavy";
+  expect_error(j, {"$.body.dry_mass_kg", "must be a number"});
+  j = base();
+  j["body"]["dry_cm_m"] = json::array({0, 0});
+  expect_error(j, {"$.body.dry_cm_m", "3 numbers"});
+  j = base();
+  j["body"]["dry_inertia_kgm2"][0][1] = 5.0;
+  expect_error(j, {"$.body.dry_inertia_kgm2", "symmetric"});
+  j = base();
+  j["body"]["dry_inertia_kgm2"] = json::parse("[[1,0,0],[0,-1,0],[0,0,1]]");
   expect_error(j, {"$.body.dry_inertia_kgm2", "positive definite"});
-  j = base(); j["body"]["dry_inertia_kgm2"] = json::parse("[[1,0,0],[0,1,0],[0,0,5]]");
+  j = base();
+  j["body"]["dry_inertia_kgm2"] = json::parse("[[1,0,0],[0,1,0],[0,0,5]]");
   expect_error(j, {"$.body.dry_inertia_kgm2", "triangle inequality"});
-  j = base(); j["tanks"][1]["capacity_kg"] = -3;       expect_error(j, {"$.tanks[1].capacity_kg", ">= 0"});
-  j = base(); j["tanks"][0]["radius_m"] = 0;           expect_error(j, {"$.tanks[0].radius_m", "> 0"});
-  j = base(); j["tanks"][2]["volume"] = 1;             expect_error(j, {"$.tanks[2].volume", "unknown key"});
-  j = base(); j["booms"] = json::array();              expect_error(j, {"$.booms", "non-empty"});
-  j = base(); j["booms"][2]["parts"] = json::array();  expect_error(j, {"$.booms[2].parts", "empty boom"});
-  j = base(); j["booms"][0]["attachment_m"] = json::array({0, 0, 1}); expect_error(j, {"$.booms[0].attachment_m", "off the Z axis"});
-  j = base(); j["booms"][1]["parts"][0]["kind"] = "tube"; expect_error(j, {"$.booms[1].parts[0].kind", "rod"});
-  j = base(); j["booms"][1]["parts"][1]["mass_kg"] = -0.1; expect_error(j, {"$.booms[1].parts[1].mass_kg", ">= 0"});
-  j = base(); j["booms"][1]["parts"][3].erase("diameter_m"); expect_error(j, {"$.booms[1].parts[3].diameter_m", "missing"});
-  j = base(); j["booms"][3]["parts"][0]["length_m"] = 0;  expect_error(j, {"$.booms[3].parts[0].length_m", "> 0"});
-  j = base(); j["booms"][3]["parts"][2]["radius_m"] = 1;  expect_error(j, {"$.booms[3].parts[2].radius_m", "unknown key"});
-  j = base(); for (auto& p : j["booms"][0]["parts"]) { if (p.contains("mass_kg")) p["mass_kg"] = 0; if (p.contains("linear_density_kg_per_m")) p["linear_density_kg_per_m"] = 0; }
+  j = base();
+  j["tanks"][1]["capacity_kg"] = -3;
+  expect_error(j, {"$.tanks[1].capacity_kg", ">= 0"});
+  j = base();
+  j["tanks"][0]["radius_m"] = 0;
+  expect_error(j, {"$.tanks[0].radius_m", "> 0"});
+  j = base();
+  j["tanks"][2]["volume"] = 1;
+  expect_error(j, {"$.tanks[2].volume", "unknown key"});
+  j = base();
+  j["booms"] = json::array();
+  expect_error(j, {"$.booms", "non-empty"});
+  j = base();
+  j["booms"][2]["parts"] = json::array();
+  expect_error(j, {"$.booms[2].parts", "empty boom"});
+  j = base();
+  j["booms"][0]["attachment_m"] = json::array({0, 0, 1});
+  expect_error(j, {"$.booms[0].attachment_m", "off the Z axis"});
+  j = base();
+  j["booms"][1]["parts"][0]["kind"] = "tube";
+  expect_error(j, {"$.booms[1].parts[0].kind", "rod"});
+  j = base();
+  j["booms"][1]["parts"][1]["mass_kg"] = -0.1;
+  expect_error(j, {"$.booms[1].parts[1].mass_kg", ">= 0"});
+  j = base();
+  j["booms"][1]["parts"][3].erase("diameter_m");
+  expect_error(j, {"$.booms[1].parts[3].diameter_m", "missing"});
+  j = base();
+  j["booms"][3]["parts"][0]["length_m"] = 0;
+  expect_error(j, {"$.booms[3].parts[0].length_m", "> 0"});
+  j = base();
+  j["booms"][3]["parts"][2]["radius_m"] = 1;
+  expect_error(j, {"$.booms[3].parts[2].radius_m", "unknown key"});
+  j = base();
+  for (auto& p : j["booms"][0]["parts"]) {
+    if (p.contains("mass_kg")) p["mass_kg"] = 0;
+    if (p.contains("linear_density_kg_per_m")) p["linear_density_kg_per_m"] = 0;
+  }
   expect_error(j, {"$.booms[0].parts", "no mass"});
-  j = base(); while (j["booms"].size() < 9) j["booms"].push_back(j["booms"][0]);
+  j = base();
+  while (j["booms"].size() < 9) j["booms"].push_back(j["booms"][0]);
   expect_error(j, {"$.booms", "at most 8"});
   try {
     spacecraft_from_json_text("{\"format\": ", "broken.json");
@@ -103,7 +150,8 @@ static void test_calibration_reproduces_default(void**) {
   // the parameters reproduce to engineering precision and the Table-1
   // angles, which are what the fit is for, to 1e-4 deg.
   print_message("recalibrated vs shipped: CM %.2e m, inertia %.2e kg m^2, mass %.2e kg\n",
-                (r.sc.dry_cm_m - d.dry_cm_m).norm(), (r.sc.dry_inertia - d.dry_inertia).cwiseAbs().maxCoeff(),
+                (r.sc.dry_cm_m - d.dry_cm_m).norm(),
+                (r.sc.dry_inertia - d.dry_inertia).cwiseAbs().maxCoeff(),
                 std::fabs(r.sc.dry_mass_kg - d.dry_mass_kg));
   assert_near((r.sc.dry_cm_m - d.dry_cm_m).norm(), 0.0, 1e-4);
   assert_near((r.sc.dry_inertia - d.dry_inertia).cwiseAbs().maxCoeff(), 0.0, 1.0);

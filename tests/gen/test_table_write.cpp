@@ -23,8 +23,8 @@ extern "C" {  // cmocka 1.1.5 declares print_error without C linkage
 using namespace boomtab;
 
 // Curves in w = L - X: q = I + a w + b w^2 (+ c w^3 for free curves).
-static HermiteCurve poly(const std::vector<double>& x, double L, double I, double a, double b, double c,
-                         int mono) {
+static HermiteCurve poly(const std::vector<double>& x, double L, double I, double a, double b,
+                         double c, int mono) {
   HermiteCurve h;
   h.monotone = mono;
   for (double xk : x) {
@@ -53,7 +53,8 @@ static TableImage image(int n_booms, int n_knots, bool pair) {
     s.attachment_m = {1.597 * std::cos(th), 1.597 * std::sin(th), 1.051};
     s.part_ends_m = {57.0, 57.071, 58.821, 58.9};
     s.length_m = 58.9;
-    for (int k = 0; k < n_knots; k++) s.knots_m.push_back(s.length_m * std::pow(double(k) / (n_knots - 1), 0.7));
+    for (int k = 0; k < n_knots; k++)
+      s.knots_m.push_back(s.length_m * std::pow(double(k) / (n_knots - 1), 0.7));
     s.knots_m.back() = s.length_m;
     for (int m = 0; m < TM_COUNT; m++) {
       auto& q = s.mode[m].q;
@@ -61,8 +62,10 @@ static TableImage image(int n_booms, int n_knots, bool pair) {
       q[TQ_TAU1] = poly(s.knots_m, L, 0, 4e-4, 1e-6, 0, -1);
       q[TQ_TAU2] = poly(s.knots_m, L, 0, 1e-4, 3e-7, 0, -1);
       q[TQ_PHI] = poly(s.knots_m, L, 0, 4e-4, 1.2e-6, 0, -1);
-      for (int i = 0; i < 3; i++) q[TQ_CMX + i] = poly(s.knots_m, L, img.intact_cm_m[i], 1e-5, 1e-8, 1e-10, 0);
-      for (int i = 0; i < 6; i++) q[TQ_JXX + i] = poly(s.knots_m, L, img.intact_inertia[i], -0.3, -0.01, 1e-5, 0);
+      for (int i = 0; i < 3; i++)
+        q[TQ_CMX + i] = poly(s.knots_m, L, img.intact_cm_m[i], 1e-5, 1e-8, 1e-10, 0);
+      for (int i = 0; i < 6; i++)
+        q[TQ_JXX + i] = poly(s.knots_m, L, img.intact_inertia[i], -0.3, -0.01, 1e-5, 0);
     }
     img.booms.push_back(s);
   }
@@ -202,16 +205,24 @@ static void c_source(void**) {
   assert_true(s.find("0x42, 0x54, 0x41, 0x42, 0x00, 0xff\n};") != std::string::npos);
   assert_true(s.find("const unsigned long mms_fuel30_len = 6ul;") != std::string::npos);
   bool threw = false;
-  try { (void)table_c_source(bytes, "9bad"); } catch (const std::invalid_argument&) { threw = true; }
+  try {
+    (void)table_c_source(bytes, "9bad");
+  } catch (const std::invalid_argument&) {
+    threw = true;
+  }
   assert_true(threw);
   threw = false;
-  try { (void)table_c_source({}, "ok"); } catch (const std::invalid_argument&) { threw = true; }
+  try {
+    (void)table_c_source({}, "ok");
+  } catch (const std::invalid_argument&) {
+    threw = true;
+  }
   assert_true(threw);
 }
 
 int main() {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(round_trip),       cmocka_unit_test(size_goal),
+      cmocka_unit_test(round_trip),        cmocka_unit_test(size_goal),
       cmocka_unit_test(monotone_rounding), cmocka_unit_test(invalid_images),
       cmocka_unit_test(c_source),
   };

@@ -27,7 +27,8 @@ static const TableImage& image() {
 
 static void test_shipped_table_regenerates_identically(void**) {
   const std::vector<uint8_t> fresh = table_bytes(image());
-  const std::vector<uint8_t> again = table_bytes(build_table(default_spacecraft(), 0.3, GenOptions{}));
+  const std::vector<uint8_t> again =
+      table_bytes(build_table(default_spacecraft(), 0.3, GenOptions{}));
   assert_true(fresh == again);  // deterministic
   const std::vector<uint8_t> shipped = read_file("tables/mms-like-f0.30.btab");
   assert_int_equal(shipped.size(), fresh.size());
@@ -36,14 +37,15 @@ static void test_shipped_table_regenerates_identically(void**) {
 
 static void test_budget_within_goals(void**) {
   const ErrorBudget& b = image().budget;
-  print_message("budget: tilt %.2e deg, cm %.2e m, inertia %.2e rel over %u samples\n", b.tilt_deg, b.cm_m,
-                b.inertia_rel, b.samples);
+  print_message("budget: tilt %.2e deg, cm %.2e m, inertia %.2e rel over %u samples\n", b.tilt_deg,
+                b.cm_m, b.inertia_rel, b.samples);
   assert_true(b.tilt_deg <= 3e-4);
   assert_true(b.cm_m <= 1e-6);
   assert_true(b.inertia_rel <= 1e-6);
   assert_true(b.samples >= 10 * 4 * 2 * (image().booms[0].knots_m.size() - 1));
   size_t single = 0;
-  for (const BoomSection& s : image().booms) single += boom_section_bytes(s.knots_m.size(), s.part_ends_m.size());
+  for (const BoomSection& s : image().booms)
+    single += boom_section_bytes(s.knots_m.size(), s.part_ends_m.size());
   assert_true(single <= 16384);
 }
 
@@ -74,16 +76,18 @@ static void test_library_matches_model_between_knots(void**) {
         s.boom[k].mode = m ? BT_MODE_UNDEPLOYED : BT_MODE_SEVERED;
         bt_eval_result r;
         assert_int_equal(bt_eval(&t, &s, &r), BT_OK);
-        worst_tilt = std::max({worst_tilt, std::fabs(r.phi1_deg - tl.phi1_deg), std::fabs(r.phi2_deg - tl.phi2_deg)});
+        worst_tilt = std::max(
+            {worst_tilt, std::fabs(r.phi1_deg - tl.phi1_deg), std::fabs(r.phi2_deg - tl.phi2_deg)});
         for (int c = 0; c < 3; ++c) worst_cm = std::max(worst_cm, std::fabs(r.cm_m[c] - mp.cm[c]));
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b)
-            worst_j = std::max(worst_j, std::fabs(r.inertia[a][b] - mp.inertia(a, b)) / mp.inertia.cwiseAbs().maxCoeff());
+            worst_j = std::max(worst_j, std::fabs(r.inertia[a][b] - mp.inertia(a, b)) /
+                                            mp.inertia.cwiseAbs().maxCoeff());
       }
     }
   }
-  print_message("library vs model between knots: tilt %.2e deg, cm %.2e m, inertia %.2e rel\n", worst_tilt, worst_cm,
-                worst_j);
+  print_message("library vs model between knots: tilt %.2e deg, cm %.2e m, inertia %.2e rel\n",
+                worst_tilt, worst_cm, worst_j);
   assert_true(worst_tilt <= 3e-4);
   assert_true(worst_cm <= 1e-6);
   assert_true(worst_j <= 1e-6);
@@ -97,15 +101,17 @@ static void test_inverse_reproduces_paper_uncertainties(void**) {
   bt_table t;
   assert_int_equal(bt_table_load(&t, bytes.data(), bytes.size()), BT_OK);
   const double sigma_phi = 2 * 0.003 / 3 * M_PI / 180;  // 1-sigma of PHI
-  struct Case { double x, lo, hi; } cases[] = {{1.0, 3.0, 12.0}, {29.45, 0.35, 0.65}, {56.0, 0.18, 0.32}};
+  struct Case {
+    double x, lo, hi;
+  } cases[] = {{1.0, 3.0, 12.0}, {29.45, 0.35, 0.65}, {56.0, 0.18, 0.32}};
   for (const Case& c : cases) {
     double phi = 0, dphi = 0;
     assert_int_equal(bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, c.x, &phi, &dphi), BT_OK);
     bt_invert_result r;
     assert_int_equal(bt_invert(&t, 0, BT_MODE_SEVERED, phi, sigma_phi, &r), BT_OK);
     assert_near(r.x_m, c.x, 1e-6);
-    print_message("break at %5.2f m: Eq. 35 3-sigma %.3f m, exact interval [%.3f, %.3f] m\n", c.x, r.dx_3sigma_m,
-                  r.interval_m[0], r.interval_m[1]);
+    print_message("break at %5.2f m: Eq. 35 3-sigma %.3f m, exact interval [%.3f, %.3f] m\n", c.x,
+                  r.dx_3sigma_m, r.interval_m[0], r.interval_m[1]);
     assert_in_range((long)(1000 * r.dx_3sigma_m), (long)(1000 * c.lo), (long)(1000 * c.hi));
     assert_true(r.interval_m[0] <= c.x && c.x <= r.interval_m[1]);
   }
@@ -139,7 +145,8 @@ static void test_pair_section(void**) {
     s.boom[j].fraction = st.booms[j].fraction;
     bt_eval_result r;
     assert_int_equal(bt_eval(&t, &s, &r), BT_OK);
-    worst = std::max(worst, angle_between(Vector3d(r.mpa[0], r.mpa[1], r.mpa[2]), mp.mpa) * 180 / M_PI);
+    worst =
+        std::max(worst, angle_between(Vector3d(r.mpa[0], r.mpa[1], r.mpa[2]), mp.mpa) * 180 / M_PI);
   }
   print_message("two booms shortened, library vs model: worst MPA error %.2e deg\n", worst);
   assert_true(worst <= 1e-3);

@@ -24,7 +24,8 @@ static const Spacecraft& sc() {
 
 // Noise-free MPAs: before, then after each listed break (cumulative).
 static TwoBoomObservation observe(const std::vector<std::pair<int, double>>& breaks, bool sequence,
-                                  BoomMode mi = BoomMode::Severed, BoomMode mj = BoomMode::Severed) {
+                                  BoomMode mi = BoomMode::Severed,
+                                  BoomMode mj = BoomMode::Severed) {
   State st = intact_state(sc(), 0.3);
   TwoBoomObservation o;
   o.before = solve(sc(), st).mpa;
@@ -48,7 +49,8 @@ static TwoBoomOptions options() {
 static void geometry(void** state) {
   (void)state;
   const MassProps p = solve(sc(), intact_state(sc(), 0.3));
-  assert_true(p.boom_dirs[0].dot(p.boom_dirs[2]) > -0.5 && p.boom_dirs[0].dot(p.boom_dirs[2]) < 0.5);
+  assert_true(p.boom_dirs[0].dot(p.boom_dirs[2]) > -0.5 &&
+              p.boom_dirs[0].dot(p.boom_dirs[2]) < 0.5);
   assert_true(p.boom_dirs[0].dot(p.boom_dirs[1]) < -0.9);
 }
 
@@ -118,7 +120,8 @@ static void hypotheses_and_probabilities(void** state) {
   for (const auto& h : seq) assert_true(h.first == 1 && h.second == 3);
   TwoBoomOptions o = options();
   o.threads = 2;
-  const auto rs = locate_pairs(sc(), observe({{0, 30.0}, {2, 40.0}}, false), o, pair_hypotheses(4, false, 0, 2));
+  const auto rs = locate_pairs(sc(), observe({{0, 30.0}, {2, 40.0}}, false), o,
+                               pair_hypotheses(4, false, 0, 2));
   double sum = 0;
   for (size_t k = 0; k < rs.size(); ++k) {
     sum += rs[k].probability;
@@ -156,8 +159,8 @@ static void same_constant_as_library(void** state) {
   lo.fuel_sigma = o.fuel_sigma;
   const double xs[3] = {24.0, 25.0, 26.5};
   double f[3];
-  assert_int_equal(bt_locate_neg2ll(tp.data(), 3, obs.before.data(), obs.after[0].data(), &lo, 0, BT_MODE_SEVERED, 3,
-                                    xs, f),
+  assert_int_equal(bt_locate_neg2ll(tp.data(), 3, obs.before.data(), obs.after[0].data(), &lo, 0,
+                                    BT_MODE_SEVERED, 3, xs, f),
                    BT_OK);
   for (int k = 0; k < 3; ++k) assert_near(like.neg2ll(xs[k], L), f[k], 0.05 + 0.02 * f[k]);
 }

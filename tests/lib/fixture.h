@@ -20,20 +20,20 @@
 
 #include "boomtab.h"
 
-#define FX_L 16.0                 /* every boom's length, m */
+#define FX_L 16.0 /* every boom's length, m */
 #define FX_FUEL 0.3
 #define FX_MASS 1360.0
-#define FX_TX0 1.0e-4             /* intact OCS tilt */
+#define FX_TX0 1.0e-4 /* intact OCS tilt */
 #define FX_TY0 -2.0e-4
 #define FX_HDR 320u
 #define FX_PAIR_NODES 5u
-#define FX_CAP 65536u             /* enough for every spec the tests use */
+#define FX_CAP 65536u /* enough for every spec the tests use */
 
 typedef struct fx_spec {
-  uint32_t n_booms;  /* 1..8 */
-  uint32_t n_knots;  /* >= 2 */
-  uint32_t n_parts;  /* 0..3 */
-  int with_pair;     /* adds grids (0,1,severed,severed) [and (0,1,sev,undep)] */
+  uint32_t n_booms; /* 1..8 */
+  uint32_t n_knots; /* >= 2 */
+  uint32_t n_parts; /* 0..3 */
+  int with_pair;    /* adds grids (0,1,severed,severed) [and (0,1,sev,undep)] */
 } fx_spec;
 
 static const fx_spec fx_default = {4, 9, 3, 1};
@@ -52,8 +52,12 @@ static inline void fx_frame(uint32_t b, uint32_t n_booms, double u[3], double v[
   double a[3], r;
   fx_attachment(b, n_booms, a);
   r = hypot(a[0], a[1]);
-  u[0] = a[0] / r; u[1] = a[1] / r; u[2] = 0.0;
-  v[0] = -u[1]; v[1] = u[0]; v[2] = 0.0;
+  u[0] = a[0] / r;
+  u[1] = a[1] / r;
+  u[2] = 0.0;
+  v[0] = -u[1];
+  v[1] = u[0];
+  v[2] = 0.0;
 }
 
 static inline int fx_monotone(int q) {
@@ -72,10 +76,10 @@ static inline double fx_intact(uint32_t b, uint32_t n_booms, int q) {
 
 static inline void fx_abc(uint32_t b, int m, int q, double c[3]) {
   static const double base[BT_Q_COUNT][3] = {
-      {1.0e-3, 2.0e-5, 0.0},  {4.0e-4, 1.0e-5, 0.0}, {6.0e-4, 1.5e-4, 0.0},
+      {1.0e-3, 2.0e-5, 0.0},     {4.0e-4, 1.0e-5, 0.0},     {6.0e-4, 1.5e-4, 0.0},
       {-2.0e-5, 1.0e-7, 1.0e-8}, {1.0e-5, -2.0e-7, 5.0e-9}, {3.0e-6, 1.0e-7, -2.0e-9},
-      {-0.5, -0.01, 1.0e-4}, {-0.4, -0.02, 2.0e-4}, {-0.9, -0.03, -1.0e-4},
-      {0.01, 1.0e-3, -1.0e-5}, {0.02, -1.0e-3, 2.0e-5}, {-0.01, 2.0e-4, 1.0e-5}};
+      {-0.5, -0.01, 1.0e-4},     {-0.4, -0.02, 2.0e-4},     {-0.9, -0.03, -1.0e-4},
+      {0.01, 1.0e-3, -1.0e-5},   {0.02, -1.0e-3, 2.0e-5},   {-0.01, 2.0e-4, 1.0e-5}};
   double s = (1.0 + 0.125 * (double)b) * (m == BT_MODE_UNDEPLOYED ? 0.75 : 1.0);
   int i;
   for (i = 0; i < 3; i++) c[i] = base[q][i] * s;
@@ -95,15 +99,20 @@ static inline double fx_deriv(uint32_t b, int m, int q, double x) {
 
 /* Pair interaction coefficient per pair quantity (tx, ty, cm, J). */
 static inline double fx_pair_k(int pq, int mode_j) {
-  static const double k[BT_PQ_COUNT] = {2e-6, -1e-6, 1e-7, -2e-7, 3e-7,
-                                        1e-3, 2e-3, -3e-3, 1e-4, -1e-4, 2e-4};
+  static const double k[BT_PQ_COUNT] = {2e-6, -1e-6, 1e-7, -2e-7, 3e-7, 1e-3,
+                                        2e-3, -3e-3, 1e-4, -1e-4, 2e-4};
   return k[pq] * (mode_j == BT_MODE_UNDEPLOYED ? 0.5 : 1.0);
 }
 
-static inline double fx_knot(uint32_t k, uint32_t n) { return FX_L * (double)k / (double)(n - 1u); }
+static inline double fx_knot(uint32_t k, uint32_t n) {
+  return FX_L * (double)k / (double)(n - 1u);
+}
 
 /* ---------------------------------------------------------- byte writers */
-static inline void fx_u16(unsigned char *p, unsigned v) { p[0] = (unsigned char)v; p[1] = (unsigned char)(v >> 8); }
+static inline void fx_u16(unsigned char *p, unsigned v) {
+  p[0] = (unsigned char)v;
+  p[1] = (unsigned char)(v >> 8);
+}
 static inline void fx_u32(unsigned char *p, uint32_t v) {
   int i;
   for (i = 0; i < 4; i++) p[i] = (unsigned char)(v >> (8 * i));
@@ -112,15 +121,30 @@ static inline void fx_u64(unsigned char *p, uint64_t v) {
   int i;
   for (i = 0; i < 8; i++) p[i] = (unsigned char)(v >> (8 * i));
 }
-static inline void fx_f64(unsigned char *p, double d) { uint64_t u; memcpy(&u, &d, 8); fx_u64(p, u); }
-static inline void fx_f32(unsigned char *p, double d) { float f = (float)d; uint32_t u; memcpy(&u, &f, 4); fx_u32(p, u); }
+static inline void fx_f64(unsigned char *p, double d) {
+  uint64_t u;
+  memcpy(&u, &d, 8);
+  fx_u64(p, u);
+}
+static inline void fx_f32(unsigned char *p, double d) {
+  float f = (float)d;
+  uint32_t u;
+  memcpy(&u, &f, 4);
+  fx_u32(p, u);
+}
 static inline uint32_t fx_rd_u32(const unsigned char *p) {
   return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
-static inline uint32_t fx_boom_bytes(const fx_spec *s) { return 72u + 8u * s->n_parts + 200u * s->n_knots; }
-static inline uint32_t fx_pair_bytes(void) { return 24u + 16u * FX_PAIR_NODES + 176u * FX_PAIR_NODES * FX_PAIR_NODES; }
-static inline uint32_t fx_pair_count(const fx_spec *s) { return (s->with_pair && s->n_booms >= 2) ? 2u : 0u; }
+static inline uint32_t fx_boom_bytes(const fx_spec *s) {
+  return 72u + 8u * s->n_parts + 200u * s->n_knots;
+}
+static inline uint32_t fx_pair_bytes(void) {
+  return 24u + 16u * FX_PAIR_NODES + 176u * FX_PAIR_NODES * FX_PAIR_NODES;
+}
+static inline uint32_t fx_pair_count(const fx_spec *s) {
+  return (s->with_pair && s->n_booms >= 2) ? 2u : 0u;
+}
 
 /* Recomputes the trailing CRC-32 after a test edits the bytes. */
 static inline void fx_fix_crc(unsigned char *buf, size_t len) {
@@ -152,7 +176,8 @@ static inline void fx_write_boom(unsigned char *p, const fx_spec *s, uint32_t b)
   fx_attachment(b, s->n_booms, a);
   for (k = 0; k < 3; k++) fx_f64(p + 24 + 8 * k, a[k]);
   for (m = 0; m < BT_MODE_COUNT; m++)
-    for (q = 0; q < BT_Q_COUNT; q++) p[48 + m * BT_Q_COUNT + q] = (unsigned char)(signed char)fx_monotone(q);
+    for (q = 0; q < BT_Q_COUNT; q++)
+      p[48 + m * BT_Q_COUNT + q] = (unsigned char)(signed char)fx_monotone(q);
   for (k = 0; k < s->n_parts; k++) fx_f64(p + 72 + 8 * k, FX_L * (0.90 + 0.05 * (double)k));
   p += 72 + 8 * s->n_parts;
   for (k = 0; k < n; k++) fx_f64(p + 8 * k, fx_knot(k, n));
@@ -170,8 +195,12 @@ static inline void fx_write_pair(unsigned char *p, int mode_j) {
   uint32_t n = FX_PAIR_NODES, a, bb;
   int q;
   unsigned char *d;
-  fx_u32(p, 0); fx_u32(p + 4, 1); fx_u32(p + 8, BT_MODE_SEVERED); fx_u32(p + 12, (uint32_t)mode_j);
-  fx_u32(p + 16, n); fx_u32(p + 20, n);
+  fx_u32(p, 0);
+  fx_u32(p + 4, 1);
+  fx_u32(p + 8, BT_MODE_SEVERED);
+  fx_u32(p + 12, (uint32_t)mode_j);
+  fx_u32(p + 16, n);
+  fx_u32(p + 20, n);
   for (a = 0; a < n; a++) {
     fx_f64(p + 24 + 8 * a, fx_knot(a, n));
     fx_f64(p + 24 + 8 * (n + a), fx_knot(a, n));
@@ -191,12 +220,14 @@ static inline void fx_write_pair(unsigned char *p, int mode_j) {
 /* Writes the table; returns its size, or 0 if `cap` is too small. */
 static inline size_t fx_build(unsigned char *buf, size_t cap, const fx_spec *s) {
   uint32_t np = fx_pair_count(s), ns = s->n_booms + np, i, at;
-  size_t total = FX_HDR + 8u * ns + 4u + (size_t)s->n_booms * fx_boom_bytes(s) + np * fx_pair_bytes();
+  size_t total =
+      FX_HDR + 8u * ns + 4u + (size_t)s->n_booms * fx_boom_bytes(s) + np * fx_pair_bytes();
   static const unsigned char magic[8] = {0x42, 0x54, 0x41, 0x42, 0x0D, 0x0A, 0x1A, 0x0A};
   if (total > cap) return 0;
   memset(buf, 0, total);
   memcpy(buf, magic, 8);
-  fx_u16(buf + 8, 1); fx_u16(buf + 10, 0);
+  fx_u16(buf + 8, 1);
+  fx_u16(buf + 10, 0);
   fx_u32(buf + 12, FX_HDR);
   fx_u32(buf + 16, (uint32_t)total);
   fx_u32(buf + 20, s->n_booms);
@@ -204,11 +235,15 @@ static inline size_t fx_build(unsigned char *buf, size_t cap, const fx_spec *s) 
   fx_u64(buf + 32, 0x0123456789ABCDEFull);
   fx_f64(buf + 40, FX_FUEL);
   fx_f64(buf + 48, FX_MASS);
-  fx_f64(buf + 56, 1e-4); fx_f64(buf + 64, 1e-6); fx_f64(buf + 72, 1e-7); fx_f64(buf + 80, 2e-4);
+  fx_f64(buf + 56, 1e-4);
+  fx_f64(buf + 64, 1e-6);
+  fx_f64(buf + 72, 1e-7);
+  fx_f64(buf + 80, 2e-4);
   fx_u32(buf + 88, 4096);
   for (i = 0; i < 3; i++) fx_f64(buf + 96 + 8 * i, fx_cm0[i]);
   for (i = 0; i < 6; i++) fx_f64(buf + 120 + 8 * i, fx_j0[i]);
-  fx_f64(buf + 168, FX_TX0); fx_f64(buf + 176, FX_TY0);
+  fx_f64(buf + 168, FX_TX0);
+  fx_f64(buf + 176, FX_TY0);
   memcpy(buf + 192, "fixture", 7);
   memcpy(buf + 256, "fixture.h 1", 11);
   at = FX_HDR + 8u * ns;
@@ -216,8 +251,10 @@ static inline size_t fx_build(unsigned char *buf, size_t cap, const fx_spec *s) 
     uint32_t size = i < s->n_booms ? fx_boom_bytes(s) : fx_pair_bytes();
     fx_u32(buf + FX_HDR + 8 * i, at);
     fx_u32(buf + FX_HDR + 8 * i + 4, size);
-    if (i < s->n_booms) fx_write_boom(buf + at, s, i);
-    else fx_write_pair(buf + at, i == s->n_booms ? BT_MODE_SEVERED : BT_MODE_UNDEPLOYED);
+    if (i < s->n_booms)
+      fx_write_boom(buf + at, s, i);
+    else
+      fx_write_pair(buf + at, i == s->n_booms ? BT_MODE_SEVERED : BT_MODE_UNDEPLOYED);
     at += size;
   }
   fx_fix_crc(buf, total);

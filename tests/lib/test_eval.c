@@ -29,7 +29,8 @@ static void expect_boom(uint32_t b, int m, double x, double v[BT_PQ_COUNT]) {
 
 static void intact_expect(double v[BT_PQ_COUNT]) {
   int i;
-  v[0] = FX_TX0; v[1] = FX_TY0;
+  v[0] = FX_TX0;
+  v[1] = FX_TY0;
   for (i = 0; i < 3; i++) v[2 + i] = fx_cm0[i];
   for (i = 0; i < 6; i++) v[5 + i] = fx_j0[i];
 }
@@ -44,8 +45,12 @@ static void check_result(const bt_eval_result *r, const double v[BT_PQ_COUNT], u
     assert_near(r->cm_m[i], v[2 + i], 1e-7);
     assert_near(r->mpa[i], m[i], 2e-8);
   }
-  J[0][0] = v[5]; J[1][1] = v[6]; J[2][2] = v[7];
-  J[0][1] = J[1][0] = v[8]; J[0][2] = J[2][0] = v[9]; J[1][2] = J[2][1] = v[10];
+  J[0][0] = v[5];
+  J[1][1] = v[6];
+  J[2][2] = v[7];
+  J[0][1] = J[1][0] = v[8];
+  J[0][2] = J[2][0] = v[9];
+  J[1][2] = J[2][1] = v[10];
   for (i = 0; i < 3; i++)
     for (j = 0; j < 3; j++) assert_rel_near(r->inertia[i][j], J[i][j], 2e-7, 1000.0);
   assert_near(r->phi1_deg, atan2(m[0] * u[0] + m[1] * u[1], m[2]) * 57.295779513082320876798, 2e-6);
@@ -57,7 +62,8 @@ static void check_result(const bt_eval_result *r, const double v[BT_PQ_COUNT], u
   assert_true(r->principal_moments[1] >= r->principal_moments[2]);
   for (j = 0; j < 3; j++)
     for (i = 0; i < 3; i++) {
-      double Je = r->inertia[i][0] * r->principal_axes[0][j] + r->inertia[i][1] * r->principal_axes[1][j] +
+      double Je = r->inertia[i][0] * r->principal_axes[0][j] +
+                  r->inertia[i][1] * r->principal_axes[1][j] +
                   r->inertia[i][2] * r->principal_axes[2][j];
       assert_near(Je, r->principal_moments[j] * r->principal_axes[i][j], 1e-9);
     }
@@ -217,12 +223,22 @@ static void eigen_known(void **state) {
   int i, j, k;
   (void)state;
   assert_int_equal(bt_eigen_sym3((const double(*)[3])a, w, v), BT_OK);
-  assert_near(w[0], 5, 0); assert_near(w[1], 3, 0); assert_near(w[2], 2, 0);
-  assert_near(v[1][0], 1, 0); assert_near(v[2][1], 1, 0); assert_near(v[0][2], 1, 0);
+  assert_near(w[0], 5, 0);
+  assert_near(w[1], 3, 0);
+  assert_near(w[2], 2, 0);
+  assert_near(v[1][0], 1, 0);
+  assert_near(v[2][1], 1, 0);
+  assert_near(v[0][2], 1, 0);
   /* R diag(d) R^T with two nearly equal moments */
-  rot[0][0] = c; rot[0][1] = -s; rot[0][2] = 0;
-  rot[1][0] = s * 0.8; rot[1][1] = c * 0.8; rot[1][2] = -0.6;
-  rot[2][0] = s * 0.6; rot[2][1] = c * 0.6; rot[2][2] = 0.8;
+  rot[0][0] = c;
+  rot[0][1] = -s;
+  rot[0][2] = 0;
+  rot[1][0] = s * 0.8;
+  rot[1][1] = c * 0.8;
+  rot[1][2] = -0.6;
+  rot[2][0] = s * 0.6;
+  rot[2][1] = c * 0.6;
+  rot[2][2] = 0.8;
   for (i = 0; i < 3; i++)
     for (j = 0; j < 3; j++) {
       a[i][j] = 0;

@@ -13,7 +13,9 @@ static const double fuels[NT] = {0.1, 0.2, 0.3, 0.45, 0.6}; /* uneven on purpose
 
 /* Intact CM x made a cubic in fuel, so the 4-table stencil must return it
  * exactly (to rounding). */
-static double cubic(double f) { return 0.01 + 0.02 * f - 0.03 * f * f + 0.05 * f * f * f; }
+static double cubic(double f) {
+  return 0.01 + 0.02 * f - 0.03 * f * f + 0.05 * f * f * f;
+}
 
 static void make(int i, double fuel, const fx_spec *s, uint64_t hash) {
   len[i] = fx_build(buf[i], FX_CAP, s);
@@ -105,7 +107,7 @@ static void refusals(void **state) {
   assert_int_equal(bt_eval_fuel(ok, NT, NAN, &s, &r), BT_E_INPUT_NONFINITE);
   assert_int_equal(bt_eval_fuel(ok, 1, 0.15, &s, &r), BT_E_FUEL_RANGE);
   assert_int_equal(bt_eval_fuel(ok, 1, 0.1, &s, &r), BT_OK); /* one table, its fuel */
-  s.n_booms = 3; /* bt_eval's own checks pass through */
+  s.n_booms = 3;                                             /* bt_eval's own checks pass through */
   assert_int_equal(bt_eval_fuel(ok, NT, 0.2, &s, &r), BT_E_BOOM_COUNT);
   /* Texts exist and are distinct from the unknown-code text. */
   for (i = BT_E_FUEL_COUNT; i <= BT_E_FUEL_RANGE; i++)

@@ -120,7 +120,9 @@ static void phi_from_mpa(void **state) {
   double z[3] = {0, 0, 1}, a[3], phi;
   const double ang = 1e-5;
   (void)state;
-  a[0] = sin(ang) * 0.6; a[1] = sin(ang) * 0.8; a[2] = cos(ang);
+  a[0] = sin(ang) * 0.6;
+  a[1] = sin(ang) * 0.8;
+  a[2] = cos(ang);
   assert_int_equal(bt_phi_from_mpa(z, a, &phi), BT_OK);
   assert_near(phi, ang, 1e-18);
   /* not unit, tiny and huge */

@@ -25,10 +25,13 @@ static int load_fixed(size_t n) {
   return bt_table_load(&t, work, n);
 }
 
-static void fresh(void) { memcpy(work, buf, len); }
+static void fresh(void) {
+  memcpy(work, buf, len);
+}
 
 static void accepts_fixture(void **state) {
-  static const fx_spec specs[] = {{4, 9, 3, 1}, {1, 2, 0, 0}, {2, 5, 1, 1}, {8, 3, 0, 1}, {3, 17, 2, 0}};
+  static const fx_spec specs[] = {
+      {4, 9, 3, 1}, {1, 2, 0, 0}, {2, 5, 1, 1}, {8, 3, 0, 1}, {3, 17, 2, 0}};
   size_t i;
   bt_table t;
   (void)state;
@@ -66,8 +69,10 @@ static void every_truncation_fails(void **state) {
   (void)state;
   for (n = 0; n < len; n++) {
     int rc = bt_table_load(&t, buf, n);
-    if (n >= 8) assert_int_equal(rc, BT_E_TRUNCATED);
-    else assert_int_not_equal(rc, BT_OK);
+    if (n >= 8)
+      assert_int_equal(rc, BT_E_TRUNCATED);
+    else
+      assert_int_not_equal(rc, BT_OK);
     assert_int_equal(t.loaded, 0);
   }
   memcpy(work, buf, len);
@@ -118,35 +123,44 @@ static void expect_f32(uint32_t off, double v, int code) {
 static void header_fields(void **state) {
   bt_table t;
   (void)state;
-  fresh(); work[0] = 'X';
+  fresh();
+  work[0] = 'X';
   assert_int_equal(bt_table_load(&t, work, len), BT_E_BAD_MAGIC);
   assert_int_equal(t.fail_offset, 0);
-  fresh(); work[7] = 0;
+  fresh();
+  work[7] = 0;
   assert_int_equal(load_fixed(len), BT_E_BAD_MAGIC);
-  fresh(); fx_u16(work + 8, 2);
+  fresh();
+  fx_u16(work + 8, 2);
   assert_int_equal(load_fixed(len), BT_E_VERSION);
-  fresh(); fx_u16(work + 8, 0);
+  fresh();
+  fx_u16(work + 8, 0);
   assert_int_equal(load_fixed(len), BT_E_VERSION);
-  fresh(); fx_u16(work + 10, 7); /* newer minor: readable by design */
+  fresh();
+  fx_u16(work + 10, 7); /* newer minor: readable by design */
   assert_int_equal(load_fixed(len), BT_OK);
   expect_u32(12, 319, BT_E_SIZE_MISMATCH);
   expect_u32(12, 324, BT_E_SIZE_MISMATCH);
   expect_u32(12, 328, BT_E_SIZE_MISMATCH);
   expect_u32(12, 8192, BT_E_SIZE_MISMATCH);
-  fresh(); fx_u32(work + 16, (uint32_t)len + 8);
+  fresh();
+  fx_u32(work + 16, (uint32_t)len + 8);
   assert_int_equal(bt_table_load(&t, work, len), BT_E_TRUNCATED);
-  fresh(); fx_u32(work + 16, (uint32_t)len - 8);
+  fresh();
+  fx_u32(work + 16, (uint32_t)len - 8);
   assert_int_equal(bt_table_load(&t, work, len), BT_E_SIZE_MISMATCH);
-  fresh(); fx_u32(work + 16, 100);
+  fresh();
+  fx_u32(work + 16, 100);
   assert_int_equal(bt_table_load(&t, work, len), BT_E_SIZE_MISMATCH);
-  fresh(); work[len - 1] ^= 1;
+  fresh();
+  work[len - 1] ^= 1;
   assert_int_equal(bt_table_load(&t, work, len), BT_E_CRC);
   expect_u32(20, 0, BT_E_COUNT);
   expect_u32(20, 9, BT_E_COUNT);
   expect_u32(24, 33, BT_E_COUNT);
   expect_u32(28, 1, BT_E_RESERVED);
   expect_u32(28, 0x8000u, BT_E_RESERVED);
-  expect_u32(28, 0x10000u, BT_OK); /* optional flag bits are ignored */
+  expect_u32(28, 0x10000u, BT_OK);    /* optional flag bits are ignored */
   expect_u32(32, 0xDEADBEEFu, BT_OK); /* hash: any value */
   expect_u32(92, 1, BT_E_RESERVED);
   expect_u32(184, 1, BT_E_RESERVED);
@@ -160,11 +174,14 @@ static void header_fields(void **state) {
   expect_f64(104, NAN, BT_E_NONFINITE);
   expect_f64(160, -INFINITY, BT_E_NONFINITE);
   expect_f64(176, NAN, BT_E_NONFINITE);
-  fresh(); memset(work + 192, 'A', 64);
+  fresh();
+  memset(work + 192, 'A', 64);
   assert_int_equal(load_fixed(len), BT_E_STRING);
-  fresh(); work[192 + 40] = 'x'; /* text after the terminator */
+  fresh();
+  work[192 + 40] = 'x'; /* text after the terminator */
   assert_int_equal(load_fixed(len), BT_E_STRING);
-  fresh(); memset(work + 256, 'v', 64);
+  fresh();
+  memset(work + 256, 'v', 64);
   assert_int_equal(load_fixed(len), BT_E_STRING);
   assert_int_equal(bt_table_load(&t, work, len), BT_E_STRING);
   assert_int_equal(t.fail_offset, 256);
@@ -195,13 +212,18 @@ static void boom_fields(void **state) {
   expect_f64(b + 16, 2e6, BT_E_RANGE);
   expect_f64(b + 16, NAN, BT_E_NONFINITE);
   expect_f64(b + 40, INFINITY, BT_E_NONFINITE);
-  fresh(); fx_f64(work + b + 24, 0.0); fx_f64(work + b + 32, 0.0);
+  fresh();
+  fx_f64(work + b + 24, 0.0);
+  fx_f64(work + b + 32, 0.0);
   assert_int_equal(load_fixed(len), BT_E_RANGE);
-  fresh(); work[b + 48 + BT_Q_CMX] = 2;
+  fresh();
+  work[b + 48 + BT_Q_CMX] = 2;
   assert_int_equal(load_fixed(len), BT_E_RANGE);
-  fresh(); work[b + 48 + BT_Q_PHI] = 0;
+  fresh();
+  work[b + 48 + BT_Q_PHI] = 0;
   assert_int_equal(load_fixed(len), BT_E_PHI_CURVE);
-  fresh(); work[b + 48 + BT_Q_COUNT + BT_Q_PHI] = 1;
+  fresh();
+  work[b + 48 + BT_Q_COUNT + BT_Q_PHI] = 1;
   assert_int_equal(load_fixed(len), BT_E_PHI_CURVE);
   assert_int_equal(bt_table_load(&t, work, len), BT_E_PHI_CURVE);
   assert_int_equal(t.fail_section, 1);
@@ -275,9 +297,9 @@ static void monotone_rules(void **state) {
 static void pair_fields(void **state) {
   uint32_t p = fx_section(buf, 4), q = fx_section(buf, 5);
   (void)state;
-  expect_u32(p, 1, BT_E_RANGE);       /* boom_i == boom_j */
-  expect_u32(p + 4, 4, BT_E_RANGE);   /* boom_j not in the table */
-  expect_u32(p + 8, 2, BT_E_RANGE);   /* mode */
+  expect_u32(p, 1, BT_E_RANGE);     /* boom_i == boom_j */
+  expect_u32(p + 4, 4, BT_E_RANGE); /* boom_j not in the table */
+  expect_u32(p + 8, 2, BT_E_RANGE); /* mode */
   expect_u32(p + 16, 1, BT_E_COUNT);
   expect_u32(p + 20, BT_MAX_GRID + 1, BT_E_COUNT);
   expect_u32(p + 16, 6, BT_E_SIZE_MISMATCH);

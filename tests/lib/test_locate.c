@@ -18,10 +18,18 @@ static const bt_table *tp[3];
 
 static int setup(void **state) {
   (void)state;
-  if (bt_table_load(&tab[0], boomtab_table_mms_like_f0_20, boomtab_table_mms_like_f0_20_len) != BT_OK) return 1;
-  if (bt_table_load(&tab[1], boomtab_table_mms_like_f0_30, boomtab_table_mms_like_f0_30_len) != BT_OK) return 1;
-  if (bt_table_load(&tab[2], boomtab_table_mms_like_f0_40, boomtab_table_mms_like_f0_40_len) != BT_OK) return 1;
-  tp[0] = &tab[2]; tp[1] = &tab[0]; tp[2] = &tab[1]; /* any order */
+  if (bt_table_load(&tab[0], boomtab_table_mms_like_f0_20, boomtab_table_mms_like_f0_20_len) !=
+      BT_OK)
+    return 1;
+  if (bt_table_load(&tab[1], boomtab_table_mms_like_f0_30, boomtab_table_mms_like_f0_30_len) !=
+      BT_OK)
+    return 1;
+  if (bt_table_load(&tab[2], boomtab_table_mms_like_f0_40, boomtab_table_mms_like_f0_40_len) !=
+      BT_OK)
+    return 1;
+  tp[0] = &tab[2];
+  tp[1] = &tab[0];
+  tp[2] = &tab[1]; /* any order */
   return 0;
 }
 
@@ -111,8 +119,12 @@ static void no_break_and_scale(void **state) {
   after[0] += before[0] - tab[1].intact_tilt[0];
   after[1] += before[1] - tab[1].intact_tilt[1];
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_OK);
-  big[0] = 1e3 * after[0]; big[1] = 1e3 * after[1]; big[2] = 1e3 * after[2];
-  before[0] *= 1e-3; before[1] *= 1e-3; before[2] *= 1e-3;
+  big[0] = 1e3 * after[0];
+  big[1] = 1e3 * after[1];
+  big[2] = 1e3 * after[2];
+  before[0] *= 1e-3;
+  before[1] *= 1e-3;
+  before[2] *= 1e-3;
   assert_int_equal(bt_locate(tp, 3, before, big, &o, &r2), BT_OK);
   assert_near(r2.candidate[0].x_m, r.candidate[0].x_m, 1e-6);
   assert_near(r2.candidate[0].probability, r.candidate[0].probability, 1e-9);
@@ -139,7 +151,8 @@ static void input_rules(void **state) {
   assert_int_equal(bt_locate(tp, 3, before, after, NULL, &r), BT_E_NULL);
   assert_int_equal(bt_locate(tp, 3, before, after, &o, NULL), BT_E_NULL);
   assert_int_equal(bt_locate(tp, 0, before, after, &o, &r), BT_E_LOCATE_TABLES);
-  assert_int_equal(bt_locate(tp, BT_LOCATE_MAX_TABLES + 1u, before, after, &o, &r), BT_E_LOCATE_TABLES);
+  assert_int_equal(bt_locate(tp, BT_LOCATE_MAX_TABLES + 1u, before, after, &o, &r),
+                   BT_E_LOCATE_TABLES);
   bad.loaded = 0;
   assert_int_equal(bt_locate(bp, 1, before, after, &o, &r), BT_E_LOCATE_TABLES);
   assert_int_equal(bt_locate(dup, 2, before, after, &o, &r), BT_E_LOCATE_FUEL);
@@ -150,13 +163,17 @@ static void input_rules(void **state) {
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_SIGMA);
   o.sigma_rad = -1e-5;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_SIGMA);
-  opts(&o); o.fuel_sigma = -0.1;
+  opts(&o);
+  o.fuel_sigma = -0.1;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_LOCATE_FUEL);
-  opts(&o); o.fuel_fraction = 1.5;
+  opts(&o);
+  o.fuel_fraction = 1.5;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_LOCATE_FUEL);
-  opts(&o); o.prior_no_break = 1.0;
+  opts(&o);
+  o.prior_no_break = 1.0;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_LOCATE_PRIOR);
-  opts(&o); o.model_sigma_rad = NAN;
+  opts(&o);
+  o.model_sigma_rad = NAN;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_INPUT_NONFINITE);
   assert_true(bt_strerror(BT_E_LOCATE_NO_FIT)[0] != 'u');
   assert_true(bt_strerror(BT_E_LOCATE_TABLES)[0] != 'u');
@@ -183,13 +200,18 @@ static void likelihood_profile(void **state) {
   c = find(&r, 2, BT_MODE_SEVERED);
   assert_non_null(c);
   for (i = 0; i <= 2000; i++) x[i] = L * i / 2000.0;
-  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 2001, x, f), BT_OK);
-  for (i = 1; i <= 2000; i++) if (f[i] < f[ibest]) ibest = i;
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 2001, x, f),
+                   BT_OK);
+  for (i = 1; i <= 2000; i++)
+    if (f[i] < f[ibest]) ibest = i;
   assert_near(x[ibest], c->x_m, L / 2000.0);
-  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 1, &c->x_m, &fml), BT_OK);
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 1, &c->x_m, &fml),
+                   BT_OK);
   assert_true(fml <= f[ibest] + 1e-9);
   assert_true(c->n_segments == 1u && c->segment_m[0][0] > 0.0 && c->segment_m[0][1] < L);
-  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 2, c->segment_m[0], fend), BT_OK);
+  assert_int_equal(
+      bt_locate_neg2ll(tp, 3, before, after, &o, 2, BT_MODE_SEVERED, 2, c->segment_m[0], fend),
+      BT_OK);
   assert_near(fend[0] - fml, BT_LOCATE_DCHI2, 1e-3);
   assert_near(fend[1] - fml, BT_LOCATE_DCHI2, 1e-3);
   /* errors */
@@ -206,10 +228,8 @@ static void likelihood_profile(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(likelihood_profile),
-      cmocka_unit_test(known_answers),
-      cmocka_unit_test(mode_ambiguity),
-      cmocka_unit_test(no_break_and_scale),
+      cmocka_unit_test(likelihood_profile), cmocka_unit_test(known_answers),
+      cmocka_unit_test(mode_ambiguity),     cmocka_unit_test(no_break_and_scale),
       cmocka_unit_test(input_rules),
   };
   return cmocka_run_group_tests(tests, setup, NULL);

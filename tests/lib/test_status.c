@@ -7,14 +7,35 @@
 
 #include "boomtab.h"
 
-static const int codes[] = {
-    BT_OK, BT_E_TRUNCATED, BT_E_BAD_MAGIC, BT_E_VERSION, BT_E_SIZE_MISMATCH,
-    BT_E_CRC, BT_E_COUNT, BT_E_RESERVED, BT_E_STRING, BT_E_NONFINITE,
-    BT_E_RANGE, BT_E_KNOTS, BT_E_NOT_MONOTONE, BT_E_PHI_CURVE,
-    BT_E_DUPLICATE_PAIR, BT_E_NULL, BT_E_NOT_LOADED, BT_E_INPUT_NONFINITE,
-    BT_E_FRACTION, BT_E_BOOM_INDEX, BT_E_BOOM_COUNT, BT_E_MODE, BT_E_SIGMA,
-    BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_NO_SOLUTION, BT_E_ZERO_VECTOR,
-    BT_E_NO_CONVERGENCE, BT_E_DEGENERATE};
+static const int codes[] = {BT_OK,
+                            BT_E_TRUNCATED,
+                            BT_E_BAD_MAGIC,
+                            BT_E_VERSION,
+                            BT_E_SIZE_MISMATCH,
+                            BT_E_CRC,
+                            BT_E_COUNT,
+                            BT_E_RESERVED,
+                            BT_E_STRING,
+                            BT_E_NONFINITE,
+                            BT_E_RANGE,
+                            BT_E_KNOTS,
+                            BT_E_NOT_MONOTONE,
+                            BT_E_PHI_CURVE,
+                            BT_E_DUPLICATE_PAIR,
+                            BT_E_NULL,
+                            BT_E_NOT_LOADED,
+                            BT_E_INPUT_NONFINITE,
+                            BT_E_FRACTION,
+                            BT_E_BOOM_INDEX,
+                            BT_E_BOOM_COUNT,
+                            BT_E_MODE,
+                            BT_E_SIGMA,
+                            BT_E_UNSUPPORTED,
+                            BT_E_NO_PAIR_GRID,
+                            BT_E_NO_SOLUTION,
+                            BT_E_ZERO_VECTOR,
+                            BT_E_NO_CONVERGENCE,
+                            BT_E_DEGENERATE};
 #define N_CODES (sizeof codes / sizeof codes[0])
 
 static void texts_nonempty_and_distinct(void **state) {
