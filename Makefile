@@ -160,11 +160,14 @@ $(eval $(call test_c_variant,$(BUILD),$(SAN_A),$$(SAN_FLAGS)))
 
 $(BUILD)/inc/tests/.view: FORCE
 	@bash mk/layer-view.sh $(@D) $(CURDIR) $(USES_tests) boomtab.h
-$(BUILD)/tests/gen/%: tests/gen/%.cpp $(TEST_GEN_LINK) $(LIB_A) | $(BUILD)/inc/tests/.view
+# Compiled and linked apart, so the compile step is cached by tools like ccache.
+$(BUILD)/tests/gen/%.o: tests/gen/%.cpp | $(BUILD)/inc/tests/.view
 	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) -I$(BUILD)/inc/tests -Itests -MMD -MP $< $(TEST_GEN_LINK) $(LIB_A) \
-	  $(GEN_LIBS) $(CMOCKA) -o $@
+	$(CXX) $(CXXFLAGS) $(GEN_CXXFLAGS) -I$(BUILD)/inc/tests -Itests -MMD -MP -c $< -o $@
+$(BUILD)/tests/gen/%: $(BUILD)/tests/gen/%.o $(TEST_GEN_LINK) $(LIB_A)
+	$(CXX) $(CXXFLAGS) $< $(TEST_GEN_LINK) $(LIB_A) $(GEN_LIBS) $(CMOCKA) -o $@
 -include $(TEST_GEN_BIN:=.d)
+.SECONDARY: $(TEST_GEN_BIN:=.o)
 
 # Every cmocka binary, then the checks below, all of them even after a
 # failure; the last line is the overall count (mk/run-suites.sh).
