@@ -16,6 +16,7 @@
 #include "cli/common.hpp"
 #include "cli/bench_lib.hpp"
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 #include "calibrate/paper.hpp"
 #include "model/sample_states.hpp"
 
@@ -338,8 +339,9 @@ void add_bench(CLI::App& app) {
   b->add_option("--spacecraft", *sc_path, "Spacecraft description (default: built-in)");
   b->add_option("--states", *n, "Number of random boom states")->check(CLI::Range(1, 1000000));
   b->add_option("--seed", *seed, "Seed of the random states");
-  auto table = std::make_shared<std::string>("tables/mms-like-f0.30.btab");
-  b->add_option("--table", *table, "Table for the C library timings");
+  auto table = std::make_shared<std::string>();
+  b->add_option("--table", *table,
+                "Table for the C library timings (default: fuel 0.3 in the data directory)");
   b->add_option("--repeats", *repeats, "Timed repeats of each solve (the median is kept)")
       ->check(CLI::Range(1, 1000));
   b->callback([=] {
@@ -355,7 +357,7 @@ void add_bench(CLI::App& app) {
     for (int i = 0; i < std::min<int>(50, (int)rnd.size()); ++i) sub.push_back(rnd[i]);
     std::printf("\n");
     cross_check_reference(sc, sub);
-    bench_library(sc, *table);
+    bench_library(sc, table->empty() ? default_table_path("bench", 0.3) : *table);
   });
 
   auto* r = app.add_subcommand(

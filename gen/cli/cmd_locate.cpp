@@ -22,6 +22,7 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 #include "tables/table_file.hpp"
 #include "cli/common.hpp"
 #include "locate/table_set.hpp"
@@ -459,7 +460,8 @@ void add_locate(CLI::App& app) {
     auto* sub =
         app.add_subcommand("validate-locate", "Monte-Carlo check of locate against the full model");
     auto a = std::make_shared<VArgs>();
-    sub->add_option("--table", a->tables, "table files (default: tables/mms-like-f*.btab)");
+    sub->add_option("--table", a->tables,
+                    "table files (default: the data directory's, BOOMTAB_DATA)");
     sub->add_option("--trials", a->trials, "break trials (stratified over 5 regions)")
         ->capture_default_str();
     sub->add_option("--noise-trials", a->noise_trials, "pure-noise trials")->capture_default_str();
@@ -477,7 +479,7 @@ void add_locate(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--seed", a->seed, "random seed")->capture_default_str();
     sub->callback([a] {
-      if (a->tables.empty()) a->tables = fuel_table_paths("tables", default_spacecraft().name);
+      if (a->tables.empty()) a->tables = default_table_paths("validate-locate");
       validate(*a);
     });
   }

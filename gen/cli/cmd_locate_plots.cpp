@@ -24,6 +24,7 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 #include "cli/common.hpp"
 #include "io/gnuplot.hpp"
 #include "locate/table_set.hpp"
@@ -318,11 +319,11 @@ void add_locate_plots(CLI::App& app) {
   auto dir = std::make_shared<std::string>("docs/plots");
   auto tables = std::make_shared<std::vector<std::string>>();
   sub->add_option("--dir", *dir, "output directory")->capture_default_str();
-  sub->add_option("--table", *tables, "tables (default: the shipped tables/mms-like-f*.btab)");
+  sub->add_option("--table", *tables, "tables (default: the data directory's, BOOMTAB_DATA)");
   sub->callback([dir, tables] {
     Loaded L;
     const Setup s;
-    load(L, tables->empty() ? fuel_table_paths("tables", s.sc.name) : *tables);
+    load(L, tables->empty() ? default_table_paths("locate-plots") : *tables);
     likelihood_csv(s, L, *dir + "/locate_likelihood.csv");
     width_csv(s, L, *dir + "/locate_width.csv");
     mode_csv(s, L, *dir + "/locate_mode.csv");

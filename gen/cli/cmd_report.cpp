@@ -9,6 +9,7 @@
 #include "boomtab.h"
 #include "cli/common.hpp"
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 #include "tables/table_file.hpp"
 #include "calibrate/calibrate.hpp"
 #include "model/sweep.hpp"
@@ -110,9 +111,11 @@ void tables_section(const std::string& dir, const Spacecraft& sc) {
 
 void add_report(CLI::App& app) {
   auto* sub = app.add_subcommand("report", "The short report of `make demo`");
-  auto dir = std::make_shared<std::string>("tables");
-  sub->add_option("--tables", *dir, "Directory of the default tables");
+  auto dir = std::make_shared<std::string>();
+  sub->add_option("--tables", *dir,
+                  "Directory of the default tables (default: the data directory, BOOMTAB_DATA)");
   sub->callback([dir] {
+    const std::string tables = dir->empty() ? data_dir("report") : *dir;
     const Spacecraft sc = default_spacecraft();
     const Assembly a = assemble(sc, intact_state(sc, 1.0));
     std::printf(
@@ -121,7 +124,7 @@ void add_report(CLI::App& app) {
     table1_section(sc);
     solver_section(sc);
     sweep_section(sc);
-    tables_section(*dir, sc);
+    tables_section(tables, sc);
   });
 }
 

@@ -2,13 +2,18 @@
 #include <cstdio>
 #include <exception>
 
+#include "boomtab.h"
 #include "cli/commands.hpp"
+#include "tables/build_table.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "boomtab: mass properties, tables and break location for spinning "
       "spacecraft with radial wire booms"};
   app.require_subcommand(1);
+  // For help2man and bug reports: the tool's version, then the library's.
+  app.set_version_flag("--version", std::string(boomtab::kGeneratorVersion) +
+                                        "\nC library " BT_VERSION_STRING " (boomtab.h)");
   boomtab::cli::add_solve(app);
   boomtab::cli::add_sweep(app);
   boomtab::cli::add_calibrate(app);
