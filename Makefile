@@ -30,7 +30,8 @@ TEST_CFLAGS := -std=c99 -Wall -Wextra -Werror -Iinclude -Itests
 # Debian packages the project needs (build, tests, plots, checks).
 DEB_PKGS := g++ gcc clang make pkg-config libeigen3-dev liblapacke-dev libopenblas-dev \
             libceres-dev libcmocka-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
-            libgsl-dev cppcheck valgrind libclang-rt-14-dev jq clang-format
+            libgsl-dev cppcheck valgrind libclang-rt-14-dev jq clang-format \
+            python3-cffi python3-numpy python3-pytest python3-pip python3-setuptools help2man
 
 .PHONY: all deps lib gen tests test demo bench plots tables clean calibrate \
         check-lib-heap check-layers FORCE
@@ -171,7 +172,8 @@ $(BUILD)/tests/gen/%: $(BUILD)/tests/gen/%.o $(TEST_GEN_LINK) $(LIB_A)
 
 # Every cmocka binary, then the checks below, all of them even after a
 # failure; the last line is the overall count (mk/run-suites.sh).
-CHECKS := check-lib-heap check-layers format-check quality install-check examples-check locate-cli-check
+CHECKS := check-lib-heap check-layers format-check quality install-check examples-check locate-cli-check \
+          python-check
 test: deps
 	@$(MAKE) --no-print-directory -j$(shell nproc 2>/dev/null || echo 2) all
 	@BOOMTAB=$(CURDIR)/$(BOOMTAB) bash mk/run-suites.sh "$(MAKE) --no-print-directory" \
@@ -194,6 +196,7 @@ tables: gen
 bench: deps
 	@$(MAKE) --no-print-directory gen
 	$(BOOMTAB) bench
+	@$(MAKE) --no-print-directory bench-python
 
 plots: deps
 	@$(MAKE) --no-print-directory gen
@@ -202,7 +205,7 @@ plots: deps
 
 # Source formatting (.clang-format); the generated tables/*.c are left as written.
 FORMAT_SRC = $(wildcard gen/*/*.cpp gen/*/*.hpp lib/*.c lib/*.h include/*.h tests/*.h tests/*/*.c \
-               tests/*/*.h tests/*/*.cpp bench/*.c target/*.c examples/*/*.c)
+               tests/*/*.h tests/*/*.cpp bench/*.c target/*.c examples/*/*.c python/boomtab/*.[ch])
 .PHONY: format format-check
 format:
 	clang-format -i $(FORMAT_SRC)
