@@ -31,7 +31,8 @@ TEST_CFLAGS := -std=c99 -Wall -Wextra -Werror -Iinclude -Itests
 DEB_PKGS := g++ gcc clang make pkg-config libeigen3-dev liblapacke-dev libopenblas-dev \
             libceres-dev libcmocka-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
             libgsl-dev cppcheck valgrind libclang-rt-14-dev jq clang-format \
-            python3-cffi python3-numpy python3-pytest python3-pip python3-setuptools help2man
+            python3-cffi python3-numpy python3-pytest python3-pip python3-setuptools help2man \
+            dpkg-dev lintian
 
 .PHONY: all deps lib gen tests test demo bench plots tables clean calibrate \
         check-lib-heap check-layers FORCE
@@ -173,7 +174,7 @@ $(BUILD)/tests/gen/%: $(BUILD)/tests/gen/%.o $(TEST_GEN_LINK) $(LIB_A)
 # Every cmocka binary, then the checks below, all of them even after a
 # failure; the last line is the overall count (mk/run-suites.sh).
 CHECKS := check-lib-heap check-layers format-check quality install-check examples-check locate-cli-check \
-          python-check
+          python-check deb-check
 test: deps
 	@$(MAKE) --no-print-directory -j$(shell nproc 2>/dev/null || echo 2) all
 	@BOOMTAB=$(CURDIR)/$(BOOMTAB) bash mk/run-suites.sh "$(MAKE) --no-print-directory" \

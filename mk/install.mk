@@ -36,8 +36,8 @@ PC_RPATH   := $(if $(filter $(SYSTEM_LIBDIRS),$(LIBDIR)),,-Wl$(comma)-rpath$(com
 PIC_DIR    := $(BUILD)/pic
 LIB_SO     := $(BUILD)/libboomtab.so
 SO_MAP     := $(PIC_DIR)/boomtab.map
-PC_FILE    := $(BUILD)/boomtab.pc
-INST_DIR   := $(BUILD)/install
+PC_FILE    ?= $(BUILD)/boomtab.pc
+INST_DIR   ?= $(BUILD)/install
 INST_TOOL  := $(INST_DIR)/boomtab.stripped
 INST_SO    := $(INST_DIR)/libboomtab.so
 MAN_PAGE   := $(BUILD)/man/boomtab.1.gz
@@ -73,7 +73,7 @@ $(SO_MAP): include/boomtab.h
 
 $(LIB_SO): $(PIC_OBJ) $(SO_MAP)
 	$(CC) -shared -Wl,-soname,libboomtab.so.$(BT_SOMAJOR) -Wl,--version-script,$(SO_MAP) \
-	  -Wl,-z,defs -Wl,-z,relro -Wl,-z,now -o $@ $(PIC_OBJ) -lm
+	  -Wl,-z,defs -Wl,-z,relro -Wl,-z,now -o $@ $(PIC_OBJ) -Wl,--no-as-needed -lm -lc
 
 # pkg-config file for the install prefix (rewritten when PREFIX changes).
 $(PC_FILE): include/boomtab.h FORCE_PC

@@ -26,10 +26,12 @@ $(PY_PKG)/_header.py: include/boomtab.h python/build_header.py python/boomtab/_l
 	@mkdir -p $(@D)
 	CC="$(CC)" $(PYTHON) python/build_header.py include/boomtab.h $@
 
-# Not flight code, but kept to the library's warnings.
+# Not flight code, but kept to the library's warnings.  Its bt_* symbols stay
+# undefined: they bind to the library the binding opened first (RTLD_GLOBAL).
 $(PY_PKG)/_loop.so: python/boomtab/_loop.c python/boomtab/_loop.h include/boomtab.h
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -std=c99 -pedantic -Wall -Wextra -Werror -fPIC -shared -Iinclude $< -o $@
+	$(CC) $(CFLAGS) -std=c99 -pedantic -Wall -Wextra -Werror -fPIC -shared -Iinclude $< -o $@ \
+	  -Wl,-z,relro -Wl,-z,now -Wl,--no-as-needed -lc
 
 python-check: python $(BOOMTAB)
 	@$(PY_ENV) BOOMTAB=$(CURDIR)/$(BOOMTAB) $(PYTHON) -m pytest -q -p no:cacheprovider python/tests

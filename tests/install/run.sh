@@ -16,7 +16,7 @@ trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
 fail() { echo "install-check: FAIL: $*"; exit 1; }
 ok() { echo "   $*"; }
-unset LD_LIBRARY_PATH BOOMTAB_DATA BOOMTAB_LIBRARY PYTHONPATH
+unset LD_LIBRARY_PATH BOOMTAB_DATA BOOMTAB_LIBRARY PYTHONPATH PYTHONDONTWRITEBYTECODE
 
 "$MAKE" --no-print-directory -s install PREFIX="$prefix" >"$tmp/install.log" 2>&1 ||
   { cat "$tmp/install.log"; fail "make install"; }
