@@ -21,41 +21,43 @@ root=$(mktemp -d "${TMPDIR:-/tmp}/boomtab-fresh.XXXXXX")
 cleanup() { umount "$root/proc" 2>/dev/null || true; [ -n "${KEEP:-}" ] || rm -rf --one-file-system "$root"; }
 trap cleanup EXIT
 echo "deb-fresh-check: fresh $suite (minbase) in $root"
-debootstrap --variant=minbase "$suite" "$root" "$mirror" > "$root.log" 2>&1 ||
+# downloaded packages are kept for the next run (not the chroot: it is fresh each time)
+cache=${DEBOOTSTRAP_CACHE:-$PWD/build/deb/debootstrap-cache}
+mkdir -p "$cache"
+debootstrap --variant=minbase --cache-dir="$cache" "$suite" "$root" "$mirror" > "$root.log" 2>&1 ||
   { tail -3 "$root.log"; fail "debootstrap (log $root.log)"; }
 rm -f "$root.log"
 cp /etc/resolv.conf "$root/etc/resolv.conf"
 mount -t proc proc "$root/proc"
 cp "$deb" "$root/tmp/boomtab.deb"
-in() { chroot "$root" env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 bash -c "$1"; }
-in 'dpkg-query -W -f="\${Package}\n" > /tmp/before.txt'
-in 'apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends /tmp/boomtab.deb' \
+inroot() { chroot "$root" env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 bash -c "$1"; }
+inroot 'apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends /tmp/boomtab.deb' \
   > "$root/tmp/install.log" 2>&1 || { tail -20 "$root/tmp/install.log"; fail "apt-get install ./boomtab.deb"; }
-ok "apt-get install: $(in 'dpkg-query -W -f="\${Version}" boomtab'), $(in 'dpkg-query -W -f="\${Package}\n"' | wc -l) packages in the chroot"
-in 'cd / && boomtab report' > "$root/tmp/report" 2>&1 || { cat "$root/tmp/report"; fail "boomtab report"; }
+ok "apt-get install: $(inroot 'dpkg-query -W -f="\${Version}" boomtab'), $(inroot 'dpkg-query -W -f="\${Package}\n"' | wc -l) packages in the chroot"
+inroot 'cd / && boomtab report' > "$root/tmp/report" 2>&1 || { cat "$root/tmp/report"; fail "boomtab report"; }
 grep -q 'Tables in /usr/share/boomtab' "$root/tmp/report" || fail "the tool did not find /usr/share/boomtab"
 [ "$(grep -c '/usr/share/boomtab/.*\.btab .*fuel' "$root/tmp/report")" = "$(ls tables/*.btab | wc -l)" ] ||
   fail "report did not list every table"
-in 'boomtab --version | head -1 | grep -q "^boomtab "' || fail "boomtab --version"
-in 'test -s /usr/share/man/man1/boomtab.1.gz && test -s /usr/share/bash-completion/completions/boomtab' ||
+inroot 'boomtab --version | head -1 | grep -q "^boomtab "' || fail "boomtab --version"
+inroot 'test -s /usr/share/man/man1/boomtab.1.gz && test -s /usr/share/bash-completion/completions/boomtab' ||
   fail "man page or completion missing"
 ok "tool: report on /usr/share/boomtab from /, --version, man page, completion"
-ref=$(in 'boomtab eval --table /usr/share/boomtab/mms-like-f0.30.btab --booms 0.5,1,1,1 --json' |
-      python3 -c 'import json, sys; print(repr(json.load(sys.stdin)["mpa"]))')
-got=$(in 'cd / && python3 -c "
+ref=$(inroot 'boomtab eval --table /usr/share/boomtab/mms-like-f0.30.btab --booms 0.5,1,1,1 --json' |
+      /usr/bin/python3 -c 'import json, sys; print(repr(json.load(sys.stdin)["mpa"]))')
+got=$(inroot 'cd / && python3 -c "
 import boomtab
 t = [x for x in boomtab.load_default_tables() if abs(x.fuel_fraction - 0.3) < 1e-12][0]
 print(repr(list(t.eval([0.5, 1, 1, 1]).mpa)))"') || fail "python3 -c 'import boomtab'"
 [ "$got" = "$ref" ] || fail "python eval $got differs from the tool's $ref"
 ok "python: import boomtab, default tables, eval equals the tool's"
 cp tests/install/hello.c "$root/tmp/hello.c"
-in 'DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends gcc libc6-dev pkg-config' \
+inroot 'DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends gcc libc6-dev pkg-config' \
   > "$root/tmp/gcc.log" 2>&1 || { tail -5 "$root/tmp/gcc.log"; fail "installing gcc in the chroot"; }
-in 'cd /tmp && gcc hello.c $(pkg-config --cflags --libs boomtab) -o hello && ./hello' > "$root/tmp/hello.out" 2>&1 ||
+inroot 'cd /tmp && gcc hello.c $(pkg-config --cflags --libs boomtab) -o hello && ./hello' > "$root/tmp/hello.out" 2>&1 ||
   { cat "$root/tmp/hello.out"; fail "a program built with pkg-config"; }
 ok "library: $(cat "$root/tmp/hello.out")"
-in 'dpkg -L boomtab | sort' > "$root/tmp/files"
-in 'DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq boomtab' > "$root/tmp/purge.log" 2>&1 ||
+inroot 'dpkg -L boomtab | sort' > "$root/tmp/files"
+inroot 'DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq boomtab' > "$root/tmp/purge.log" 2>&1 ||
   { cat "$root/tmp/purge.log"; fail "apt-get purge boomtab"; }
 ! grep -qi 'warning' "$root/tmp/purge.log" || { cat "$root/tmp/purge.log"; fail "apt-get purge warned"; }
 left=""
