@@ -49,12 +49,14 @@ def python_loop(t, f, m):
 
 
 def timed(fn):
-    times = []
+    """Median wall-clock and CPU (all threads of the process) seconds."""
+    wall, cpu = [], []
     for _ in range(REPEATS):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), res
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(wall), statistics.median(cpu), res
 
 
 def main():
@@ -65,9 +67,11 @@ def main():
     cpus = os.cpu_count() or 1
     print(f"bench-python: {path}, {N} states (one boom shortened, random), medians of {REPEATS}; "
           f"Python loop on the first {N_LOOP}")
-    t_loop, mpa_loop = timed(lambda: python_loop(t, f[:N_LOOP], m[:N_LOOP]))
+    print(f"  {'':40s} {'states/s':>12s} {'ratio':>6s} {'per CPU-s':>12s}")
+    t_loop, c_loop, mpa_loop = timed(lambda: python_loop(t, f[:N_LOOP], m[:N_LOOP]))
     rate_loop = N_LOOP / t_loop
-    print(f"  Python loop, one bt_eval per state      {rate_loop:12.0f} states/s   ratio 1")
+    print(f"  {'Python loop, one bt_eval per state':40s} {rate_loop:12.0f} {1:6d} "
+          f"{N_LOOP / c_loop:12.0f}")
     out = np.zeros(N, boomtab.EVAL_DTYPE)
     rows = [("Table.eval, 1 thread, new result array", dict(threads=1)),
             (f"Table.eval, {cpus} threads, new result array", dict(threads=cpus)),
@@ -75,15 +79,16 @@ def main():
             (f"Table.eval, {cpus} threads, out= reused", dict(threads=cpus, out=out))]
     best = 0
     for label, kw in rows:
-        dt, res = timed(lambda: t.eval(f, m, **kw))
+        dt, dc, res = timed(lambda: t.eval(f, m, **kw))
         if not np.array_equal(res["mpa"][:N_LOOP], mpa_loop):
             raise SystemExit("bench-python: the vectorised eval differs from the loop")
         rate = N / dt
         best = max(best, rate)
-        print(f"  {label:40s} {rate:12.0f} states/s   ratio {rate / rate_loop:.0f}")
+        print(f"  {label:40s} {rate:12.0f} {rate / rate_loop:6.0f} {N / dc:12.0f}")
     goal = 1e6
-    print(f"  best {best:.3g} states/s: goal >= {goal:.0e} {'met' if best >= goal else 'NOT met'} "
-          f"(load average {os.getloadavg()[0]:.1f} on {cpus} CPUs)")
+    print(f"  best {best:.3g} states/s (wall clock): goal >= {goal:.0e} "
+          f"{'met' if best >= goal else 'NOT met'} (load average {os.getloadavg()[0]:.1f} on "
+          f"{cpus} CPUs; per CPU-s: states per second of CPU time the process got)")
 
 
 if __name__ == "__main__":
