@@ -46,16 +46,17 @@ def _preprocess(cc, args, text=None):
 
 
 def header_declarations(header, cc=None, include_dirs=()):
-    """The header's own lines of `cc -E` (the headers it includes left out)."""
-    inc = [a for d in (os.path.dirname(os.path.abspath(header)),) + tuple(include_dirs)
-           for a in ("-I", d)]
+    """The lines of `cc -E` that come from the header or from headers beside
+    it (so a header the library splits off stays in), not from the system's
+    headers nor from other directories (include_dirs)."""
+    own = os.path.dirname(os.path.abspath(header))
+    inc = [a for d in (own,) + tuple(include_dirs) for a in ("-I", d)]
     out = _preprocess(cc, ["-E"] + inc + [header])
     keep, lines = False, []
-    name = os.path.basename(header)
     for line in out.splitlines():
         m = re.match(r'#\s*\d+\s+"([^"]*)"', line)
         if m:
-            keep = os.path.basename(m.group(1)) == name
+            keep = os.path.dirname(os.path.abspath(m.group(1))) == own
             continue
         if keep and line.strip():
             lines.append(line.rstrip())
