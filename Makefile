@@ -189,7 +189,7 @@ demo: deps
 calibrate: gen
 	$(BOOMTAB) calibrate --out tables/mms-like.json
 
-FUELS := 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1.0
+FUELS := 0.0 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1.0
 tables: gen
 	@mkdir -p tables
 	$(BOOMTAB) gen --fuel $(FUELS) --out tables/

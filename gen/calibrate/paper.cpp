@@ -15,14 +15,15 @@ Spacecraft mms_like_skeleton() {
   Spacecraft sc;
   sc.name = "mms-like";
   // MMS launched at about 1360 kg with about 410 kg of fuel.
-  sc.dry_mass_kg = 950.0;
+  sc.dry_mass_kg = paper::kLaunchMassKg - paper::kFuelMassKg;
   sc.dry_cm_m = Vector3d(0.004, 0.003, 0.63);
   sc.dry_inertia = Eigen::Vector3d(1600, 1650, 1900).asDiagonal();
-  // Four identical tanks on a 0.8 m circle, symmetric about Z so that a full
-  // and even load adds no coning; 4 x 102.5 kg = 410 kg of fuel.
+  // Four identical tanks on a 0.8 m circle, symmetric about Z so that an
+  // even load adds no coning; 4 x 102.5 kg = 410 kg of fuel.
   for (int k = 0; k < 4; ++k) {
     const double a = (15.0 + 90.0 * k) * M_PI / 180.0;
-    sc.tanks.push_back({Vector3d(0.8 * std::cos(a), 0.8 * std::sin(a), 0.55), 102.5, 0.3});
+    sc.tanks.push_back(
+        {Vector3d(0.8 * std::cos(a), 0.8 * std::sin(a), 0.55), paper::kFuelMassKg / 4, 0.3});
   }
   // The SDP wire booms of the paper, attachments of Eqs. 6-7; spools 0.247 m
   // inboard of the attachment, at the same height.

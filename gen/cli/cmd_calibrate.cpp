@@ -1,36 +1,66 @@
-// boomtab calibrate: fit the default body to the paper's Table 1 and write
-// the default spacecraft description.
+// boomtab calibrate: fit the default body to everything the paper publishes
+// (gen/calibrate), print each constraint beside its target and write the
+// default spacecraft description; --check only evaluates a spacecraft.
 #include <cstdio>
-#include <fstream>
 
-#include "cli/commands.hpp"
 #include "calibrate/calibrate.hpp"
+#include "cli/commands.hpp"
+#include "io/files.hpp"
 
 namespace boomtab::cli {
 
+namespace {
+struct CalibrateArgs {
+  std::string out, spacecraft;
+  bool check = false, progress = false;
+  std::vector<std::string> without;
+};
+
+CalibrationSettings settings(const CalibrateArgs& a) {
+  CalibrationSettings cs;
+  cs.progress = a.progress;
+  for (const std::string& w : a.without) {
+    if (w == "severed")
+      cs.hold_severed = false;
+    else if (w == "body")
+      cs.hold_body = false;
+    else if (w == "plain")
+      cs.hold_plain = false;
+    else
+      throw InputError("--without: must be severed, body or plain (got \"" + w + "\")");
+  }
+  return cs;
+}
+}  // namespace
+
 void add_calibrate(CLI::App& app) {
-  auto* sub =
-      app.add_subcommand("calibrate", "Fit the MMS-like body to the paper's Table 1 (Ceres)");
-  auto out = std::make_shared<std::string>();
-  sub->add_option("--out", *out, "Write the calibrated spacecraft description here");
-  sub->callback([out] {
-    const CalibrationResult r = calibrate_default_body();
-    std::printf("ceres: %s\n", r.ceres_summary.c_str());
-    std::printf("  f_b   phi1 paper  phi1 model   phi2 paper  phi2 model  (deg)\n");
-    const auto& t = paper_table1();
-    for (size_t i = 0; i < t.size(); ++i)
-      std::printf("  %.2f  %9.3f  %10.5f  %10.3f  %10.5f\n", t[i].f, t[i].phi1_deg,
-                  r.model_phi_deg[i][0], t[i].phi2_deg, r.model_phi_deg[i][1]);
-    std::printf("max |model - paper| = %.5f deg, rms %.5f deg\n", r.max_abs_residual_deg,
-                r.rms_residual_deg);
-    const Vector3d& c = r.sc.dry_cm_m;
-    std::printf("dry CM [%.6f, %.6f, %.6f] m (%.2f mm off Z)\n", c.x(), c.y(), c.z(),
-                1e3 * std::hypot(c.x(), c.y()));
-    if (!out->empty()) {
-      std::ofstream f(*out);
-      f << spacecraft_to_json_text(r.sc);
-      if (!f) throw InputError(*out + ": cannot write");
-      std::printf("wrote %s\n", out->c_str());
+  auto* sub = app.add_subcommand(
+      "calibrate",
+      "Fit the MMS-like body to the paper's Table 1 and published constraints (Ceres)");
+  auto a = std::make_shared<CalibrateArgs>();
+  sub->add_option("--out", a->out,
+                  "Write the calibrated spacecraft description here (default: none)");
+  sub->add_option("--without", a->without,
+                  "Leave constraints out of the fit, to see what they cost Table 1: severed "
+                  "(tilt and CM), body (body CM, coning, Eq. 16), plain (iterations) "
+                  "(default: none left out)");
+  sub->add_flag("--progress", a->progress, "Print Ceres' iterations (default: off)");
+  sub->add_flag("--check", a->check,
+                "Do not fit: evaluate the published constraints on --spacecraft (default: off)");
+  sub->add_option("--spacecraft", a->spacecraft,
+                  "With --check: spacecraft description (default: built-in MMS-like)");
+  sub->callback([a] {
+    if (a->check) {
+      const Spacecraft sc =
+          a->spacecraft.empty() ? default_spacecraft() : load_spacecraft(a->spacecraft);
+      std::printf("%s", constraint_report_text(evaluate_constraints(sc)).c_str());
+      return;
+    }
+    const CalibrationResult r = calibrate_default_body(settings(*a));
+    std::printf("%s", calibration_report_text(r).c_str());
+    if (!a->out.empty()) {
+      io::write_file_atomic(a->out, spacecraft_to_json_text(r.sc));
+      std::printf("wrote %s\n", a->out.c_str());
     }
   });
 }

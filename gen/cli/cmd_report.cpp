@@ -1,5 +1,6 @@
 // boomtab report: the short report `make demo` prints — the calibrated
-// body against the paper's Table 1, the three outer solvers, the paper's
+// body against the paper's Table 1 and its other published constraints,
+// the three outer solvers, the paper's
 // break-location uncertainties, and the tables in tables/ as the C library
 // sees them.
 #include <cmath>
@@ -11,7 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/data_dir.hpp"
 #include "tables/table_file.hpp"
-#include "calibrate/calibrate.hpp"
+#include "calibrate/constraints.hpp"
 #include "model/sweep.hpp"
 
 namespace boomtab::cli {
@@ -19,18 +20,23 @@ namespace boomtab::cli {
 namespace {
 
 void table1_section(const Spacecraft& sc) {
-  const auto phi = table1_model(sc);
+  const ConstraintReport r = evaluate_constraints(sc);
+  const auto& phi = r.table1_phi_deg;
   const auto& t = paper_table1();
   std::printf("Table 1 (boom 1 severed, fill 0.3): paper vs model, deg\n");
   std::printf("   f_b   phi1 paper   phi1 model   phi2 paper   phi2 model\n");
-  double worst = 0;
-  for (size_t i = 0; i < t.size(); ++i) {
+  for (size_t i = 0; i < t.size(); ++i)
     std::printf("  %.2f   %10.3f   %10.4f   %10.3f   %10.4f\n", t[i].f, t[i].phi1_deg, phi[i][0],
                 t[i].phi2_deg, phi[i][1]);
-    worst = std::max(
-        {worst, std::fabs(phi[i][0] - t[i].phi1_deg), std::fabs(phi[i][1] - t[i].phi2_deg)});
-  }
-  std::printf("  worst |model - paper| = %.5f deg (target 0.002)\n\n", worst);
+  std::printf("  worst |model - paper| = %.5f deg (target 0.002)\n", r.table1_max_abs_deg);
+  int met = 0;
+  for (const ConstraintCheck& c : r.checks) met += c.met();
+  std::printf("  the paper's published constraints: %d of %zu met (boomtab calibrate --check)\n",
+              met, r.checks.size());
+  for (const ConstraintCheck& c : r.checks)
+    if (c.name.find("severed") != std::string::npos && c.unit == "deg")
+      std::printf("  %s: %.3f deg at %s (paper: < 2)\n", c.name.c_str(), c.value, c.where.c_str());
+  std::printf("\n");
 }
 
 void solver_section(const Spacecraft& sc) {

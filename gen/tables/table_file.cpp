@@ -2,8 +2,10 @@
 
 #include "tables/build_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -26,8 +28,27 @@ void load_table_file(const std::string& cmd, const std::string& path,
 }
 
 std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  const std::string prefix = name + "-f", suffix = ".btab";
+  std::vector<std::pair<double, std::string>> found;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    if (f.size() <= prefix.size() + suffix.size() || f.compare(0, prefix.size(), prefix) != 0 ||
+        f.compare(f.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string num = f.substr(prefix.size(), f.size() - prefix.size() - suffix.size());
+    char* end_num = nullptr;
+    const double fuel = std::strtod(num.c_str(), &end_num);
+    // Exactly the name table_stem gives that fuel ("-f0.30", not "-f.3" or "-f0.3x").
+    if (end_num == num.c_str() || *end_num || !(fuel >= 0 && fuel <= 1) ||
+        table_stem(name, fuel) + suffix != f)
+      continue;
+    found.emplace_back(fuel, (fs::path(dir) / f).string());
+  }
+  std::sort(found.begin(), found.end());
   std::vector<std::string> v;
-  for (int k = 1; k <= 10; k++) v.push_back(dir + "/" + table_stem(name, k / 10.0) + ".btab");
+  for (const auto& p : found) v.push_back(p.second);
   return v;
 }
 

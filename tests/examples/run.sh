@@ -75,11 +75,13 @@ refuse() { # description expected-file-in-message args...
   else bad "$what: message does not name $name: $(cat "$tmp/err")"; fi
 }
 H=$(val spacecraft_hash "$tmp/p.csv")
-refuse "expected hash differs" tables/mms-like-f0.10.btab \
+first=$(ls tables/mms-like-f*.btab | sort | head -1)   # the lowest fuel: checked first
+refuse "expected hash differs" "$first" \
   --fuel 0.35 --booms 1,1,1,1 --spacecraft-hash 0x1234 --tables tables/
 "$UPLINK" --fuel 0.35 --booms 1,1,1,1 --spacecraft-hash "$H" --out "$tmp/p.csv" --tables tables/ >/dev/null \
   && ok "expected hash $H accepted" || bad "expected hash $H refused"
-refuse "fuel outside range" "outside" --fuel 0.05 --booms 1,1,1,1 --tables tables/
+refuse "fuel outside range" "outside" --fuel 0.05 --booms 1,1,1,1 \
+  --tables tables/mms-like-f0.20.btab tables/mms-like-f0.30.btab tables/mms-like-f0.40.btab
 
 # A table of another spacecraft: one heavier dry mass, generated here.
 jq '.body.dry_mass_kg += 10' tables/mms-like.json > "$tmp/other.json"

@@ -1,8 +1,9 @@
 // Fuel interpolation (lib/fuel.c) against the full model: the shipped tables
-// tables/mms-like-f*.btab (fuel 0.1 .. 1.0, step 0.1) are loaded through
-// the C library and bt_eval_fuel is compared to solve() at the fuel states
-// halfway between them (0.15, 0.25, ..., 0.95), intact and with one boom
-// shortened.  The error is split into the tables' own error (bt_eval at the
+// tables/mms-like-f*.btab (all of them, found by tables/table_file's
+// fuel_table_paths; fuel 0.0 .. 1.0, step 0.1) are loaded through the C
+// library and bt_eval_fuel is compared to solve() at the fuel states halfway
+// between neighbouring tables (0.05, 0.15, ..., 0.95), intact and with one
+// boom shortened.  The error is split into the tables' own error (bt_eval at the
 // table fuels against solve()) and what interpolation adds; linear
 // interpolation between the two bracketing tables is measured alongside to
 // show why the library uses the cubic stencil.
@@ -11,11 +12,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "boomtab.h"
 #include "model/solver.hpp"
+#include "tables/table_file.hpp"
 
 #include "bt_test.h"
 
@@ -37,28 +40,29 @@ struct Tables {
 
 static Tables* g_tables = nullptr;
 
+// Loads every shipped table, sorted by fuel into T.t; T.ptr holds them in
+// a shuffled order: bt_eval_fuel must not depend on the tables being sorted.
 static bool load_all(Tables& T) {
-  for (int i = 1; i <= 10; i++) {
-    char path[64];
-    std::snprintf(path, sizeof path, "tables/mms-like-f%.2f.btab", 0.1 * i);
+  const std::vector<std::string> paths = fuel_table_paths("tables", "mms-like");
+  if (paths.size() < 4) {
+    std::fprintf(stderr, "only %zu tables in tables/ (run `make tables`)\n", paths.size());
+    return false;
+  }
+  for (const std::string& path : paths) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      std::fprintf(stderr, "cannot open %s\n", path);
-      return false;
-    }
     T.bytes.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   T.t.resize(T.bytes.size());
   for (size_t i = 0; i < T.bytes.size(); i++) {
     const int rc = bt_table_load(&T.t[i], T.bytes[i].data(), T.bytes[i].size());
     if (rc != BT_OK) {
-      std::fprintf(stderr, "table %zu: %s\n", i, bt_strerror(rc));
+      std::fprintf(stderr, "%s: %s\n", paths[i].c_str(), bt_strerror(rc));
       return false;
     }
   }
-  // Shuffled order: bt_eval_fuel must not depend on the tables being sorted.
-  const int order[10] = {3, 7, 0, 9, 5, 1, 8, 2, 6, 4};
-  for (int i : order) T.ptr.push_back(&T.t[i]);
+  for (bt_table& t : T.t) T.ptr.push_back(&t);
+  std::mt19937 rng(7);
+  std::shuffle(T.ptr.begin(), T.ptr.end(), rng);
   return true;
 }
 
@@ -141,8 +145,7 @@ static bt_state lib_state(const Case& c) {
 
 // Linear interpolation between the two bracketing tables, done here from
 // bt_eval, only for the comparison.
-static bt_eval_result linear(const Tables& T, double fuel, const bt_state& s) {
-  int lo = int(std::floor(fuel * 10 + 1e-9)) - 1;
+static bt_eval_result linear(const Tables& T, size_t lo, double fuel, const bt_state& s) {
   const double w =
       (fuel - T.t[lo].fuel_fraction) / (T.t[lo + 1].fuel_fraction - T.t[lo].fuel_fraction);
   bt_eval_result a, b, r;
@@ -181,8 +184,8 @@ static void fuel_interpolation_error(void** state) {
       own[i][k] = compare(r, solve(sc, model_state(sc, T.t[i].fuel_fraction, cs[k])));
       upd(tab, own[i][k]);
     }
-  for (int q = 1; q <= 9; q++) {
-    const double fuel = 0.1 * q + 0.05;
+  for (size_t q = 1; q < T.t.size(); q++) {
+    const double fuel = 0.5 * (T.t[q - 1].fuel_fraction + T.t[q].fuel_fraction);
     for (size_t k = 0; k < cs.size(); k++) {
       bt_state s = lib_state(cs[k]);
       bt_eval_result r;
@@ -190,7 +193,7 @@ static void fuel_interpolation_error(void** state) {
       const MassProps mp = solve(sc, model_state(sc, fuel, cs[k]));
       const Err e = compare(r, mp);
       upd(cub, e);
-      upd(lin, compare(linear(T, fuel, s), mp));
+      upd(lin, compare(linear(T, q - 1, fuel, s), mp));
       // Interpolation's own share: the error beyond the worse of the two
       // bracketing tables' own errors for this state.
       const Err& a = own[q - 1][k];
@@ -208,8 +211,9 @@ static void fuel_interpolation_error(void** state) {
       assert_near(r.phi1_deg, phi1_ref, 0.01);
     }
   }
-  std::printf("fuel interpolation, %zu states x 9 fuels (0.15..0.95), max over the grid:\n",
-              cs.size());
+  std::printf("fuel interpolation, %zu states x %zu fuels (%.2f..%.2f), max over the grid:\n",
+              cs.size(), T.t.size() - 1, 0.5 * (T.t[0].fuel_fraction + T.t[1].fuel_fraction),
+              0.5 * (T.t[T.t.size() - 2].fuel_fraction + T.t.back().fuel_fraction));
   std::printf("  %-34s %12s %12s %12s\n", "", "MPA deg", "CM m", "J rel");
   std::printf("  %-34s %12.3e %12.3e %12.3e\n", "tables alone (at table fuels)", tab.mpa_deg,
               tab.cm_m, tab.j_rel);
@@ -222,8 +226,9 @@ static void fuel_interpolation_error(void** state) {
   if (worst)
     std::printf("  largest added MPA error at fuel %.2f, boom %d f %.2f mode %d\n", worst_fuel,
                 worst->boom + 1, worst->f, worst->mode);
-  std::printf("  table budget (f0.10): tilt %.3e deg, cm %.3e m, inertia %.3e rel\n",
-              T.t[0].budget.tilt_deg, T.t[0].budget.cm_m, T.t[0].budget.inertia_rel);
+  std::printf("  table budget (f%.2f): tilt %.3e deg, cm %.3e m, inertia %.3e rel\n",
+              T.t[0].fuel_fraction, T.t[0].budget.tilt_deg, T.t[0].budget.cm_m,
+              T.t[0].budget.inertia_rel);
   assert_true(excess.mpa_deg <= kInterpMpaDeg);
   assert_true(excess.cm_m <= kInterpCmM);
   assert_true(excess.j_rel <= kInterpJRel);
@@ -234,15 +239,17 @@ static void fuel_interpolation_error(void** state) {
 static void on_table_and_range(void** state) {
   (void)state;
   const Tables& T = *g_tables;
+  const unsigned n = unsigned(T.ptr.size());
+  const double lo = T.t.front().fuel_fraction, hi = T.t.back().fuel_fraction;
   bt_state s = lib_state({1, 0.5, 0});
   bt_eval_result a, b;
   assert_int_equal(bt_eval(&T.t[4], &s, &a), BT_OK);
-  assert_int_equal(bt_eval_fuel(T.ptr.data(), 10, T.t[4].fuel_fraction, &s, &b), BT_OK);
+  assert_int_equal(bt_eval_fuel(T.ptr.data(), n, T.t[4].fuel_fraction, &s, &b), BT_OK);
   for (int i = 0; i < 3; i++) assert_near(b.mpa[i], a.mpa[i], 0.0);
-  assert_int_equal(bt_eval_fuel(T.ptr.data(), 10, T.t[0].fuel_fraction, &s, &b), BT_OK);
-  assert_int_equal(bt_eval_fuel(T.ptr.data(), 10, T.t[9].fuel_fraction, &s, &b), BT_OK);
-  assert_int_equal(bt_eval_fuel(T.ptr.data(), 10, 0.05, &s, &b), BT_E_FUEL_RANGE);
-  assert_int_equal(bt_eval_fuel(T.ptr.data(), 10, 1.0000001, &s, &b), BT_E_FUEL_RANGE);
+  assert_int_equal(bt_eval_fuel(T.ptr.data(), n, lo, &s, &b), BT_OK);
+  assert_int_equal(bt_eval_fuel(T.ptr.data(), n, hi, &s, &b), BT_OK);
+  assert_int_equal(bt_eval_fuel(T.ptr.data(), n, lo - 1e-7, &s, &b), BT_E_FUEL_RANGE);
+  assert_int_equal(bt_eval_fuel(T.ptr.data(), n, hi + 1e-7, &s, &b), BT_E_FUEL_RANGE);
 }
 
 int main(void) {

@@ -1,6 +1,6 @@
 // The spacecraft description reader: every validation rule of the formats
-// README gives a clear error naming the source and JSON path; the shipped
-// default is what `boomtab calibrate` reproduces from Table 1.
+// README gives a clear error naming the source and JSON path; the built-in
+// default is the shipped file (its calibration: test_calibration.cpp).
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -8,7 +8,6 @@
 #include <sstream>
 #include <string>
 
-#include "calibrate/calibrate.hpp"
 #include "model/spacecraft.hpp"
 
 #include "bt_test.h"
@@ -142,34 +141,11 @@ static void test_round_trip(void**) {
   assert_int_equal(spacecraft_hash(a), spacecraft_hash(b));
 }
 
-// `boomtab calibrate` reproduces the shipped body from the Table-1 targets.
-static void test_calibration_reproduces_default(void**) {
-  const CalibrationResult r = calibrate_default_body();
-  const Spacecraft d = default_spacecraft();
-  // The fit has a nearly flat direction (Table 1 barely constrains it), so
-  // the parameters reproduce to engineering precision and the Table-1
-  // angles, which are what the fit is for, to 1e-4 deg.
-  print_message("recalibrated vs shipped: CM %.2e m, inertia %.2e kg m^2, mass %.2e kg\n",
-                (r.sc.dry_cm_m - d.dry_cm_m).norm(),
-                (r.sc.dry_inertia - d.dry_inertia).cwiseAbs().maxCoeff(),
-                std::fabs(r.sc.dry_mass_kg - d.dry_mass_kg));
-  assert_near((r.sc.dry_cm_m - d.dry_cm_m).norm(), 0.0, 1e-4);
-  assert_near((r.sc.dry_inertia - d.dry_inertia).cwiseAbs().maxCoeff(), 0.0, 1.0);
-  assert_near(r.sc.dry_mass_kg, d.dry_mass_kg, 0.1);
-  const auto shipped = table1_model(d);
-  for (size_t i = 0; i < shipped.size(); ++i)
-    for (int c = 0; c < 2; ++c) assert_near(r.model_phi_deg[i][c], shipped[i][c], 1e-4);
-  assert_true(r.max_abs_residual_deg <= 0.002);
-  const double off = std::hypot(d.dry_cm_m.x(), d.dry_cm_m.y());
-  assert_true(off >= 0.004 && off <= 0.008);  // the paper's 4-8 mm
-}
-
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_default_parses),
       cmocka_unit_test(test_every_rule),
       cmocka_unit_test(test_round_trip),
-      cmocka_unit_test(test_calibration_reproduces_default),
   };
   return cmocka_run_group_tests_name("spacecraft", tests, NULL, NULL);
 }
