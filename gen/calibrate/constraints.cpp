@@ -34,6 +34,8 @@ std::vector<double> fuel_grid(int n) {
 SeveredWorst severed_worst(const Spacecraft& sc, BoomMode mode, const std::vector<double>& fuels) {
   SeveredWorst w;
   w.tilt_deg = w.cm_m = -1;
+  w.boom_tilt_deg.assign(sc.booms.size(), -1);
+  w.boom_tilt_fuel.assign(sc.booms.size(), 0);
   for (double fuel : fuels) {
     const Vector3d intact = solve(sc, intact_state(sc, fuel), tight()).mpa;
     for (size_t k = 0; k < sc.booms.size(); ++k) {
@@ -43,6 +45,7 @@ SeveredWorst severed_worst(const Spacecraft& sc, BoomMode mode, const std::vecto
       const double tilt = angle_between(mp.mpa, intact) * kDeg;
       const double cm = std::hypot(mp.cm.x(), mp.cm.y());
       if (tilt > w.tilt_deg) w.tilt_deg = tilt, w.tilt_boom = int(k), w.tilt_fuel = fuel;
+      if (tilt > w.boom_tilt_deg[k]) w.boom_tilt_deg[k] = tilt, w.boom_tilt_fuel[k] = fuel;
       if (cm > w.cm_m) w.cm_m = cm, w.cm_boom = int(k), w.cm_fuel = fuel;
     }
   }
@@ -90,6 +93,13 @@ std::vector<double> body_tilt_margins(const Spacecraft& sc, double fuel) {
   return out;
 }
 
+double boom_spin_moment(const Spacecraft& sc, int boom) {
+  const Boom& b = sc.booms.at(boom);
+  const BoomMass m = b.parts.kept(b.parts.length());
+  const double R = std::hypot(b.attachment_m.x(), b.attachment_m.y());
+  return m.jt + m.mass * (R + m.cm) * (R + m.cm);
+}
+
 double outer_contraction(const Spacecraft& sc, const State& st) {
   const Eigen::Matrix2d G = outer_map_jacobian(sc, st, solve(sc, st, tight()));
   return G.eigenvalues().cwiseAbs().maxCoeff();
@@ -118,7 +128,8 @@ void add_table1(const Spacecraft& sc, ConstraintReport& r) {
 
 void add_severed(const Spacecraft& sc, BoomMode mode, const std::vector<double>& fuels,
                  ConstraintReport& r) {
-  const SeveredWorst w = severed_worst(sc, mode, fuels);
+  r.lost.push_back(severed_worst(sc, mode, fuels));
+  const SeveredWorst& w = r.lost.back();
   const std::string m = mode == BoomMode::Severed ? "severed" : "undeployed";
   r.checks.push_back({"one boom " + m + " (f = 0): change of MPA direction, max",
                       "boom " + std::to_string(w.tilt_boom + 1) + fmt(", fuel %.2f", w.tilt_fuel),
@@ -139,6 +150,12 @@ void add_body(const Spacecraft& sc, const std::vector<double>& fuels, Constraint
                       paper::kBodyCmOffsetMinM, paper::kBodyCmOffsetMaxM});
   r.checks.push_back({"central body CM from Z, max over fuel", fmt("fuel %.2f", fhi), "m", hi,
                       paper::kBodyCmOffsetMinM, paper::kBodyCmOffsetMaxM});
+  r.coning_min_deg = kInf, r.coning_max_deg = -kInf;
+  for (double f : fuels) {
+    const double c = intact_coning_deg(sc, f);
+    if (c < r.coning_min_deg) r.coning_min_deg = c, r.coning_min_fuel = f;
+    if (c > r.coning_max_deg) r.coning_max_deg = c, r.coning_max_fuel = f;
+  }
   r.checks.push_back({"intact coning", fmt("fuel %.2f", kTable1Fuel), "deg",
                       intact_coning_deg(sc, kTable1Fuel), paper::kConingMinDeg,
                       paper::kConingMaxDeg});
@@ -165,6 +182,7 @@ ConstraintReport evaluate_constraints(const Spacecraft& sc, int fuels_n) {
   add_severed(sc, BoomMode::Undeployed, fuels, r);
   add_body(sc, fuels, r);
   add_plain(sc, r);
+  r.boom_moment_kgm2 = boom_spin_moment(sc, 0);
   r.margin_fuels = {0.0, kTable1Fuel, 1.0};
   for (double f : r.margin_fuels) r.margins.push_back(body_tilt_margins(sc, f));
   return r;
@@ -197,7 +215,18 @@ std::string constraint_report_text(const ConstraintReport& r) {
   for (int n : r.plain_iterations) os << " " << n;
   os << "\n  their outer-map contraction rho:";
   for (double x : r.plain_rho) os << fmt(" %.4f", x);
-  os << "\n" << (r.all_met() ? "all constraints met\n" : "NOT ALL CONSTRAINTS MET\n");
+  os << "\n";
+  for (size_t i = 0; i < r.lost.size(); ++i) {
+    os << (i ? "  undeployed" : "  severed   ") << ", max change of MPA direction per boom:";
+    for (size_t k = 0; k < r.lost[i].boom_tilt_deg.size(); ++k)
+      os << fmt("  %.3f deg", r.lost[i].boom_tilt_deg[k])
+         << fmt(" (fuel %.2f)", r.lost[i].boom_tilt_fuel[k]);
+    os << "\n";
+  }
+  os << fmt("  intact coning over fuel (not held): min %.4f deg", r.coning_min_deg)
+     << fmt(" (fuel %.2f), max %.4f deg", r.coning_min_fuel, r.coning_max_deg)
+     << fmt(" (fuel %.2f)\n", r.coning_max_fuel);
+  os << (r.all_met() ? "all constraints met\n" : "NOT ALL CONSTRAINTS MET\n");
   os << "\nWhy (not constraints): body tilt margin Jzz - J_kk about each boom's axis, kg m^2\n";
   for (size_t i = 0; i < r.margins.size(); ++i) {
     os << fmt("  fuel %.2f:", r.margin_fuels[i]);
@@ -205,6 +234,13 @@ std::string constraint_report_text(const ConstraintReport& r) {
       os << fmt("  boom %.0f %.1f", k + 1.0, r.margins[i][k]);
     os << "\n";
   }
+  const double jb = r.boom_moment_kgm2;
+  os << fmt("  one intact boom's moment about the spin axis J_b = %.0f kg m^2\n", jb);
+  if (r.margins.size() > 1 && r.margins[1].size() > 2)
+    os << fmt(
+        "  plain iteration, mode towards boom 3's axis: 2 J_b / (2 J_b + margin) = %.3f"
+        " at fuel %.2f\n",
+        2 * jb / (2 * jb + r.margins[1][2]), r.margin_fuels[1]);
   return os.str();
 }
 

@@ -31,6 +31,7 @@ struct SeveredWorst {
   double cm_m = 0;  // max distance of the spacecraft CM from Z
   int cm_boom = 0;
   double cm_fuel = 0;
+  std::vector<double> boom_tilt_deg, boom_tilt_fuel;  // per boom: its max over fuel, and where
 };
 
 // The fuels every "any fuel in [0, 1]" constraint is checked at:
@@ -57,6 +58,12 @@ std::vector<std::array<double, 2>> table1_model(const Spacecraft& sc);
 // the horizontal axis through boom k's attachment.  A severed boom tilts
 // the MPA by about (boom products) / margin.  Per boom, kg m^2.
 std::vector<double> body_tilt_margins(const Spacecraft& sc, double fuel);
+// One intact boom's moment about the spin axis through the OCS origin,
+// J_t + m (R + d)^2 (R: the attachment's distance from Z, d: the boom CM).
+// The booms turn with the spin axis, so their moment only slows the plain
+// iteration: its mode towards boom k's axis contracts by about
+// (moment of the intact booms on the other axis) / (that + margin_k).
+double boom_spin_moment(const Spacecraft& sc, int boom);
 // The plain iteration's contraction: largest |eigenvalue| of the outer
 // map's Jacobian at the solution (steps ~ log(tol / e0) / log(rho)).
 double outer_contraction(const Spacecraft& sc, const State& st);
@@ -64,8 +71,12 @@ double outer_contraction(const Spacecraft& sc, const State& st);
 struct ConstraintReport {
   std::vector<std::array<double, 2>> table1_phi_deg;  // per Table-1 row
   double table1_max_abs_deg = 0, table1_rms_deg = 0;
-  std::vector<int> plain_iterations;         // per severed Table-1 row
-  std::vector<double> plain_rho;             // outer_contraction, per severed Table-1 row
+  std::vector<SeveredWorst> lost;     // one boom lost: severed, then undeployed
+  std::vector<int> plain_iterations;  // per severed Table-1 row
+  std::vector<double> plain_rho;      // outer_contraction, per severed Table-1 row
+  // Intact coning over the fuel grid (held only at the Table-1 fuel).
+  double coning_min_deg = 0, coning_min_fuel = 0, coning_max_deg = 0, coning_max_fuel = 0;
+  double boom_moment_kgm2 = 0;               // one intact boom's moment about the spin axis
   std::vector<double> margin_fuels;          // fuels of `margins`
   std::vector<std::vector<double>> margins;  // body_tilt_margins at each of margin_fuels
   std::vector<ConstraintCheck> checks;
