@@ -33,6 +33,8 @@ std::vector<std::string> fuel_table_paths(const std::string& dir, const std::str
   std::vector<std::pair<double, std::string>> found;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code fe;
+    if (!it->is_regular_file(fe)) continue;  // a directory or a dangling link is not a table
     const std::string f = it->path().filename().string();
     if (f.size() <= prefix.size() + suffix.size() || f.compare(0, prefix.size(), prefix) != 0 ||
         f.compare(f.size() - suffix.size(), suffix.size(), suffix) != 0)

@@ -17,8 +17,8 @@ void load_table_file(const std::string& cmd, const std::string& path,
 // The tables of spacecraft `name` in `dir`: every file named exactly as
 // tables/build_table's table_stem names a table of that spacecraft at some
 // fuel (`<name>-fF.FF.btab`, F.FF in [0, 1]), whatever fuels they are,
-// sorted by fuel.  Only files that exist; none (or no directory) gives an
-// empty list.  The contents are not read (load_table_file checks them).
+// sorted by fuel.  Only regular files (or links to them); none (or no
+// directory) gives an empty list.  The contents are not read (load_table_file checks them).
 std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name);
 
 }  // namespace boomtab

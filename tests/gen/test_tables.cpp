@@ -2,6 +2,8 @@
 // byte, and the C library's evaluation of them agrees with the full model
 // within the error budget at break locations between the knots.
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -9,6 +11,7 @@
 
 #include "boomtab.h"
 #include "tables/build_table.hpp"
+#include "tables/table_file.hpp"
 #include "tables/table_write.hpp"
 
 #include "bt_test.h"
@@ -152,6 +155,33 @@ static void test_pair_section(void**) {
   assert_true(worst <= 1e-3);
 }
 
+// A spacecraft's tables in a directory: exactly the names table_stem gives,
+// whatever the fuels, sorted by fuel; everything else is left alone.
+static void test_fuel_table_paths(void**) {
+  namespace fs = std::filesystem;
+  char tmpl[] = "/tmp/bt_tables_XXXXXX";
+  assert_non_null(mkdtemp(tmpl));
+  const fs::path dir = tmpl;
+  for (const char* f : {"sc-f0.50.btab", "sc-f0.05.btab", "sc-f1.00.btab", "sc-f0.00.btab",
+                        "other-f0.30.btab", "sc-f0.3.btab", "sc-f1.50.btab", "sc-f0.30.btab.bak",
+                        "sc-fx.btab", "sc-f-0.10.btab", "xsc-f0.40.btab"})
+    std::ofstream(dir / f) << "x";
+  fs::create_directory(dir / "sc-f0.20.btab");  // a directory, not a table
+  const std::vector<std::string> got = fuel_table_paths(dir.string(), "sc");
+  const std::vector<std::string> want = {"sc-f0.00.btab", "sc-f0.05.btab", "sc-f0.50.btab",
+                                         "sc-f1.00.btab"};
+  assert_int_equal(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i)
+    assert_string_equal(got[i].c_str(), (dir / want[i]).string().c_str());
+  assert_int_equal(fuel_table_paths((dir / "missing").string(), "sc").size(), 0);
+  fs::remove_all(dir);
+  // The shipped set: fuel 0.0 to 1.0 in steps of 0.1.
+  const std::vector<std::string> shipped = fuel_table_paths("tables", default_spacecraft().name);
+  assert_int_equal(shipped.size(), 11);
+  assert_string_equal(shipped.front().c_str(), "tables/mms-like-f0.00.btab");
+  assert_string_equal(shipped.back().c_str(), "tables/mms-like-f1.00.btab");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_shipped_table_regenerates_identically),
@@ -159,6 +189,7 @@ int main(void) {
       cmocka_unit_test(test_library_matches_model_between_knots),
       cmocka_unit_test(test_inverse_reproduces_paper_uncertainties),
       cmocka_unit_test(test_pair_section),
+      cmocka_unit_test(test_fuel_table_paths),
   };
   return cmocka_run_group_tests_name("tables", tests, NULL, NULL);
 }

@@ -65,7 +65,7 @@ cd /
 "$tool" report > "$tmp/report.txt" 2>&1 || { cat "$tmp/report.txt"; fail "installed boomtab report (run from /)"; }
 grep -q "Tables in $prefix/share/boomtab" "$tmp/report.txt" || fail "report did not read the installed data: $(grep Tables "$tmp/report.txt")"
 n_listed=$(grep -c "$prefix/share/boomtab/.*\.btab .*fuel" "$tmp/report.txt" || true)
-[ "$n_listed" -ge 10 ] || fail "report listed $n_listed installed tables"
+[ "$n_listed" = "$(ls "$here"/tables/*.btab | wc -l)" ] || fail "report listed $n_listed installed tables"
 ! grep -q STALE "$tmp/report.txt" || fail "installed tables are stale for the built-in spacecraft"
 ok "tool: report from / reads $n_listed tables in PREFIX/share/boomtab"
 mkdir "$tmp/data"
@@ -116,7 +116,9 @@ print(boomtab.__file__, boomtab.LIBRARY_PATH, boomtab.data_dir(), len(t), json.d
 read -r pyfile pylib pydata pyn pympa <<<"$pyout"
 case $pyfile in "$py/boomtab/"*) ;; *) fail "python imported $pyfile, not the installed package";; esac
 [ "$pylib" = "$prefix/lib/libboomtab.so.${version%%.*}" ] || fail "python opened $pylib"
-[ "$pydata" = "$prefix/share/boomtab" ] && [ "$pyn" = 10 ] || fail "python data: $pydata ($pyn tables)"
+n_shipped=$(ls "$here"/tables/*.btab | wc -l)   # every shipped table is installed
+[ "$pydata" = "$prefix/share/boomtab" ] && [ "$pyn" = "$n_shipped" ] ||
+  fail "python data: $pydata ($pyn tables, $n_shipped shipped)"
 /usr/bin/python3 -c 'import json, sys; a = json.loads(sys.argv[1]); b = json.loads(sys.argv[2])["mpa"]
 sys.exit(0 if a == b else "mpa %s != %s" % (a, b))' "$pympa" "$ref" || fail "python eval differs from the tool"
 ok "python: package, library and data from the prefix; eval equals the tool's"
