@@ -88,8 +88,10 @@ USES_tables    := model io
 USES_locate    := tables model io
 USES_diagnose  := model io
 USES_cli       := locate diagnose calibrate tables model io
-# Layers that may include the C library's header (they read or write table bytes).
+# Layers that may include the C library's header (they read or write table bytes),
+# and those that may include its table layout, lib/bt_format.h (they write the bytes).
 USES_LIBRARY   := tables locate cli
+USES_FORMAT    := tables
 # Eigen with LAPACKE only where larger dense problems are solved (fit
 # Jacobians, covariance); fixed 3x3 work stays on Eigen's own kernels.
 FLAGS_calibrate := -DEIGEN_USE_LAPACKE
@@ -99,14 +101,16 @@ FLAGS_diagnose  := -DEIGEN_USE_LAPACKE
 FLAGS_model     := -I$(BUILD)/gen
 
 # $(call gen_layer,L): L's include view $(BUILD)/inc/L (a link to each layer
-# it may see, and to boomtab.h if it may use the library), its objects and
+# it may see, to boomtab.h if it may use the library and to bt_format.h if it
+# may write table bytes), its objects and
 # its archive $(BUILD)/gen/libbt_L.a.  The view is rewritten only when the
 # layer's uses change, and objects wait for it without depending on it.
 define gen_layer
 $(1)_SRC  := $$(wildcard gen/$(1)/*.cpp)
 $(1)_OBJ  := $$($(1)_SRC:%.cpp=$(BUILD)/%.o)
 $(1)_A    := $(BUILD)/gen/libbt_$(1).a
-$(1)_VIEW := $(1) $$(USES_$(1)) $$(if $$(filter $(1),$$(USES_LIBRARY)),boomtab.h)
+$(1)_VIEW := $(1) $$(USES_$(1)) $$(if $$(filter $(1),$$(USES_LIBRARY)),boomtab.h) \
+             $$(if $$(filter $(1),$$(USES_FORMAT)),bt_format.h)
 $(BUILD)/inc/$(1)/.view: FORCE
 	@bash mk/layer-view.sh $$(@D) $(CURDIR) $$($(1)_VIEW)
 $(BUILD)/gen/$(1)/%.o: gen/$(1)/%.cpp | $(BUILD)/inc/$(1)/.view

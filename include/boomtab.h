@@ -1,31 +1,34 @@
 /* boomtab.h — the boomtab C99 table library: the whole API and its manual.
  *
- * A boomtab table (format: tables/FORMAT.md) holds, for one spacecraft at one
- * fuel fill fraction, the mass properties of the spacecraft as functions of
- * where a radial wire boom broke (or stopped deploying).  This library
- *
- *   - validates a table in a caller-owned buffer and keeps a view of it
- *     (bt_table_load; zero-copy: the buffer must outlive the view),
- *   - evaluates CM, inertia tensor, principal moments, major principal axis
- *     (MPA) and tilt angles for a boom state (bt_eval),
- *   - inverts the net MPA change PHI of one boom into the break location and
- *     its uncertainty (bt_invert, Eq. 35 of the paper), and
- *   - computes PHI from MPA directions before and after (bt_phi_from_mpa).
+ * A boomtab table (tables/FORMAT.md) holds the mass properties of one
+ * spacecraft at one fuel fill fraction as functions of where a radial wire
+ * boom broke or stopped deploying.  The library validates tables
+ * (bt_table_load), evaluates mass properties for a boom state (bt_eval, and
+ * between fuel states bt_eval_fuel), inverts one boom's MPA change into the
+ * break location (bt_invert) and tells which boom broke, where and how sure
+ * from the MPAs before and after (bt_locate).  Derivations, accuracy and
+ * measured figures: docs/api.md.
  *
  * Rules every function keeps (a flight-code contract):
- *   - C99, libc + libm only; no heap (malloc & co. are never referenced),
- *     no global mutable state, no recursion, no abort.
- *   - Every loop is bounded by a constant or by a count validated at load.
- *   - Every function is re-entrant and thread-safe: it touches only its
- *     arguments.  A loaded bt_table is read-only and may be shared by any
- *     number of threads.
- *   - Outputs are written only on BT_OK unless a function says otherwise.
- *   - Stack bounds quoted below are from gcc -fstack-usage on x86-64 (-O2);
- *     they are per call including callees, rounded up.
+ *   - C99, libc and libm only; no heap, no global mutable state, no
+ *     recursion, no abort.  Every loop is bounded by a constant or by a
+ *     count the loader validated; each function below states its bound.
+ *   - Re-entrant and thread-safe: a function touches only its arguments.  A
+ *     loaded bt_table is read-only and may be shared by any number of threads.
+ *   - Outputs are written only on BT_OK unless the function says otherwise.
+ *   - Stack figures are the deepest static path inside the library (gcc
+ *     -fstack-usage, -O2) on x86-64 / Cortex-M4; libm comes on top.
  *
- * Indices: booms are 0-based here (the command line is 1-based).
- * Units: SI (m, kg, kg m^2, rad) unless a name says _deg.
- * Frame: the Observatory Coordinate System (OCS), nominal spin axis +Z.
+ * Conventions:
+ *   - Booms are 0-based (the command line is 1-based).  Every index and
+ *     count is uint32_t; a mode is a uint32_t holding an enum bt_mode value,
+ *     a quantity one holding an enum bt_quantity value.
+ *   - Units: SI (m, kg, kg m^2, rad) unless a name says _deg.
+ *   - Frame: the Observatory Coordinate System (OCS), nominal spin axis +Z.
+ *   - Noise: every sigma is a 1-sigma named for its quantity.  mpa_sigma_rad
+ *     is the MPA's 1-sigma per transverse axis of one observation (the
+ *     project's convention everywhere); phi_sigma_rad is the 1-sigma of PHI,
+ *     the angle between two MPAs (bt_phi_sigma_from_mpa_sigma converts).
  */
 #ifndef BOOMTAB_H
 #define BOOMTAB_H
@@ -38,30 +41,29 @@ extern "C" {
 #endif
 
 /* ------------------------------------------------------------ version
- * The library's semantic version: the single source of it (mk/install.mk
- * reads these three lines for boomtab.pc).  Independent of the table
- * format version BT_FORMAT_MAJOR/MINOR below.  Plain integers (no suffix)
- * so they stringify and work in #if. */
+ * The library's semantic version, its single source (mk/install.mk reads
+ * these lines for boomtab.pc).  Independent of the table format version. */
 #define BT_VERSION_MAJOR 0
-#define BT_VERSION_MINOR 1
+#define BT_VERSION_MINOR 2
 #define BT_VERSION_PATCH 0
 #define BT_VERSION_STR2_(a, b, c) #a "." #b "." #c
 #define BT_VERSION_STR_(a, b, c) BT_VERSION_STR2_(a, b, c)
 #define BT_VERSION_STRING BT_VERSION_STR_(BT_VERSION_MAJOR, BT_VERSION_MINOR, BT_VERSION_PATCH)
 
 /* ------------------------------------------------------------ limits */
-
-#define BT_FORMAT_MAJOR 1u      /* loader rejects any other major */
+#define BT_FORMAT_MAJOR 1u      /* the loader rejects any other major */
 #define BT_FORMAT_MINOR 0u      /* newest minor this library knows */
 #define BT_MAX_BOOMS 8u         /* booms per table */
 #define BT_MAX_PAIRS 32u        /* pair grids per table */
 #define BT_MAX_KNOTS 1024u      /* knots per boom */
 #define BT_MAX_PARTS 64u        /* part boundaries per boom */
 #define BT_MAX_GRID 256u        /* nodes per pair-grid axis */
+#define BT_MAX_TABLES 64u       /* tables in one table set (fuel states) */
 #define BT_MAX_LENGTH_M 1.0e6   /* boom length bound, m */
 #define BT_MIN_SPACING_M 1.0e-6 /* smallest knot / grid-node step, m */
 #define BT_NAME_BYTES 64u       /* spacecraft name field, NUL included */
 #define BT_VERSION_BYTES 64u    /* generator version field, NUL included */
+#define BT_NO_INDEX 0xFFFFFFFFu /* "no index" where an index field has none */
 
 /* Tabulated quantities per boom and mode, in stored order. */
 enum bt_quantity {
@@ -73,7 +75,7 @@ enum bt_quantity {
   BT_Q_CMZ, /* spacecraft CM, m */
   BT_Q_JXX,
   BT_Q_JYY,
-  BT_Q_JZZ, /* inertia tensor about CM, kg m^2 */
+  BT_Q_JZZ, /* inertia tensor about the CM, kg m^2 */
   BT_Q_JXY,
   BT_Q_JXZ,
   BT_Q_JYZ, /* tensor elements (= -integral xy dm) */
@@ -83,7 +85,7 @@ enum bt_quantity {
 /* Pair-grid quantities (interaction terms), in stored order. */
 enum bt_pair_quantity {
   BT_PQ_TX = 0,
-  BT_PQ_TY, /* tilt in OCS: mx/mz, my/mz */
+  BT_PQ_TY, /* OCS tilt: m_x/m_z, m_y/m_z */
   BT_PQ_CMX,
   BT_PQ_CMY,
   BT_PQ_CMZ,
@@ -104,65 +106,92 @@ enum bt_mode {
 };
 
 /* ------------------------------------------------------------ status codes
- * 0 is success.  Ranges are reserved so later functions (e.g. bt_locate for
- * boom identification and fuel interpolation) add codes without renumbering:
- *   10..39  table load failures     40..79  input failures
- *   80..99  numerical failures      100..199 reserved for later functions */
-enum bt_status {
-  BT_OK = 0,
+ * Every function that can fail returns an int status: 0 on success, else
+ * one code per failure, the same code whatever the entry point.  Ranges:
+ *     10..39   the table bytes break a rule of tables/FORMAT.md (bt_table_load)
+ *     40..79   the arguments break a rule, or have no answer
+ *     80..99   a numerical method failed
+ *    100..119  the tables given together are not one table set, or the set
+ *              cannot answer for the fuel asked
+ * Unused values in these ranges are free for later codes.
+ * BT_STATUS_LIST(X) calls X(name, value, text) once per code; the enum,
+ * bt_strerror and the tests are generated from it. */
+#define BT_STATUS_LIST(X)                                                                         \
+  X(BT_OK, 0, "success")                                                                          \
+  X(BT_E_TRUNCATED, 10, "table truncated: buffer shorter than its size fields")                   \
+  X(BT_E_BAD_MAGIC, 11, "not a boomtab table (bad magic bytes)")                                  \
+  X(BT_E_VERSION, 12, "unsupported table format major version")                                   \
+  X(BT_E_SIZE_MISMATCH, 13, "table size fields disagree (header, directory, sections or length)") \
+  X(BT_E_CRC, 14, "table CRC-32 mismatch (corrupted contents)")                                   \
+  X(BT_E_COUNT, 15, "table count out of limits (booms, pairs, knots, parts or grid nodes)")       \
+  X(BT_E_RESERVED, 16, "table reserved field or unknown required flag is not zero")               \
+  X(BT_E_STRING, 17, "table text field not NUL-terminated and zero-padded")                       \
+  X(BT_E_NONFINITE, 18, "table holds a NaN or infinite number")                                   \
+  X(BT_E_RANGE, 19,                                                                               \
+    "table value out of range (fuel fraction, mass, length, budget, flag, pair boom or mode, "    \
+    "attachment on the axis)")                                                                    \
+  X(BT_E_KNOTS, 20,                                                                               \
+    "table knots or grid nodes not increasing from 0 to the boom length in steps >= 1 "           \
+    "micrometre, or part ends out of (0, L]")                                                     \
+  X(BT_E_NOT_MONOTONE, 21,                                                                        \
+    "table monotone-flagged curve is not monotone (values or Fritsch-Carlson derivative bound)")  \
+  X(BT_E_PHI_CURVE, 22,                                                                           \
+    "table PHI curve not flagged non-increasing, negative, or not 0 at the boom tip")             \
+  X(BT_E_DUPLICATE_PAIR, 23, "table has two pair grids for the same booms and modes")             \
+  X(BT_E_NULL, 40, "required pointer argument is NULL")                                           \
+  X(BT_E_NOT_LOADED, 41, "table view was not loaded successfully")                                \
+  X(BT_E_INPUT_NONFINITE, 42, "input is NaN or infinite")                                         \
+  X(BT_E_FRACTION, 43, "boom fraction outside [0, 1]")                                            \
+  X(BT_E_BOOM_INDEX, 44, "boom index not in the table")                                           \
+  X(BT_E_BOOM_COUNT, 45, "state boom count differs from the table's")                             \
+  X(BT_E_MODE, 46, "boom mode is neither severed nor undeployed")                                 \
+  X(BT_E_SIGMA, 47,                                                                               \
+    "sigma out of range (must be > 0, or >= 0 for fuel and model sigma, and small enough that "   \
+    "3 sigma and its square are finite)")                                                         \
+  X(BT_E_UNSUPPORTED, 48, "unsupported state: three or more booms shortened")                     \
+  X(BT_E_NO_PAIR_GRID, 49,                                                                        \
+    "unsupported state: two booms shortened and the table has no pair grid for them and "         \
+    "their modes")                                                                                \
+  X(BT_E_NO_SOLUTION, 50, "no solution: PHI outside the boom's curve by more than its 3 sigma")   \
+  X(BT_E_ZERO_VECTOR, 51, "direction vector is zero")                                             \
+  X(BT_E_QUANTITY, 52, "curve quantity is not one of enum bt_quantity")                           \
+  X(BT_E_LOCATION, 53, "break location outside [0, L] of its boom")                               \
+  X(BT_E_DIRECTION, 54, "an MPA has a non-positive z component (tilt undefined)")                 \
+  X(BT_E_PRIOR, 55, "no-break prior outside (0, 1)")                                              \
+  X(BT_E_NO_FIT, 56, "the MPA shift lies outside every boom's curve (no hypothesis fits)")        \
+  X(BT_E_NO_CONVERGENCE, 80, "eigen-solve did not converge within its sweep bound")               \
+  X(BT_E_DEGENERATE, 81, "MPA undefined (degenerate tilt or non-finite tensor)")                  \
+  X(BT_E_SET_COUNT, 100, "table set: no tables, or more than BT_MAX_TABLES")                      \
+  X(BT_E_SET_SPACECRAFT, 101, "table set: tables of different spacecraft (hash differs)")         \
+  X(BT_E_SET_GEOMETRY, 102, "table set: tables differ in boom count, length or attachment")       \
+  X(BT_E_SET_FUEL_DUPLICATE, 103, "table set: two tables at the same fuel fraction")              \
+  X(BT_E_FUEL_RANGE, 104, "fuel outside the tables' fuel range (never extrapolated)")
 
-  BT_E_TRUNCATED = 10,      /* buffer shorter than the table says it is */
-  BT_E_BAD_MAGIC = 11,      /* not a boomtab table (magic bytes) */
-  BT_E_VERSION = 12,        /* unsupported format major version */
-  BT_E_SIZE_MISMATCH = 13,  /* size fields disagree (header, directory,
-                               section sizes, buffer length) */
-  BT_E_CRC = 14,            /* CRC-32 does not match the contents */
-  BT_E_COUNT = 15,          /* a count (booms, pairs, knots, parts, grid
-                               nodes) is outside its limits */
-  BT_E_RESERVED = 16,       /* a reserved field or flag bit is not zero */
-  BT_E_STRING = 17,         /* text field not NUL-terminated / not zero-padded */
-  BT_E_NONFINITE = 18,      /* a stored number is NaN or infinite */
-  BT_E_RANGE = 19,          /* a stored value is outside its range (fuel
-                               fraction, mass, length (0, 1e6 m], budget,
-                               flag value,
-                               pair boom/mode index, attachment on the axis) */
-  BT_E_KNOTS = 20,          /* knots/grid nodes not increasing from 0 to the
-                               boom length in steps >= BT_MIN_SPACING_M, or
-                               part ends not increasing inside (0, L] */
-  BT_E_NOT_MONOTONE = 21,   /* a monotone-flagged curve breaks the rules */
-  BT_E_PHI_CURVE = 22,      /* PHI not flagged non-increasing, negative, or
-                               not exactly 0 at X = L */
-  BT_E_DUPLICATE_PAIR = 23, /* two pair grids for the same booms and modes */
+#define BT_STATUS_ENUM_(name, value, text) name = value,
+enum bt_status { BT_STATUS_LIST(BT_STATUS_ENUM_) };
+#undef BT_STATUS_ENUM_
 
-  BT_E_NULL = 40,            /* a required pointer argument is NULL */
-  BT_E_NOT_LOADED = 41,      /* the bt_table was not loaded successfully */
-  BT_E_INPUT_NONFINITE = 42, /* an input number is NaN or infinite */
-  BT_E_FRACTION = 43,        /* boom fraction < 0 or > 1 */
-  BT_E_BOOM_INDEX = 44,      /* boom index not in the table */
-  BT_E_BOOM_COUNT = 45,      /* state's boom count differs from the table's */
-  BT_E_MODE = 46,            /* mode is not severed/undeployed */
-  BT_E_SIGMA = 47,           /* sigma <= 0, or so large 3 sigma overflows */
-  BT_E_UNSUPPORTED = 48,     /* unsupported state: three or more booms short */
-  BT_E_NO_PAIR_GRID = 49,    /* two booms short, no pair grid for them/modes */
-  BT_E_NO_SOLUTION = 50,     /* PHI outside the curve by more than its 3 sigma */
-  BT_E_ZERO_VECTOR = 51,     /* an input direction is the zero vector */
-
-  BT_E_NO_CONVERGENCE = 80, /* eigen-solve did not converge in its bound */
-  BT_E_DEGENERATE = 81      /* MPA not defined (m_z <= 0 or zero length) */
-};
-
-/* A static, non-empty, distinct text for every code above; for any other
- * value the text "unknown boomtab status".  Never NULL.  Stack: < 64 B. */
+/* bt_strerror — the text of a status code.
+ *
+ * A static, non-empty text for every code of BT_STATUS_LIST, distinct from
+ * every other; "unknown boomtab status" for any other value.  Never NULL.
+ *
+ * Returns: the text.
+ * Bounds: no loop (a switch); stack 8 B / 0 B. */
 const char *bt_strerror(int status);
 
-/* CRC-32 (IEEE 802.3, reflected, as zlib's crc32()): pass crc = 0 to start,
- * feed the previous result to continue.  "123456789" -> 0xCBF43926.
- * Loops: 2 steps per byte (4-bit table).  Stack: < 64 B. */
+/* bt_crc32 — CRC-32 of a buffer (IEEE 802.3, reflected, as zlib's crc32()).
+ *
+ * Pass crc = 0 to start and the previous result to continue; "123456789"
+ * gives 0xCBF43926.  A NULL buf returns crc unchanged.
+ *
+ * Returns: the CRC.
+ * Bounds: 2 table steps per byte; stack 8 B / 4 B. */
 uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len);
 
 /* ------------------------------------------------------------ table view
- * Filled by bt_table_load.  Plain data the caller allocates (2.7 KiB on LP64);
- * fields are documented so tools may read them, but only bt_table_load
+ * Filled by bt_table_load; plain data the caller allocates (2.7 KiB on
+ * LP64).  Fields are documented so tools may read them; only bt_table_load
  * writes them.  Byte offsets are into the caller's buffer `bytes`. */
 
 typedef struct bt_budget { /* achieved fit error, from the generator */
@@ -173,7 +202,7 @@ typedef struct bt_budget { /* achieved fit error, from the generator */
 typedef struct bt_boom_view {
   double length_m;
   double attachment_m[3];
-  double u[3], v[3]; /* tilt frame: unit XY of attachment, Z x u */
+  double u[3], v[3]; /* tilt frame: unit XY of the attachment, Z x u */
   uint32_t n_knots, n_parts;
   uint32_t section_offset, section_bytes;
   uint32_t parts_offset;                      /* n_parts float64: part ends, ascending */
@@ -190,6 +219,13 @@ typedef struct bt_pair_view {
   uint32_t xi_offset, xj_offset; /* float64 nodes */
   uint32_t d_offset;             /* float32 [quantity][a][b][v, di, dj, dij] */
 } bt_pair_view;
+
+/* Which part of a table a load failure lies in (bt_table.fail_section). */
+enum bt_section {
+  BT_SECTION_HEADER = 0, /* the header, the directory, sizes and CRC */
+  BT_SECTION_BOOM = 1,   /* boom section fail_index */
+  BT_SECTION_PAIR = 2    /* pair section fail_index */
+};
 
 typedef struct bt_table {
   const unsigned char *bytes; /* the caller's buffer (not copied) */
@@ -209,49 +245,63 @@ typedef struct bt_table {
   const char *generator_version; /* NUL-terminated, inside `bytes` */
   bt_boom_view boom[BT_MAX_BOOMS];
   bt_pair_view pair[BT_MAX_PAIRS];
-  /* On a load failure: byte offset of the field that broke the rule (or
-   * the buffer length for truncation), and the boom/pair/curve it belongs
-   * to (-1 when not applicable).  For messages only. */
-  uint32_t fail_offset;
-  int32_t fail_section; /* -1 header, 0..7 boom, 100+p pair p */
-  int32_t fail_curve;   /* mode * BT_Q_COUNT + quantity, or -1 */
+  /* Where a load failed (for messages only; BT_NO_INDEX where none). */
+  uint32_t fail_offset;   /* byte offset of the field that broke the rule,
+                             or the buffer length for BT_E_TRUNCATED */
+  uint32_t fail_section;  /* enum bt_section */
+  uint32_t fail_index;    /* which boom or pair section (0-based) */
+  uint32_t fail_mode;     /* the curve's enum bt_mode ... */
+  uint32_t fail_quantity; /* ... and enum bt_quantity */
 } bt_table;
 
 #define BT_TABLE_LOADED 0x42544142u /* "BTAB" */
 
-/* Validates `len` bytes at `buf` against tables/FORMAT.md and fills `t` as a
- * view of them.  `len` must be exactly the table's size.  Checks, in order:
- * length and magic, major version, header and total sizes, CRC-32, every
- * header field, the section directory, then every section (counts, sizes,
- * finite values, knots, monotone rules, PHI rules, pair uniqueness).  The
- * first failure is returned; t->loaded is then 0 and t->fail_* say where.
- * Returns BT_OK, BT_E_NULL or one of the load codes 10..39.
- * Loops: O(total bytes) (one CRC pass, one pass over values).
- * Stack: < 256 B.  Buffer alignment: none needed (reads are byte-wise,
- * little-endian, so big-endian hosts read the same numbers). */
+/* bt_table_load — validate table bytes and make a view of them.
+ *
+ * Checks `len` bytes at `buf` against tables/FORMAT.md in the order of its
+ * sec. 6 (length and magic, major version, sizes, CRC-32, header fields,
+ * directory, then every section: counts, sizes, finite values, knots,
+ * monotone and PHI rules, pair uniqueness) and fills *t as a zero-copy view:
+ * the buffer must stay unchanged for as long as the view is used.  `len`
+ * must be exactly the table's size; no alignment is needed (reads are
+ * byte-wise little-endian, so big-endian hosts read the same numbers).  *t
+ * is written even on failure: loaded = 0 and fail_* say where.
+ *
+ * Returns: BT_OK; BT_E_NULL; the first load failure, 10..39.
+ * Bounds: linear in the table size (one CRC pass, one pass over the
+ * values); stack 176 B / 280 B. */
 int bt_table_load(bt_table *t, const void *buf, size_t len);
 
-/* One tabulated curve at X (clamped to [0, L]): value and d/dX.
- * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
- * BT_E_RANGE (quantity), BT_E_INPUT_NONFINITE.
- * Loops: binary search, <= 32 steps.  Stack: < 192 B. */
-int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity, double x_m, double *y,
-                  double *dy);
+/* bt_curve_eval — one tabulated curve at one location.
+ *
+ * Value and d/dX of quantity `quantity` of boom `boom` in mode `mode` at X =
+ * x_m, clamped to [0, L]; between knots the cubic Hermite interpolant.
+ *
+ * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
+ * BT_E_QUANTITY, BT_E_INPUT_NONFINITE.
+ * Bounds: one binary search (<= 32 steps); stack 176 B / 272 B. */
+int bt_curve_eval(const bt_table *t, uint32_t boom, uint32_t mode, uint32_t quantity, double x_m,
+                  double *y, double *dy);
 
 /* ------------------------------------------------------------ evaluation */
 
 typedef struct bt_boom_state {
   double fraction; /* remaining fraction f in [0, 1]; f < 1 is "shortened" */
-  int mode;        /* enum bt_mode; checked even when f = 1 */
+  uint32_t mode;   /* enum bt_mode; checked even when f = 1 */
 } bt_boom_state;
 
 typedef struct bt_state {
   uint32_t n_booms;  /* must equal the table's boom_count */
-  uint32_t ref_boom; /* reference boom for phi1/phi2 (0-based) */
+  uint32_t ref_boom; /* reference boom for phi1/phi2 */
   bt_boom_state boom[BT_MAX_BOOMS];
 } bt_state;
 
-/* Fills a state with all `n_booms` booms intact, severed mode, ref boom 0. */
+/* bt_state_init — a state with every boom intact.
+ *
+ * Sets n_booms, every one of the BT_MAX_BOOMS entries to fraction 1 in
+ * severed mode, and reference boom 0.  A NULL s does nothing.
+ *
+ * Bounds: BT_MAX_BOOMS steps; stack 8 B / 0 B. */
 void bt_state_init(bt_state *s, uint32_t n_booms);
 
 typedef struct bt_eval_result {
@@ -260,33 +310,36 @@ typedef struct bt_eval_result {
   double principal_moments[3]; /* descending */
   double principal_axes[3][3]; /* column k is the axis of moment k */
   double mpa[3];               /* unit, mpa[2] > 0, from the tilt curves */
-  double phi1_deg, phi2_deg;   /* about the reference boom (README sec. 3) */
+  double phi1_deg, phi2_deg;   /* MPA tilt about the reference boom's u, v */
   uint32_t n_shortened;        /* booms with f < 1 */
 } bt_eval_result;
 
-/* Mass properties for a boom state.
- *  - all booms intact: the intact block;
- *  - one boom k shortened: boom k's curves at X = f L; the MPA is
- *    m ~ tau1 u_k + tau2 v_k + z;
- *  - two booms i < j shortened: q_i(Xi) + q_j(Xj) - q_intact + D_ij(Xi, Xj)
- *    for CM, inertia and the OCS tilt (tx, ty), with D from the pair grid
- *    for (i, j, mode_i, mode_j); none -> BT_E_NO_PAIR_GRID;
- *  - three or more: BT_E_UNSUPPORTED.
- * Principal moments/axes: bounded cyclic Jacobi (bt_eigen_sym3).
- * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_COUNT,
- * BT_E_BOOM_INDEX (ref boom), BT_E_INPUT_NONFINITE, BT_E_FRACTION,
+/* bt_eval — mass properties of a boom state.
+ *
+ * With every boom intact, the table's intact block; with one boom k short,
+ * boom k's curves at X = f L (MPA ~ tau1 u_k + tau2 v_k + z); with two booms
+ * i < j short, q_i(X_i) + q_j(X_j) - q_intact plus the interaction term of
+ * the pair grid for (i, j, mode_i, mode_j), for CM, inertia and OCS tilt.
+ * Principal moments and axes by bt_eigen_sym3.  Three or more booms short
+ * are not tabulated.
+ *
+ * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_COUNT,
+ * BT_E_BOOM_INDEX (reference boom), BT_E_INPUT_NONFINITE, BT_E_FRACTION,
  * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_NO_CONVERGENCE,
  * BT_E_DEGENERATE.
- * Loops: <= BT_MAX_BOOMS + BT_MAX_PAIRS + 4 binary searches + Jacobi bound.
- * Stack: < 1 KiB (640 B own + 352 B bt_eigen_sym3). */
+ * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 binary
+ * searches, one Jacobi solve; stack 992 B / 952 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
-/* Eigen-decomposition of a symmetric 3x3 matrix (only the upper triangle is
- * read) by cyclic Jacobi, at most BT_JACOBI_MAX_SWEEPS sweeps.  Values are
- * sorted descending; column k of `vectors` is the unit eigenvector of
- * values[k], sign fixed so its largest-magnitude component is positive.
- * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_NO_CONVERGENCE.
- * Stack: < 384 B. */
+/* bt_eigen_sym3 — eigen-decomposition of a symmetric 3x3 matrix.
+ *
+ * Cyclic Jacobi on the upper triangle; values descending, column k of
+ * `vectors` the unit eigenvector of values[k], signed so that its
+ * largest-magnitude component is positive.  Accurate for nearly equal
+ * values (two close transverse moments).
+ *
+ * Returns: BT_OK; BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_NO_CONVERGENCE.
+ * Bounds: BT_JACOBI_MAX_SWEEPS sweeps of 3 rotations; stack 352 B / 424 B. */
 #define BT_JACOBI_MAX_SWEEPS 32
 int bt_eigen_sym3(const double a[3][3], double values[3], double vectors[3][3]);
 
@@ -296,193 +349,190 @@ typedef struct bt_invert_result {
   double x_m;           /* break location from the attachment */
   double f_b;           /* x_m / L */
   double dphi_dx;       /* PHI'(x_m), rad/m (<= 0) */
-  double dphi;          /* the Delta PHI used: 3 sigma_phi, rad */
-  double dx_3sigma_m;   /* Eq. 35: Delta PHI / |PHI'(x)|, capped at L */
-  double interval_m[2]; /* [lo, hi]: PHI^-1(phi + dphi), PHI^-1(phi - dphi),
-                           clipped to [0, L] */
-  int clipped;          /* 1 if phi lay outside [0, PHI(0)] (within dphi) and
-                           x_m was set to the nearer end */
+  double dphi;          /* the Delta PHI used: 3 phi_sigma_rad */
+  double dx_3sigma_m;   /* paper Eq. 35: Delta PHI / |PHI'(x_m)|, capped at L */
+  double interval_m[2]; /* [PHI^-1(phi + dphi), PHI^-1(phi - dphi)] in [0, L] */
+  uint32_t clipped;     /* 1: phi lay outside [0, PHI(0)] (by less than dphi)
+                           and x_m was set to the nearer end */
 } bt_invert_result;
 
-/* Break location of boom `boom` (mode `mode`) from the observed net MPA
- * change `phi_rad`, with 1-sigma uncertainty `sigma_phi_rad` of PHI.
- * Delta PHI = 3 sigma_phi (3-sigma, as Eq. 35).  The paper takes Delta PHI
- * as twice the MPA 3-sigma error (PHI is a difference of two MPAs), so a
- * caller with an MPA 1-sigma s passes sigma_phi = 2 s; `boomtab invert`
- * takes S = MPA 3-sigma and passes sigma_phi = 2 S / 3, i.e. Delta PHI = 2 S.
- * PHI is non-increasing, so X is found in the segment whose end values
- * bracket phi, by safeguarded Newton/bisection on the cubic (<= 64 steps).
- * On a flat stretch the smallest X is returned; where PHI' = 0 the Eq. 35
- * width is capped at L.  phi outside [0, PHI(0)] by less than Delta PHI
- * clips to the nearer end (clipped = 1); by more -> BT_E_NO_SOLUTION.
- * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
+/* bt_invert — break location of one boom from its net MPA change.
+ *
+ * Solves PHI(X) = phi_rad on boom `boom`'s PHI curve in mode `mode` (paper
+ * Eq. 35) with Delta PHI = 3 phi_sigma_rad, phi_sigma_rad being the 1-sigma
+ * of PHI (from the MPA's 1-sigma per transverse axis:
+ * bt_phi_sigma_from_mpa_sigma).  On a flat stretch the smallest X is
+ * returned and the width is capped at L.  A phi outside [0, PHI(0)] by less
+ * than Delta PHI clips to the nearer end.
+ *
+ * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_INPUT_NONFINITE, BT_E_SIGMA, BT_E_NO_SOLUTION.
- * Loops: <= n_knots + 3 * 64 steps.  Stack: < 384 B. */
-int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad, double sigma_phi_rad,
+ * Bounds: 3 inversions of <= 32 bisection + 64 root steps, one curve look-up;
+ * stack 352 B / 408 B. */
+int bt_invert(const bt_table *t, uint32_t boom, uint32_t mode, double phi_rad, double phi_sigma_rad,
               bt_invert_result *out);
 
-/* PHI = the angle between two MPA directions (need not be unit), computed
- * as atan2(|a x b|, a . b) after scaling each by its largest component, so
- * it is accurate for tiny and for large angles.  Result in [0, pi].
- * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_ZERO_VECTOR.
- * Stack: < 128 B. */
+/* bt_phi_sigma_from_mpa_sigma — the 1-sigma of PHI from the MPA's.
+ *
+ * PHI is the angle between two MPA observations, each with 1-sigma
+ * mpa_sigma_rad per transverse axis.  Following the paper (Eq. 35: Delta
+ * PHI is twice the MPA's 3-sigma error) the two errors add linearly:
+ * 2 mpa_sigma_rad.  Independent errors would add in quadrature (sqrt(2)
+ * mpa_sigma_rad), so this is the conservative reading (docs/api.md).
+ *
+ * Returns: 2 mpa_sigma_rad, unchecked (bt_invert checks what it is given).
+ * Bounds: no loop; stack 0 B. */
+double bt_phi_sigma_from_mpa_sigma(double mpa_sigma_rad);
+
+/* bt_phi_from_mpa — PHI, the angle between two MPA directions.
+ *
+ * The vectors need not be unit; each is scaled by its largest component and
+ * PHI = atan2(|a x b|, a . b), accurate for tiny and large angles.
+ *
+ * Returns: BT_OK, *phi_rad in [0, pi]; BT_E_NULL, BT_E_INPUT_NONFINITE,
+ * BT_E_ZERO_VECTOR.
+ * Bounds: no loop; stack 104 B / 192 B. */
 int bt_phi_from_mpa(const double before[3], const double after[3], double *phi_rad);
 
-/* ------------------------------------------------------------ fuel interpolation
- * Mass properties between tabulated fuel states.  A table holds one fuel
- * fill fraction; a caller with tables at several fractions of the same
- * spacecraft gets the properties at any fraction inside their range.
- * Codes 200..219 are reserved for this section. */
+/* ------------------------------------------------------------ table sets
+ * The functions that take several tables (bt_fuel_select, bt_eval_fuel,
+ * bt_locate, bt_locate_neg2ll) take a table set: tables of one spacecraft
+ * at distinct fuel fill fractions, in any order. */
 
-#define BT_FUEL_MAX_TABLES 64u /* tables per bt_eval_fuel / bt_fuel_select call */
-#define BT_FUEL_MAX_NODES 4u   /* tables one result is interpolated from */
+/* bt_table_set_check — whether tables form one table set.
+ *
+ * Checks that there are 1..BT_MAX_TABLES tables, each non-NULL and loaded,
+ * with the spacecraft hash of the first, its geometry (boom count, every
+ * boom's length and attachment, to 1e-9 m) and a fuel fraction no other
+ * table has.  Every multi-table function runs this check first.  On
+ * failure *bad_index (if not NULL) is the index of the first table that
+ * failed, BT_NO_INDEX for a bad count; it is written always.
+ *
+ * Returns: BT_OK; BT_E_NULL, BT_E_SET_COUNT, BT_E_NOT_LOADED,
+ * BT_E_SET_SPACECRAFT, BT_E_SET_GEOMETRY, BT_E_SET_FUEL_DUPLICATE.
+ * Bounds: n_tables (BT_MAX_BOOMS + n_tables / 2) comparisons; stack 8 B. */
+int bt_table_set_check(const bt_table *const tables[], uint32_t n_tables, uint32_t *bad_index);
 
-enum bt_fuel_status {
-  BT_E_FUEL_COUNT = 200,      /* n_tables is 0 or > BT_FUEL_MAX_TABLES */
-  BT_E_FUEL_SPACECRAFT = 201, /* tables' spacecraft hashes differ */
-  BT_E_FUEL_BOOMS = 202,      /* tables' boom counts, lengths or attachments
-                                 differ */
-  BT_E_FUEL_DUPLICATE = 203,  /* two tables at the same fuel fraction */
-  BT_E_FUEL_RANGE = 204       /* fuel outside [min, max] of the tables' fuel
-                                 fractions (never extrapolated) */
-};
+/* ------------------------------------------------------------ fuel interpolation */
 
-/* Which tables bt_eval_fuel uses for `fuel`, and with which weights.
- * The tables need not be sorted (they are scanned, no heap).  They must all
- * be loaded and share spacecraft hash, boom count, boom lengths and
- * attachments, with distinct fuel fractions.  If `fuel` equals a table's
- * fraction exactly, that one table is used (n_used = 1, weight 1).
- * Otherwise the two tables bracketing `fuel` plus, where they exist, the
- * next ones outward (nearest first) up to BT_FUEL_MAX_NODES, and the
- * weights of the Lagrange polynomial through their fractions (cubic with 4
- * tables, so a 0.1 fuel step meets the MPA goal; see docs/api.md).  idx[]
- * are indices into tables[], in ascending fuel; weights sum to 1.
- * Returns BT_OK, BT_E_NULL, BT_E_NOT_LOADED, BT_E_INPUT_NONFINITE and the
- * codes 200..204.  On failure *bad_index (if not NULL) is the index of the
- * first offending table (or -1), for messages; it is written always.
- * Loops: <= n_tables^2 / 2 (distinct fuels) + 6 n_tables + 16 steps.
- * Stack: < 128 B. */
-int bt_fuel_select(const bt_table *const tables[], unsigned n_tables, double fuel,
-                   unsigned idx[BT_FUEL_MAX_NODES], double weight[BT_FUEL_MAX_NODES],
-                   unsigned *n_used, int *bad_index);
+#define BT_FUEL_MAX_NODES 4u /* tables one interpolated result comes from */
 
-/* Mass properties at fuel fill fraction `fuel` for boom state `s`:
+/* bt_fuel_select — which tables bt_eval_fuel uses for a fuel, and weights.
+ *
+ * Exactly on a table's fuel fraction: that table alone, weight 1.
+ * Otherwise the two tables bracketing `fuel` and the next ones outward,
+ * nearest first, up to BT_FUEL_MAX_NODES, with the weights of the Lagrange
+ * polynomial through their fractions (a cubic; one-sided near the ends of
+ * the range).  idx[0..*n_used-1] index tables[] in ascending fuel; the
+ * weights sum to 1.  A fuel outside the tables' range is refused.
+ *
+ * Returns: BT_OK; BT_E_NULL, the codes of bt_table_set_check,
+ * BT_E_INPUT_NONFINITE, BT_E_FUEL_RANGE.
+ * Bounds: bt_table_set_check, then <= 6 n_tables + 16 steps; stack 96 B. */
+int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fuel,
+                   uint32_t idx[BT_FUEL_MAX_NODES], double weight[BT_FUEL_MAX_NODES],
+                   uint32_t *n_used);
+
+/* bt_eval_fuel — mass properties of a boom state at any fuel of a table set.
+ *
  * bt_eval on each table bt_fuel_select picks, then the weighted sum of CM,
- * inertia tensor and OCS tilt (m_x/m_z, m_y/m_z); principal moments/axes,
+ * inertia tensor and OCS tilt (m_x/m_z, m_y/m_z); principal moments, axes,
  * MPA and phi1/phi2 are recomputed from the interpolated tensor and tilt.
- * n_shortened is as bt_eval's.  Returns BT_OK, the codes of bt_fuel_select
- * and those of bt_eval.
- * Loops: <= 4 bt_eval + bt_fuel_select + Jacobi bound.
- * Stack: < 1.75 KiB (592 B own + 992 B bt_eval; results are accumulated,
- * one bt_eval_result at a time). */
-int bt_eval_fuel(const bt_table *const tables[], unsigned n_tables, double fuel, const bt_state *s,
+ * Exactly on a table's fuel, that table's bt_eval result bit for bit.
+ *
+ * Returns: BT_OK; the codes of bt_fuel_select and of bt_eval.
+ * Bounds: bt_fuel_select, <= 4 bt_eval, one Jacobi solve;
+ * stack 1.5 KiB (results are accumulated one bt_eval_result at a time). */
+int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out);
 
 /* ------------------------------------------------------------ break location
- * Which boom broke, where, and how sure, from the whole 2-D MPA shift.
- *
- * Model.  The observed shift is s = t(after) - t(before), t = (m_x/m_z,
- * m_y/m_z) the OCS tilt of a measured MPA (scale-free: vectors need not be
- * unit).  Hypothesis (k, mode): s = d_k(X; fuel) + noise with d_k = t(X) -
- * t_intact from boom k's tau1/tau2 curves (t = tau1 u_k + tau2 v_k).
- * Noise per axis: 2 sigma^2 (two observations) + model_sigma^2 (table fit).
- * Fuel: d is interpolated linearly in the fill fraction between the two
- * tables that bracket it (central difference when it sits on a table), so
- * a Gaussian fuel error of 1-sigma fuel_sigma is marginalised exactly: it
- * adds fuel_sigma^2 g g^T to the covariance, g = dd/dfuel.
- * "No break": s = noise.  Priors: prior_no_break for "no break", the rest
- * split equally over booms and modes, uniform in X on [0, L].
- * Per hypothesis the likelihood over X is scanned on every knot interval
- * cut into BT_LOCATE_SUB cells, with chord bounds so narrow dips between
- * samples are not missed, refined by golden section (ML X), and integrated
- * with a step set by the local likelihood width (evidence).  The interval
- * is the likelihood-ratio set {X : -2 ln L(X) <= min + BT_LOCATE_DCHI2}
- * (X is the one parameter; 9 = 3 sigma, 99.73 %, for 1 dof), a union of
- * segments clipped only by 0 and L. */
+ * Which boom broke, where and how sure, from the whole 2-D MPA shift
+ * s = t(after) - t(before), t = (m_x/m_z, m_y/m_z).  Hypotheses: no break,
+ * and every boom and mode with X uniform on [0, L]; noise 2 mpa_sigma^2 +
+ * model_sigma^2 per axis; a Gaussian fuel error marginalised exactly.  The
+ * interval is the likelihood-ratio set {X : -2 ln L(X) <= min +
+ * BT_LOCATE_DCHI2}, a union of segments.  Model, scan and integration:
+ * docs/api.md and docs/locate.md. */
 
-#define BT_LOCATE_MAX_TABLES 16u  /* tables (fuel states) per call */
 #define BT_LOCATE_MAX_SEGMENTS 8u /* interval segments per candidate */
 #define BT_LOCATE_SUB 16u         /* scan cells per knot interval */
 #define BT_LOCATE_MAX_STEPS 512u  /* integration steps per scan cell */
-#define BT_LOCATE_DCHI2 9.0       /* likelihood-ratio level, 3 sigma 1 dof */
-#define BT_LOCATE_FIT_CHI2 40.0   /* best -2 ln L above this: no hypothesis fits */
-
-/* Status codes of bt_locate (range 100..199). */
-enum bt_locate_status {
-  BT_E_LOCATE_TABLES = 100,    /* no table, more than BT_LOCATE_MAX_TABLES, a
-                                  table not loaded, or tables of different
-                                  spacecraft (boom count / lengths) */
-  BT_E_LOCATE_FUEL = 101,      /* fuel outside [0, 1], fuel_sigma < 0, or two
-                                  tables at the same fuel fraction */
-  BT_E_LOCATE_PRIOR = 102,     /* prior_no_break outside (0, 1) or
-                                  model_sigma_rad < 0 */
-  BT_E_LOCATE_DIRECTION = 103, /* an MPA has m_z <= 0: tilt undefined */
-  BT_E_LOCATE_NO_FIT = 104     /* the shift is outside every curve: the
-                                  smallest chi2 of all hypotheses (no-break
-                                  included) is above BT_LOCATE_FIT_CHI2;
-                                  out is still filled for diagnosis */
-};
+#define BT_LOCATE_DCHI2 9.0       /* likelihood-ratio level: 3 sigma, 1 dof */
+#define BT_LOCATE_FIT_CHI2 40.0   /* best chi2 above this: no hypothesis fits */
 
 typedef struct bt_locate_options {
-  double sigma_rad;       /* MPA 1-sigma per axis of each observation, > 0 */
-  double fuel_fraction;   /* nominal fill fraction, [0, 1] */
-  double fuel_sigma;      /* its 1-sigma, absolute, >= 0 (0: known) */
-  double prior_no_break;  /* prior of "no break", (0, 1) */
-  double model_sigma_rad; /* table-vs-model tilt 1-sigma per axis, >= 0 */
+  double mpa_sigma_rad;   /* the MPA's 1-sigma per transverse axis of each
+                             observation, > 0 (default 0.001 deg) */
+  double fuel_fraction;   /* fill fraction of the observations, inside the
+                             tables' fuel range (no default: NaN) */
+  double fuel_sigma;      /* its 1-sigma, absolute, >= 0 (default 0: known) */
+  double prior_no_break;  /* prior of "no break", (0, 1) (default 0.5) */
+  double model_sigma_rad; /* the tables' tilt error against the model,
+                             1-sigma per transverse axis, >= 0 (default 0) */
 } bt_locate_options;
 
-/* sigma 0.001 deg, fuel from nothing (0.5), fuel_sigma 0, prior 0.5,
- * model_sigma 0. */
+/* bt_locate_options_init — the defaults above; a NULL o does nothing.
+ * Bounds: no loop; stack 0 B. */
 void bt_locate_options_init(bt_locate_options *o);
 
 typedef struct bt_locate_candidate {
   uint32_t boom;       /* 0-based */
-  int32_t mode;        /* enum bt_mode */
+  uint32_t mode;       /* enum bt_mode */
   double probability;  /* posterior */
   double log_evidence; /* ln of (1/L) int L(X) dX, same constant as no-break */
   double x_m, f_b;     /* maximum-likelihood X and X / L */
   double chi2_min;     /* shift chi2 r^T C^-1 r at x_m (2 dof) */
   uint32_t n_segments; /* 1..BT_LOCATE_MAX_SEGMENTS */
-  int32_t merged;      /* 1: more segments than room, the last ones joined */
+  uint32_t merged;     /* 1: more segments than room, the last ones joined */
   double segment_m[BT_LOCATE_MAX_SEGMENTS][2]; /* ascending [lo, hi] */
 } bt_locate_candidate;
 
 typedef struct bt_locate_result {
   double no_break_probability;
-  double chi2_no_break;        /* |s|^2 / (2 sigma^2 + model_sigma^2) */
+  double chi2_no_break;        /* |s|^2 / (2 mpa_sigma^2 + model_sigma^2) */
   double shift[2];             /* observed OCS tilt shift s */
-  uint32_t table_lo, table_hi; /* indices of the tables used for the fuel */
+  uint32_t table_lo, table_hi; /* the tables interpolated for the fuel */
   double fuel_weight;          /* weight of table_hi at the nominal fuel */
-  uint32_t n_candidates;       /* boom_count * 2, sorted by probability, desc */
+  uint32_t n_candidates;       /* boom_count * 2, by probability, descending */
   bt_locate_candidate candidate[BT_MAX_BOOMS * BT_MODE_COUNT];
 } bt_locate_result;
 
-/* Break location from MPAs before and after.  `tables` holds n_tables
- * loaded tables of one spacecraft at distinct fuel fractions (any order);
- * with one table fuel_sigma is ignored (no slope to propagate).
- * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_ZERO_VECTOR,
- * BT_E_SIGMA, BT_E_LOCATE_* (100..104).  On BT_E_LOCATE_NO_FIT out is
- * filled.  Loops: per boom and mode (n_knots - 1) * BT_LOCATE_SUB cells,
- * each <= BT_LOCATE_MAX_STEPS steps plus bounded golden/bisection (<= 80),
- * in a scan pass and an integration pass; the integration pass runs once
- * more if its finer steps find a lower minimum than the scan (tables
- * adversarial enough for that occur only under fuzzing).
- * Stack: < 2 KiB plus the caller's bt_locate_result (about 3.6 KiB). */
-int bt_locate(const bt_table *const *tables, uint32_t n_tables, const double before[3],
+/* bt_locate — which boom broke, where, and how sure.
+ *
+ * From the MPAs before and after (need not be unit; m_z > 0), on a table set
+ * at the fuel opt->fuel_fraction: the posterior of no break and of every
+ * boom and mode, each candidate's maximum-likelihood X and its
+ * likelihood-ratio interval, sorted by probability.  The predicted shift is
+ * interpolated linearly between the two tables bracketing the fuel, and the
+ * fuel slope between its neighbours gives the fuel-error term; a fuel
+ * outside the tables' range is refused.  When even the best hypothesis has
+ * chi2 above BT_LOCATE_FIT_CHI2 the result is still written, for diagnosis.
+ *
+ * Returns: BT_OK; BT_E_NO_FIT (out written); BT_E_NULL, the codes of
+ * bt_table_set_check, BT_E_INPUT_NONFINITE, BT_E_SIGMA, BT_E_FUEL_RANGE,
+ * BT_E_PRIOR, BT_E_ZERO_VECTOR, BT_E_DIRECTION.
+ * Bounds: per boom and mode (n_knots - 1) BT_LOCATE_SUB scan cells of
+ * <= BT_LOCATE_MAX_STEPS integration steps plus <= 60 golden and 40
+ * bisection steps, in a scan pass and an integration pass that runs at most
+ * twice; stack 1.3 KiB plus the caller's bt_locate_result (3.6 KiB). */
+int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double before[3],
               const double after[3], const bt_locate_options *opt, bt_locate_result *out);
 
-/* The likelihood bt_locate scans, for plots and checks: -2 ln L(X) of
- * hypothesis (boom, mode) at the n_x locations x_m[] (each in [0, L]), in
- * bt_locate's constant (the no-break hypothesis has chi2_no_break), so
- * {X : neg2ll <= chi2_min-point value + BT_LOCATE_DCHI2} is the candidate's
- * interval.  Same inputs and checks as bt_locate.
- * Returns BT_OK, BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_ZERO_VECTOR,
- * BT_E_SIGMA, BT_E_LOCATE_TABLES..BT_E_LOCATE_DIRECTION, BT_E_BOOM_INDEX,
- * BT_E_MODE, BT_E_FRACTION (an X outside [0, L]).
- * Loops: n_x evaluations (4 curve look-ups each).  Stack: < 1 KiB. */
-int bt_locate_neg2ll(const bt_table *const *tables, uint32_t n_tables, const double before[3],
-                     const double after[3], const bt_locate_options *opt, unsigned boom, int mode,
-                     uint32_t n_x, const double *x_m, double *neg2ll);
+/* bt_locate_neg2ll — the likelihood bt_locate scans, at given locations.
+ *
+ * -2 ln L(X) of hypothesis (boom, mode) at the n_x locations x_m[] (each in
+ * [0, L]), in bt_locate's constant (no break has chi2_no_break), so a
+ * candidate's interval ends are where it equals its value at x_m plus
+ * BT_LOCATE_DCHI2.  Same inputs and checks as bt_locate.  For plots and
+ * checks.
+ *
+ * Returns: BT_OK; the codes of bt_locate except BT_E_NO_FIT, and
+ * BT_E_BOOM_INDEX, BT_E_MODE, BT_E_LOCATION.
+ * Bounds: n_x evaluations of 4 curve look-ups each; stack 1 KiB. */
+int bt_locate_neg2ll(const bt_table *const tables[], uint32_t n_tables, const double before[3],
+                     const double after[3], const bt_locate_options *opt, uint32_t boom,
+                     uint32_t mode, uint32_t n_x, const double *x_m, double *neg2ll);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,7 @@
-/* Internal helpers shared by the lib/ sources: little-endian reads, format offsets,
- * cubic Hermite kernels.  Not part of the API. */
+/* Internal helpers shared by the lib/ sources: little-endian reads, the
+ * loaded-table test, cubic Hermite kernels, fuel bracketing.  Not part of
+ * the API: every global symbol here is prefixed bti_, hidden from the
+ * shared library (mk/install.mk) and free to change. */
 #ifndef BT_INTERNAL_H
 #define BT_INTERNAL_H
 
@@ -8,73 +10,84 @@
 #include <string.h>
 
 #include "boomtab.h"
+#include "bt_format.h"
 
 /* The format stores IEEE-754 binary32/binary64; the host must use them too
  * (true of every target we build for, including soft-float Cortex-M). */
-typedef char bt_float_is_ieee_[(FLT_MANT_DIG == 24 && DBL_MANT_DIG == 53) ? 1 : -1];
+typedef char bti_float_is_ieee_[(FLT_MANT_DIG == 24 && DBL_MANT_DIG == 53) ? 1 : -1];
 
-/* Fixed layout of format 1.x (tables/FORMAT.md). */
-#define BT_HDR_BYTES_V1 320u
-#define BT_HDR_BYTES_MAX 4096u
-#define BT_DIR_ENTRY 8u
-#define BT_BOOM_FIXED 72u /* boom section bytes before the part ends */
-#define BT_PAIR_FIXED 24u /* pair section bytes before the nodes */
-#define BT_FLAGS_MUST_UNDERSTAND 0x0000FFFFu
-#define BT_JACOBI_EPS 1e-15
+#define BTI_JACOBI_EPS 1e-15
+#define BTI_DEG_PER_RAD 57.295779513082320876798154814105
 
 /* Byte-wise little-endian reads: independent of host endianness and of
  * buffer alignment.  Callers have validated the range beforehand. */
-static inline uint32_t bt_rd_u32(const unsigned char *p) {
+static inline uint32_t bti_rd_u32(const unsigned char *p) {
   return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
-static inline uint16_t bt_rd_u16(const unsigned char *p) {
+static inline uint16_t bti_rd_u16(const unsigned char *p) {
   return (uint16_t)((unsigned)p[0] | ((unsigned)p[1] << 8));
 }
-static inline uint64_t bt_rd_u64(const unsigned char *p) {
-  return (uint64_t)bt_rd_u32(p) | ((uint64_t)bt_rd_u32(p + 4) << 32);
+static inline uint64_t bti_rd_u64(const unsigned char *p) {
+  return (uint64_t)bti_rd_u32(p) | ((uint64_t)bti_rd_u32(p + 4) << 32);
 }
-static inline double bt_rd_f64(const unsigned char *p) {
-  uint64_t u = bt_rd_u64(p);
+static inline double bti_rd_f64(const unsigned char *p) {
+  uint64_t u = bti_rd_u64(p);
   double d;
   memcpy(&d, &u, sizeof d);
   return d;
 }
-static inline double bt_rd_f32(const unsigned char *p) {
-  uint32_t u = bt_rd_u32(p);
+static inline double bti_rd_f32(const unsigned char *p) {
+  uint32_t u = bti_rd_u32(p);
   float f;
   memcpy(&f, &u, sizeof f);
   return (double)f;
 }
 
+/* "Is it loaded", the one test every entry point makes of a table. */
+static inline int bti_loaded(const bt_table *t) {
+  return t != NULL && t->loaded == BT_TABLE_LOADED && t->bytes != NULL;
+}
+
+static inline int bti_mode_ok(uint32_t mode) {
+  return mode < (uint32_t)BT_MODE_COUNT;
+}
+
 /* Position inside one Hermite segment: knots x[k] <= x <= x[k+1]. */
-typedef struct bt_seg {
+typedef struct bti_seg {
   uint32_t k; /* segment index, 0 .. n-2 */
   double t;   /* (x - x[k]) / h, in [0, 1] */
   double h;   /* x[k+1] - x[k] > 0 */
-} bt_seg;
+} bti_seg;
 
 /* Segment of x (clamped to [x[0], x[n-1]]) in n >= 2 float64 knots at p. */
-bt_seg bt_find_seg(const unsigned char *knots, uint32_t n, double x);
+bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x);
 
 /* Cubic Hermite value and d/dx at s for end values/derivatives. */
-void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1, double *y, double *dy);
+void bti_hermite(const bti_seg *s, double y0, double d0, double y1, double d1, double *y,
+                 double *dy);
+
+/* Knot k of boom b (float64 X). */
+static inline double bti_knot(const bt_table *t, const bt_boom_view *b, uint32_t k) {
+  return bti_rd_f64(t->bytes + b->knots_offset + 8u * k);
+}
 
 /* Offset of knot k's (y, dy) pair of curve (mode, q) in a boom section. */
-static inline uint32_t bt_coef_at(const bt_boom_view *b, int mode, int q, uint32_t k) {
-  return b->coef_offset + 8u * (((uint32_t)mode * BT_Q_COUNT + (uint32_t)q) * b->n_knots + k);
+static inline uint32_t bti_coef_at(const bt_boom_view *b, uint32_t mode, uint32_t q, uint32_t k) {
+  return b->coef_offset + bt_fmt_coef(bt_fmt_curve(mode, q), b->n_knots, k);
 }
 
 /* Curve (mode, q) of boom b on segment s. */
-void bt_curve_on_seg(const bt_table *t, const bt_boom_view *b, int mode, int q, const bt_seg *s,
-                     double *y, double *dy);
+void bti_curve_on_seg(const bt_table *t, const bt_boom_view *b, uint32_t mode, uint32_t q,
+                      const bti_seg *s, double *y, double *dy);
 
-/* Checks the monotone rules of FORMAT.md sec. 5 for one curve; returns the
- * failing knot index, or -1 if the curve satisfies them. */
-long bt_check_monotone(const unsigned char *knots, const unsigned char *coef, uint32_t n, int sign);
+/* Checks the monotone rules of FORMAT.md sec. 5 for one curve: the failing
+ * knot index, or BT_NO_INDEX if the curve satisfies them. */
+uint32_t bti_check_monotone(const unsigned char *knots, const unsigned char *coef, uint32_t n,
+                            int sign);
 
 /* Interaction term q of a pair grid at (xi, xj). */
-double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q, const bt_seg *si,
-                    const bt_seg *sj);
+double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const bti_seg *si,
+                     const bti_seg *sj);
 
 /* Fills `out` from an OCS tilt (m_x/m_z, m_y/m_z), CM and inertia tensor:
  * the unit MPA, principal moments and axes, phi1/phi2 (deg) about boom
@@ -83,9 +96,9 @@ double bt_pair_term(const bt_table *t, const bt_pair_view *p, int q, const bt_se
  * BT_OK, BT_E_DEGENERATE (tilt or tensor not finite) or the eigen-solver's
  * code.  The eigen-solve writes into `out` directly (no stack copy), so on
  * its failure the principal fields of `out` are undefined. */
-static inline int bt_result_from(const double tilt[2], const double cm[3], const double J[3][3],
-                                 const bt_boom_view *ref, uint32_t n_shortened,
-                                 bt_eval_result *out) {
+static inline int bti_result_from(const double tilt[2], const double cm[3], const double J[3][3],
+                                  const bt_boom_view *ref, uint32_t n_shortened,
+                                  bt_eval_result *out) {
   const double n = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1] + 1.0);
   const double m[3] = {tilt[0] / n, tilt[1] / n, 1.0 / n};
   int rc, i, j;
@@ -98,17 +111,21 @@ static inline int bt_result_from(const double tilt[2], const double cm[3], const
     out->mpa[i] = m[i];
     for (j = 0; j < 3; j++) out->inertia[i][j] = J[i][j];
   }
-  out->phi1_deg =
-      57.295779513082320876798154814105 * atan2(m[0] * ref->u[0] + m[1] * ref->u[1], m[2]);
-  out->phi2_deg =
-      57.295779513082320876798154814105 * atan2(m[0] * ref->v[0] + m[1] * ref->v[1], m[2]);
+  out->phi1_deg = BTI_DEG_PER_RAD * atan2(m[0] * ref->u[0] + m[1] * ref->u[1], m[2]);
+  out->phi2_deg = BTI_DEG_PER_RAD * atan2(m[0] * ref->v[0] + m[1] * ref->v[1], m[2]);
   out->n_shortened = n_shortened;
   return BT_OK;
 }
 
 /* Index of the table whose fuel fraction is the largest below x (above = 0)
- * or the smallest above x (above = 1), strictly; -1 if there is none.
- * Shared by the fuel interpolation and bt_locate's fuel bracketing. */
-int bt_fuel_neighbour(const bt_table *const tables[], unsigned n, double x, int above);
+ * or the smallest above x (above = 1), strictly; BT_NO_INDEX if none. */
+uint32_t bti_fuel_neighbour(const bt_table *const tables[], uint32_t n, double x, int above);
+
+/* The tables around `fuel` in a checked table set: on a table, lo = hi =
+ * it; otherwise the nearest below (lo) and above (hi).  BT_OK, or
+ * BT_E_FUEL_RANGE when `fuel` lies outside the set's fuel range.  Shared
+ * by the fuel interpolation and bt_locate, so both refuse the same fuels. */
+int bti_fuel_bracket(const bt_table *const tables[], uint32_t n, double fuel, uint32_t *lo,
+                     uint32_t *hi);
 
 #endif

@@ -38,10 +38,50 @@ static void rotate(double a[3][3], double v[3][3], int p, int q) {
   }
 }
 
-int bt_eigen_sym3(const double m[3][3], double w[3], double vec[3][3]) {
+/* One cyclic sweep over the three off-diagonal elements. */
+static void sweep_once(double a[3][3], double v[3][3]) {
   static const int pp[3] = {0, 0, 1}, qq[3] = {1, 2, 2};
+  int i;
+  for (i = 0; i < 3; i++) {
+    const int p = pp[i], q = qq[i];
+    const double g = 100.0 * fabs(a[p][q]);
+    /* Negligible against both diagonal entries: drop it, as rotating
+     * would change nothing representable. */
+    if (fabs(a[p][p]) + g == fabs(a[p][p]) && fabs(a[q][q]) + g == fabs(a[q][q]))
+      a[p][q] = a[q][p] = 0.0;
+    else if (a[p][q] != 0.0)
+      rotate(a, v, p, q);
+  }
+}
+
+/* Eigenvalues (the diagonal of a) in descending order, with their vectors
+ * (columns of v) signed so that the largest-magnitude component is
+ * positive. */
+static void sorted_output(const double a[3][3], const double v[3][3], double w[3],
+                          double vec[3][3]) {
+  int order[3] = {0, 1, 2}, i, j;
+  for (i = 0; i < 2; i++)
+    for (j = 0; j < 2 - i; j++)
+      if (a[order[j]][order[j]] < a[order[j + 1]][order[j + 1]]) {
+        const int tmp = order[j];
+        order[j] = order[j + 1];
+        order[j + 1] = tmp;
+      }
+  for (j = 0; j < 3; j++) {
+    const int c = order[j];
+    int big = 0;
+    double sg;
+    w[j] = a[c][c];
+    for (i = 1; i < 3; i++)
+      if (fabs(v[i][c]) > fabs(v[big][c])) big = i;
+    sg = v[big][c] < 0.0 ? -1.0 : 1.0;
+    for (i = 0; i < 3; i++) vec[i][j] = sg * v[i][c];
+  }
+}
+
+int bt_eigen_sym3(const double m[3][3], double w[3], double vec[3][3]) {
   double a[3][3], v[3][3];
-  int i, j, sweep, converged = 0;
+  int i, j, sweep;
   if (m == NULL || w == NULL || vec == NULL) return BT_E_NULL;
   for (i = 0; i < 3; i++)
     for (j = 0; j < 3; j++) {
@@ -50,42 +90,13 @@ int bt_eigen_sym3(const double m[3][3], double w[3], double vec[3][3]) {
       v[i][j] = i == j ? 1.0 : 0.0;
     }
   for (sweep = 0; sweep < BT_JACOBI_MAX_SWEEPS; sweep++) {
-    double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
-    double diag = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);
-    if (off == 0.0 || off <= BT_JACOBI_EPS * 1e-3 * diag) {
-      converged = 1;
-      break;
+    const double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
+    const double diag = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);
+    if (off == 0.0 || off <= BTI_JACOBI_EPS * 1e-3 * diag) {
+      sorted_output((const double(*)[3])a, (const double(*)[3])v, w, vec);
+      return BT_OK;
     }
-    for (i = 0; i < 3; i++) {
-      int p = pp[i], q = qq[i];
-      double g = 100.0 * fabs(a[p][q]);
-      /* Negligible against both diagonal entries: drop it, as rotating
-       * would change nothing representable. */
-      if (fabs(a[p][p]) + g == fabs(a[p][p]) && fabs(a[q][q]) + g == fabs(a[q][q]))
-        a[p][q] = a[q][p] = 0.0;
-      else if (a[p][q] != 0.0)
-        rotate(a, v, p, q);
-    }
+    sweep_once(a, v);
   }
-  if (!converged) return BT_E_NO_CONVERGENCE;
-  {
-    int order[3] = {0, 1, 2};
-    for (i = 0; i < 2; i++)
-      for (j = 0; j < 2 - i; j++)
-        if (a[order[j]][order[j]] < a[order[j + 1]][order[j + 1]]) {
-          int tmp = order[j];
-          order[j] = order[j + 1];
-          order[j + 1] = tmp;
-        }
-    for (j = 0; j < 3; j++) {
-      int c = order[j], big = 0;
-      double sg;
-      w[j] = a[c][c];
-      for (i = 1; i < 3; i++)
-        if (fabs(v[i][c]) > fabs(v[big][c])) big = i;
-      sg = v[big][c] < 0.0 ? -1.0 : 1.0;
-      for (i = 0; i < 3; i++) vec[i][j] = sg * v[i][c];
-    }
-  }
-  return BT_OK;
+  return BT_E_NO_CONVERGENCE;
 }

@@ -7,10 +7,6 @@
 
 #define NV BT_PQ_COUNT
 
-static int table_ok(const bt_table *t) {
-  return t != NULL && t->loaded == BT_TABLE_LOADED && t->bytes != NULL;
-}
-
 void bt_state_init(bt_state *s, uint32_t n_booms) {
   uint32_t k;
   if (s == NULL) return;
@@ -22,20 +18,20 @@ void bt_state_init(bt_state *s, uint32_t n_booms) {
   }
 }
 
-int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity, double x_m, double *y,
-                  double *dy) {
+int bt_curve_eval(const bt_table *t, uint32_t boom, uint32_t mode, uint32_t quantity, double x_m,
+                  double *y, double *dy) {
   const bt_boom_view *b;
-  bt_seg s;
+  bti_seg s;
   double yy, dd;
   if (!t || !y || !dy) return BT_E_NULL;
-  if (!table_ok(t)) return BT_E_NOT_LOADED;
+  if (!bti_loaded(t)) return BT_E_NOT_LOADED;
   if (boom >= t->boom_count) return BT_E_BOOM_INDEX;
-  if (mode < 0 || mode >= BT_MODE_COUNT) return BT_E_MODE;
-  if (quantity < 0 || quantity >= BT_Q_COUNT) return BT_E_RANGE;
+  if (!bti_mode_ok(mode)) return BT_E_MODE;
+  if (quantity >= (uint32_t)BT_Q_COUNT) return BT_E_QUANTITY;
   if (!isfinite(x_m)) return BT_E_INPUT_NONFINITE;
   b = &t->boom[boom];
-  s = bt_find_seg(t->bytes + b->knots_offset, b->n_knots, x_m);
-  bt_curve_on_seg(t, b, mode, quantity, &s, &yy, &dd);
+  s = bti_find_seg(t->bytes + b->knots_offset, b->n_knots, x_m);
+  bti_curve_on_seg(t, b, mode, quantity, &s, &yy, &dd);
   *y = yy;
   *dy = dd;
   return BT_OK;
@@ -43,69 +39,72 @@ int bt_curve_eval(const bt_table *t, unsigned boom, int mode, int quantity, doub
 
 static void intact_values(const bt_table *t, double v[NV]) {
   int i;
-  v[0] = t->intact_tilt[0];
-  v[1] = t->intact_tilt[1];
-  for (i = 0; i < 3; i++) v[2 + i] = t->intact_cm_m[i];
-  for (i = 0; i < 6; i++) v[5 + i] = t->intact_inertia[i];
+  v[BT_PQ_TX] = t->intact_tilt[0];
+  v[BT_PQ_TY] = t->intact_tilt[1];
+  for (i = 0; i < 3; i++) v[BT_PQ_CMX + i] = t->intact_cm_m[i];
+  for (i = 0; i < 6; i++) v[BT_PQ_JXX + i] = t->intact_inertia[i];
 }
 
 /* Boom k's curves at X; its tilt (tau1, tau2) about its own frame becomes
- * OCS tilt: m ~ tau1 u + tau2 v + z, with u, v horizontal, so m_z = 1. */
-static bt_seg boom_values(const bt_table *t, uint32_t k, int mode, double x, double v[NV]) {
+ * OCS tilt: m ~ tau1 u + tau2 v + z, with u, v horizontal, so m_z = 1.
+ * The pair quantities after the tilt are the boom quantities after PHI,
+ * in the same order (CM, then J). */
+static void boom_values(const bt_table *t, uint32_t k, uint32_t mode, double x, double v[NV]) {
   const bt_boom_view *b = &t->boom[k];
-  bt_seg s = bt_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
+  const bti_seg s = bti_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
   double tau1, tau2, d;
-  int q;
-  bt_curve_on_seg(t, b, mode, BT_Q_TAU1, &s, &tau1, &d);
-  bt_curve_on_seg(t, b, mode, BT_Q_TAU2, &s, &tau2, &d);
-  v[0] = tau1 * b->u[0] + tau2 * b->v[0];
-  v[1] = tau1 * b->u[1] + tau2 * b->v[1];
-  for (q = BT_Q_CMX; q < BT_Q_COUNT; q++) bt_curve_on_seg(t, b, mode, q, &s, &v[q - 1], &d);
-  return s;
+  uint32_t q;
+  bti_curve_on_seg(t, b, mode, BT_Q_TAU1, &s, &tau1, &d);
+  bti_curve_on_seg(t, b, mode, BT_Q_TAU2, &s, &tau2, &d);
+  v[BT_PQ_TX] = tau1 * b->u[0] + tau2 * b->v[0];
+  v[BT_PQ_TY] = tau1 * b->u[1] + tau2 * b->v[1];
+  for (q = BT_Q_CMX; q < BT_Q_COUNT; q++)
+    bti_curve_on_seg(t, b, mode, q, &s, &v[q - BT_Q_CMX + BT_PQ_CMX], &d);
 }
 
+/* The state's rules, and which booms are short (the first two in idx). */
 static int check_state(const bt_table *t, const bt_state *s, uint32_t idx[2], uint32_t *n_short) {
   uint32_t k, n = 0;
   if (s->n_booms != t->boom_count) return BT_E_BOOM_COUNT;
   if (s->ref_boom >= t->boom_count) return BT_E_BOOM_INDEX;
   for (k = 0; k < t->boom_count; k++) {
-    double f = s->boom[k].fraction;
+    const double f = s->boom[k].fraction;
     if (!isfinite(f)) return BT_E_INPUT_NONFINITE;
     if (f < 0.0 || f > 1.0) return BT_E_FRACTION;
-    if (s->boom[k].mode != BT_MODE_SEVERED && s->boom[k].mode != BT_MODE_UNDEPLOYED)
-      return BT_E_MODE;
-    if (f < 1.0) {
-      if (n < 2) idx[n] = k;
-      n++;
-    }
+    if (!bti_mode_ok(s->boom[k].mode)) return BT_E_MODE;
+    if (f < 1.0 && n < 2) idx[n] = k;
+    if (f < 1.0) n++;
   }
   *n_short = n;
   return n > 2 ? BT_E_UNSUPPORTED : BT_OK;
 }
 
-static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx[2], double v[NV]) {
-  uint32_t i = idx[0], j = idx[1], p;
-  int mi = s->boom[i].mode, mj = s->boom[j].mode, q;
-  double xi = s->boom[i].fraction * t->boom[i].length_m;
-  double xj = s->boom[j].fraction * t->boom[j].length_m;
-  double vi[NV], vj[NV], v0[NV];
-  const bt_pair_view *pv = NULL;
-  bt_seg si, sj;
+/* The pair grid for booms i < j in modes mi, mj, or NULL. */
+static const bt_pair_view *find_pair(const bt_table *t, uint32_t i, uint32_t j, uint32_t mi,
+                                     uint32_t mj) {
+  uint32_t p;
   for (p = 0; p < t->pair_count; p++) {
     const bt_pair_view *c = &t->pair[p];
-    if (c->boom_i == i && c->boom_j == j && c->mode_i == (uint32_t)mi &&
-        c->mode_j == (uint32_t)mj) {
-      pv = c;
-      break;
-    }
+    if (c->boom_i == i && c->boom_j == j && c->mode_i == mi && c->mode_j == mj) return c;
   }
+  return NULL;
+}
+
+static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx[2], double v[NV]) {
+  const uint32_t i = idx[0], j = idx[1], mi = s->boom[i].mode, mj = s->boom[j].mode;
+  const double xi = s->boom[i].fraction * t->boom[i].length_m;
+  const double xj = s->boom[j].fraction * t->boom[j].length_m;
+  const bt_pair_view *pv = find_pair(t, i, j, mi, mj);
+  double vi[NV], vj[NV], v0[NV];
+  bti_seg si, sj;
+  uint32_t q;
   if (pv == NULL) return BT_E_NO_PAIR_GRID;
   boom_values(t, i, mi, xi, vi);
   boom_values(t, j, mj, xj, vj);
   intact_values(t, v0);
-  si = bt_find_seg(t->bytes + pv->xi_offset, pv->n_i, xi);
-  sj = bt_find_seg(t->bytes + pv->xj_offset, pv->n_j, xj);
-  for (q = 0; q < NV; q++) v[q] = vi[q] + vj[q] - v0[q] + bt_pair_term(t, pv, q, &si, &sj);
+  si = bti_find_seg(t->bytes + pv->xi_offset, pv->n_i, xi);
+  sj = bti_find_seg(t->bytes + pv->xj_offset, pv->n_j, xj);
+  for (q = 0; q < NV; q++) v[q] = vi[q] + vj[q] - v0[q] + bti_pair_term(t, pv, q, &si, &sj);
   return BT_OK;
 }
 
@@ -114,21 +113,22 @@ int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out) {
   uint32_t idx[2] = {0, 0}, n_short = 0;
   int rc;
   if (!t || !s || !out) return BT_E_NULL;
-  if (!table_ok(t)) return BT_E_NOT_LOADED;
+  if (!bti_loaded(t)) return BT_E_NOT_LOADED;
   if ((rc = check_state(t, s, idx, &n_short)) != BT_OK) return rc;
   if (n_short == 0)
     intact_values(t, v);
   else if (n_short == 1)
-    (void)boom_values(t, idx[0], s->boom[idx[0]].mode,
-                      s->boom[idx[0]].fraction * t->boom[idx[0]].length_m, v);
+    boom_values(t, idx[0], s->boom[idx[0]].mode,
+                s->boom[idx[0]].fraction * t->boom[idx[0]].length_m, v);
   else if ((rc = combine_pair(t, s, idx, v)) != BT_OK)
     return rc;
 
-  J[0][0] = v[5];
-  J[1][1] = v[6];
-  J[2][2] = v[7];
-  J[0][1] = J[1][0] = v[8];
-  J[0][2] = J[2][0] = v[9];
-  J[1][2] = J[2][1] = v[10];
-  return bt_result_from(v, v + 2, (const double(*)[3])J, &t->boom[s->ref_boom], n_short, out);
+  J[0][0] = v[BT_PQ_JXX];
+  J[1][1] = v[BT_PQ_JYY];
+  J[2][2] = v[BT_PQ_JZZ];
+  J[0][1] = J[1][0] = v[BT_PQ_JXY];
+  J[0][2] = J[2][0] = v[BT_PQ_JXZ];
+  J[1][2] = J[2][1] = v[BT_PQ_JYZ];
+  return bti_result_from(v + BT_PQ_TX, v + BT_PQ_CMX, (const double(*)[3])J, &t->boom[s->ref_boom],
+                         n_short, out);
 }

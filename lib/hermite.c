@@ -4,32 +4,33 @@
 
 #include "bt_internal.h"
 
-bt_seg bt_find_seg(const unsigned char *knots, uint32_t n, double x) {
-  bt_seg s;
+bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
+  bti_seg s;
   uint32_t lo = 0, hi = n - 1u; /* invariant: x[lo] <= x < x[hi] or clamp */
   int it;
-  double x0 = bt_rd_f64(knots), xn = bt_rd_f64(knots + 8u * (n - 1u));
+  double x0 = bti_rd_f64(knots), xn = bti_rd_f64(knots + 8u * (n - 1u));
   if (!(x > x0)) x = x0; /* also maps NaN to the first knot */
   if (x > xn) x = xn;
   /* 32 halvings cover any uint32 count; BT_MAX_KNOTS needs 10. */
   for (it = 0; it < 32 && hi - lo > 1u; it++) {
     uint32_t mid = lo + (hi - lo) / 2u;
-    if (bt_rd_f64(knots + 8u * mid) <= x)
+    if (bti_rd_f64(knots + 8u * mid) <= x)
       lo = mid;
     else
       hi = mid;
   }
   s.k = lo;
-  x0 = bt_rd_f64(knots + 8u * lo);
-  s.h = bt_rd_f64(knots + 8u * (lo + 1u)) - x0;
+  x0 = bti_rd_f64(knots + 8u * lo);
+  s.h = bti_rd_f64(knots + 8u * (lo + 1u)) - x0;
+  /* x[lo] <= x <= x[lo + 1] (the search ends with hi = lo + 1), and
+   * rounded subtraction is monotone, so 0 <= x - x0 <= h and t is in
+   * [0, 1] exactly: no clamp is needed. */
   s.t = (x - x0) / s.h;
-  if (s.t < 0.0) s.t = 0.0;
-  if (s.t > 1.0) s.t = 1.0;
   return s;
 }
 
-void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1, double *y,
-                double *dy) {
+void bti_hermite(const bti_seg *s, double y0, double d0, double y1, double d1, double *y,
+                 double *dy) {
   double t = s->t, h = s->h, t2 = t * t, t3 = t2 * t;
   double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
   double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
@@ -38,32 +39,32 @@ void bt_hermite(const bt_seg *s, double y0, double d0, double y1, double d1, dou
         (3.0 * t2 - 2.0 * t) * d1;
 }
 
-void bt_curve_on_seg(const bt_table *t, const bt_boom_view *b, int mode, int q, const bt_seg *s,
-                     double *y, double *dy) {
-  const unsigned char *c = t->bytes + bt_coef_at(b, mode, q, s->k);
-  bt_hermite(s, bt_rd_f32(c), bt_rd_f32(c + 4), bt_rd_f32(c + 8), bt_rd_f32(c + 12), y, dy);
+void bti_curve_on_seg(const bt_table *t, const bt_boom_view *b, uint32_t mode, uint32_t q,
+                      const bti_seg *s, double *y, double *dy) {
+  const unsigned char *c = t->bytes + bti_coef_at(b, mode, q, s->k);
+  bti_hermite(s, bti_rd_f32(c), bti_rd_f32(c + 4), bti_rd_f32(c + 8), bti_rd_f32(c + 12), y, dy);
 }
 
 /* The rules, exactly as the writer enforces them (FORMAT.md sec. 5): values
  * ordered by `sign`, derivatives of that sign, |dy| <= 3 |secant| of each
  * neighbouring interval (so dy = 0 next to a flat interval).  The secant is
  * (double(y1) - double(y0)) / (x1 - x0) in binary64 on both sides. */
-long bt_check_monotone(const unsigned char *knots, const unsigned char *coef, uint32_t n,
-                       int sign) {
+uint32_t bti_check_monotone(const unsigned char *knots, const unsigned char *coef, uint32_t n,
+                            int sign) {
   uint32_t k;
   double sg = (double)sign, prev_bound = HUGE_VAL;
   for (k = 0; k < n; k++) {
-    double y = bt_rd_f32(coef + 8u * k), d = bt_rd_f32(coef + 8u * k + 4u);
+    double y = bti_rd_f32(coef + 8u * k), d = bti_rd_f32(coef + 8u * k + 4u);
     double bound = HUGE_VAL;
     if (k + 1u < n) {
-      double y1 = bt_rd_f32(coef + 8u * (k + 1u));
-      double sec = (y1 - y) / (bt_rd_f64(knots + 8u * (k + 1u)) - bt_rd_f64(knots + 8u * k));
-      if (sg * (y1 - y) < 0.0) return (long)k;
+      double y1 = bti_rd_f32(coef + 8u * (k + 1u));
+      double sec = (y1 - y) / (bti_rd_f64(knots + 8u * (k + 1u)) - bti_rd_f64(knots + 8u * k));
+      if (sg * (y1 - y) < 0.0) return k;
       bound = 3.0 * fabs(sec);
     }
-    if (sg * d < 0.0) return (long)k;
-    if (fabs(d) > bound || fabs(d) > prev_bound) return (long)k;
+    if (sg * d < 0.0) return k;
+    if (fabs(d) > bound || fabs(d) > prev_bound) return k;
     prev_bound = bound;
   }
-  return -1;
+  return BT_NO_INDEX;
 }

@@ -14,24 +14,24 @@ typedef struct phi_curve {
 } phi_curve;
 
 static double knot_y(const phi_curve *c, uint32_t k) {
-  return bt_rd_f32(c->coef + 8u * k);
+  return bti_rd_f32(c->coef + 8u * k);
 }
 
 /* Root of PHI(x) = p inside segment k, where y_k > p >= y_{k+1}: the
  * admissible cubic is strictly decreasing there, so a bracket is kept and
  * each Newton step that leaves it is replaced by bisection. */
 static double solve_segment(const phi_curve *c, uint32_t k, double p) {
-  bt_seg s;
-  double lo = 0.0, hi = 1.0, x0 = bt_rd_f64(c->knots + 8u * k);
+  bti_seg s;
+  double lo = 0.0, hi = 1.0, x0 = bti_rd_f64(c->knots + 8u * k);
   double y0 = knot_y(c, k), y1 = knot_y(c, k + 1u);
   const unsigned char *q = c->coef + 8u * k;
   int it;
   s.k = k;
-  s.h = bt_rd_f64(c->knots + 8u * (k + 1u)) - x0;
+  s.h = bti_rd_f64(c->knots + 8u * (k + 1u)) - x0;
   s.t = (y0 - p) / (y0 - y1);
   for (it = 0; it < BT_ROOT_MAX_STEPS; it++) {
     double y, dy, tn;
-    bt_hermite(&s, y0, bt_rd_f32(q + 4), y1, bt_rd_f32(q + 12), &y, &dy);
+    bti_hermite(&s, y0, bti_rd_f32(q + 4), y1, bti_rd_f32(q + 12), &y, &dy);
     if (y == p) break;
     if (y > p)
       lo = s.t;
@@ -65,27 +65,27 @@ static double phi_inverse(const phi_curve *c, double p, int largest) {
   return solve_segment(c, lo, p);
 }
 
-int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad, double sigma_phi_rad,
+int bt_invert(const bt_table *t, uint32_t boom, uint32_t mode, double phi_rad, double phi_sigma_rad,
               bt_invert_result *out) {
   phi_curve c;
   bt_invert_result r;
   double y, dy, L, phi0;
   if (!t || !out) return BT_E_NULL;
-  if (t->loaded != BT_TABLE_LOADED || t->bytes == NULL) return BT_E_NOT_LOADED;
+  if (!bti_loaded(t)) return BT_E_NOT_LOADED;
   if (boom >= t->boom_count) return BT_E_BOOM_INDEX;
-  if (mode != BT_MODE_SEVERED && mode != BT_MODE_UNDEPLOYED) return BT_E_MODE;
-  if (!isfinite(phi_rad) || !isfinite(sigma_phi_rad)) return BT_E_INPUT_NONFINITE;
-  if (!(sigma_phi_rad > 0.0) || !isfinite(3.0 * sigma_phi_rad)) return BT_E_SIGMA;
+  if (!bti_mode_ok(mode)) return BT_E_MODE;
+  if (!isfinite(phi_rad) || !isfinite(phi_sigma_rad)) return BT_E_INPUT_NONFINITE;
+  if (!(phi_sigma_rad > 0.0) || !isfinite(3.0 * phi_sigma_rad)) return BT_E_SIGMA;
   c.t = t;
   c.b = &t->boom[boom];
   c.n = c.b->n_knots;
   c.knots = t->bytes + c.b->knots_offset;
-  c.coef = t->bytes + bt_coef_at(c.b, mode, BT_Q_PHI, 0);
+  c.coef = t->bytes + bti_coef_at(c.b, mode, BT_Q_PHI, 0);
   L = c.b->length_m;
   phi0 = knot_y(&c, 0);
-  r.dphi = 3.0 * sigma_phi_rad;
+  r.dphi = 3.0 * phi_sigma_rad;
   if (phi_rad > phi0 + r.dphi || phi_rad < -r.dphi) return BT_E_NO_SOLUTION;
-  r.clipped = phi_rad > phi0 || phi_rad < 0.0;
+  r.clipped = phi_rad > phi0 || phi_rad < 0.0 ? 1u : 0u;
   r.x_m = phi_inverse(&c, phi_rad, 0);
   r.f_b = r.x_m / L;
   (void)bt_curve_eval(t, boom, mode, BT_Q_PHI, r.x_m, &y, &dy);
@@ -97,6 +97,12 @@ int bt_invert(const bt_table *t, unsigned boom, int mode, double phi_rad, double
   r.interval_m[1] = phi_inverse(&c, phi_rad - r.dphi, 1);
   *out = r;
   return BT_OK;
+}
+
+/* The paper's convention (Eq. 35): Delta PHI is twice the MPA 3-sigma, the
+ * two observations' errors added linearly (docs/api.md). */
+double bt_phi_sigma_from_mpa_sigma(double mpa_sigma_rad) {
+  return 2.0 * mpa_sigma_rad;
 }
 
 /* Each vector is scaled by its largest |component| first, so neither tiny

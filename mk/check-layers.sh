@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # For every generator layer L and every layer M that L may not use, a file
 # in L's include view that includes one of M's headers must fail to compile;
-# so must boomtab.h for a layer that may not use the C library.  Prints one
+# so must boomtab.h for a layer that may not use the C library, and
+# bt_format.h for one that may not write table bytes.  Prints one
 # line per layer; fails if any backwards include would build.
 # Usage: mk/check-layers.sh "CXX FLAGS" VIEW_ROOT "LAYER..."
 set -u
@@ -11,10 +12,10 @@ trap 'rm -rf "$tmp"' EXIT
 fail=0
 for l in $layers; do
   refused=0
-  for m in $layers boomtab.h; do
+  for m in $layers boomtab.h bt_format.h; do
     [ "$m" = "$l" ] && continue
     [ -e "$views/$l/$m" ] && continue   # allowed: it is in the view
-    if [ "$m" = boomtab.h ]; then inc=boomtab.h
+    if [ "$m" = boomtab.h ] || [ "$m" = bt_format.h ]; then inc=$m
     else
       h=$(cd gen/"$m" && ls *.hpp 2>/dev/null | head -n 1)
       [ -n "$h" ] || continue

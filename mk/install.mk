@@ -62,8 +62,9 @@ lib-shared: $(LIB_SO)
 
 $(eval $(call lib_variant,PIC,$(PIC_DIR),$$(CC),$$(LIB_CFLAGS) -fPIC))
 
-# Only the header's functions are exported; the lib/bt_internal.h helpers
-# stay local, so they can change without an ABI break.
+# Only the header's functions are exported; the internal bti_ helpers
+# (lib/bt_internal.h) stay local, so they can change without an ABI break
+# (make api-check checks the exports).
 $(SO_MAP): include/boomtab.h
 	@mkdir -p $(@D)
 	{ echo "BOOMTAB_$(BT_SOMAJOR) {"; echo "  global:"; \

@@ -4,7 +4,9 @@
 #   make quality-valgrind the C library tests, built again without
 #                         sanitizers into build/vg/, under valgrind memcheck
 #   make fuzz-short       (mk/fuzz.mk) a 20 s libFuzzer run of the loader
-#   make api-check        every exported symbol and API function is in docs/api.md
+#   make api-check        every API function is defined and in docs/api.md, every
+#                         other global symbol is an internal bti_ one, and the
+#                         shared library exports the API functions only
 # cppcheck, valgrind and clang come with `make deps`.
 
 VG_DIR      := $(BUILD)/vg
@@ -28,8 +30,8 @@ quality-cppcheck:
 quality-valgrind: $(VG_TEST_BIN)
 	@bash mk/valgrind-suites.sh "$(VALGRIND)" $(VG_TEST_BIN)
 
-api-check: $(LIB_A)
-	@bash tests/api/check_documented.sh $(LIB_A) include/boomtab.h docs/api.md
+api-check: $(LIB_A) $(LIB_SO)
+	@bash tests/api/check_documented.sh $(LIB_A) include/boomtab.h docs/api.md $(LIB_SO)
 
 # Steps one after another (so the timings mean something), all of them
 # even after a failure; the last line says which failed (mk/quality.sh).

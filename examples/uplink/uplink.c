@@ -22,7 +22,7 @@
 
 #include "boomtab.h"
 
-#define MAX_FILES BT_FUEL_MAX_TABLES
+#define MAX_FILES BT_MAX_TABLES
 #define POOL_BYTES (8u << 20) /* all tables together; one table is ~16 KiB */
 #define PATH_BYTES 1024
 
@@ -34,7 +34,7 @@
 static unsigned char pool[POOL_BYTES];
 static bt_table tables[MAX_FILES];
 static char names[MAX_FILES][PATH_BYTES];
-static unsigned n_files;
+static uint32_t n_files;
 static size_t pool_used;
 
 static int die(const char *fmt, const char *a, const char *b) {
@@ -139,8 +139,8 @@ static void usage(void) {
 
 int main(int argc, char **argv) {
   double fuel = -1.0, fr[BT_MAX_BOOMS], w[BT_FUEL_MAX_NODES];
-  unsigned n_fr = 0, idx[BT_FUEL_MAX_NODES], n_used = 0, i, k;
-  int undeployed[BT_MAX_BOOMS] = {0}, have_hash = 0, bad = -1, rc, a, ref = 1;
+  uint32_t n_fr = 0, idx[BT_FUEL_MAX_NODES], n_used = 0, i, k, bad = BT_NO_INDEX;
+  int undeployed[BT_MAX_BOOMS] = {0}, have_hash = 0, rc, a, ref = 1;
   uint64_t want_hash = 0;
   const char *out_path = NULL;
   const bt_table *tp[MAX_FILES];
@@ -221,16 +221,19 @@ int main(int argc, char **argv) {
     if (tables[i].fuel_fraction < fmin) fmin = tables[i].fuel_fraction;
     if (tables[i].fuel_fraction > fmax) fmax = tables[i].fuel_fraction;
   }
-  rc = bt_fuel_select(tp, n_files, fuel, idx, w, &n_used, &bad);
+  /* Then that they form one table set, naming the table that does not. */
+  rc = bt_table_set_check(tp, n_files, &bad);
+  if (rc != BT_OK) {
+    if (bad != BT_NO_INDEX) return die("%s: refused: %s", names[bad], bt_strerror(rc));
+    return die("tables: %s%s", bt_strerror(rc), "");
+  }
+  rc = bt_fuel_select(tp, n_files, fuel, idx, w, &n_used);
   if (rc == BT_E_FUEL_RANGE) {
     char msg[160];
     snprintf(msg, sizeof msg, "fuel %.6g outside the tables' range [%.6g, %.6g]", fuel, fmin, fmax);
     return die("%s (tables from %s ...; no extrapolation)", msg, names[0]);
   }
-  if (rc != BT_OK) {
-    if (bad >= 0) return die("%s: refused: %s", names[bad], bt_strerror(rc));
-    return die("tables: %s%s", bt_strerror(rc), "");
-  }
+  if (rc != BT_OK) return die("tables: %s%s", bt_strerror(rc), "");
   t0 = tp[idx[0]];
   if (n_fr != t0->boom_count) {
     char msg[96];

@@ -21,13 +21,12 @@ constexpr std::size_t kSingleBreakGoal = 16384;
 
 std::string where(const bt_table& t) {
   std::string s = "at byte " + std::to_string(t.fail_offset);
-  if (t.fail_section >= 100)
-    s += ", pair section " + std::to_string(t.fail_section - 99);
-  else if (t.fail_section >= 0)
-    s += ", boom " + std::to_string(t.fail_section + 1);
-  if (t.fail_curve >= 0)
-    s += std::string(", curve ") + kModeName[t.fail_curve / BT_Q_COUNT] + "." +
-         kQName[t.fail_curve % BT_Q_COUNT];
+  if (t.fail_section == BT_SECTION_PAIR)
+    s += ", pair section " + std::to_string(t.fail_index + 1);
+  else if (t.fail_section == BT_SECTION_BOOM)
+    s += ", boom " + std::to_string(t.fail_index + 1);
+  if (t.fail_mode < BT_MODE_COUNT && t.fail_quantity < BT_Q_COUNT)
+    s += std::string(", curve ") + kModeName[t.fail_mode] + "." + kQName[t.fail_quantity];
   return s;
 }
 

@@ -135,7 +135,7 @@ void run(const Args& a) {
   load(L, a.tables);
   bt_locate_options o;
   bt_locate_options_init(&o);
-  o.sigma_rad = a.sigma_deg * kRadPerDeg;
+  o.mpa_sigma_rad = a.sigma_deg * kRadPerDeg;
   o.fuel_fraction = std::isnan(a.fuel) ? L.t[0].fuel_fraction : a.fuel;
   o.fuel_sigma = a.fuel_sigma;
   o.prior_no_break = a.prior;
@@ -153,12 +153,12 @@ void run(const Args& a) {
   bt_locate_result r;
   const int rc = bt_locate(L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), b.data(),
                            after[0].data(), &o, &r);
-  if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) fail(bt_strerror(rc));
+  if (rc != BT_OK && rc != BT_E_NO_FIT) fail(bt_strerror(rc));
   const bool sequence = a.after.size() == 2;
-  if (rc == BT_E_LOCATE_NO_FIT && !sequence && !a.two_boom && a.pair.empty())
+  if (rc == BT_E_NO_FIT && !sequence && !a.two_boom && a.pair.empty())
     std::fprintf(stderr, "locate: %s; trying two booms\n", bt_strerror(rc));
   auto j = result_json(r, a.min_prob);
-  if (sequence || a.two_boom || !a.pair.empty() || rc == BT_E_LOCATE_NO_FIT) {
+  if (sequence || a.two_boom || !a.pair.empty() || rc == BT_E_NO_FIT) {
     const Spacecraft sc =
         a.spacecraft.empty() ? default_spacecraft() : load_spacecraft(a.spacecraft);
     if (spacecraft_hash(sc) != L.t[0].spacecraft_hash)
@@ -170,7 +170,7 @@ void run(const Args& a) {
     obs.before = Vector3d(b[0], b[1], b[2]);
     obs.after = after;
     TwoBoomOptions to;
-    to.sigma_rad = o.sigma_rad;
+    to.sigma_rad = o.mpa_sigma_rad;
     to.model_sigma_rad = o.model_sigma_rad;
     to.fuel = o.fuel_fraction;
     to.fuel_sigma = a.fuel_sigma;
@@ -270,7 +270,7 @@ void validate(const VArgs& a) {
     const double ftrue = std::clamp(a.fuel + nf(rng), 0.0, 1.0);
     bt_locate_options o;
     bt_locate_options_init(&o);
-    o.sigma_rad = sig;
+    o.mpa_sigma_rad = sig;
     o.fuel_fraction = a.fuel;
     o.fuel_sigma = a.fuel_sigma;
     o.model_sigma_rad = msig;
@@ -283,7 +283,7 @@ void validate(const VArgs& a) {
         const Vector3d f = noisy_mpa(p0.mpa, rng, sig);
         const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b.data(), f.data(), &o, &r);
         noise_false[i - a.trials] =
-            (rc == BT_OK || rc == BT_E_LOCATE_NO_FIT) && r.no_break_probability < 0.5;
+            (rc == BT_OK || rc == BT_E_NO_FIT) && r.no_break_probability < 0.5;
         return;
       }
       Trial& t = trials[i];
@@ -297,7 +297,7 @@ void validate(const VArgs& a) {
       const MassProps p1 = solve(sc, st);
       const Vector3d f = noisy_mpa(p1.mpa, rng, sig);
       const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b.data(), f.data(), &o, &r);
-      if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) return;
+      if (rc != BT_OK && rc != BT_E_NO_FIT) return;
       t.ok = true;
       double pb[BT_MAX_BOOMS] = {0};
       for (uint32_t c = 0; c < r.n_candidates; c++)
@@ -308,13 +308,13 @@ void validate(const VArgs& a) {
       t.boom_right = best == t.boom && pb[best] > r.no_break_probability;
       for (uint32_t c = 0; c < r.n_candidates; c++) {
         const auto& cd = r.candidate[c];
-        if ((int)cd.boom == t.boom && cd.mode == t.mode) {
+        if ((int)cd.boom == t.boom && (int)cd.mode == t.mode) {
           for (uint32_t s = 0; s < cd.n_segments; s++) {
             t.width += cd.segment_m[s][1] - cd.segment_m[s][0];
             if (t.x >= cd.segment_m[s][0] && t.x <= cd.segment_m[s][1]) t.covered = true;
           }
         }
-        if ((int)cd.boom == t.boom && cd.mode != t.mode) {
+        if ((int)cd.boom == t.boom && (int)cd.mode != t.mode) {
           const double pother = cd.probability / std::max(pb[t.boom], 1e-300);
           t.mode_sure = pother < 0.1 || pother > 0.9;
           t.mode_right = pother < 0.5;

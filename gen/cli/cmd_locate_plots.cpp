@@ -47,7 +47,7 @@ struct Setup {
 bt_locate_options lib_options(const Setup& s, const Loaded& L) {
   bt_locate_options o;
   bt_locate_options_init(&o);
-  o.sigma_rad = s.sigma;
+  o.mpa_sigma_rad = s.sigma;
   o.fuel_fraction = s.fuel;
   o.fuel_sigma = s.fuel_sigma;
   o.model_sigma_rad = budget_sigma(L);
@@ -86,7 +86,7 @@ void likelihood_csv(const Setup& s, const Loaded& L, const std::string& path) {
           "likelihood");
     bt_locate_result r;
     const int rc = bt_locate(L.ptr.data(), (uint32_t)L.ptr.size(), b.data(), a.data(), &o, &r);
-    if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) check(rc, "bt_locate");
+    if (rc != BT_OK && rc != BT_E_NO_FIT) check(rc, "bt_locate");
     double ref = 1e300;
     for (uint32_t c = 0; c < r.n_candidates; c++)
       if (r.candidate[c].boom == 0) {

@@ -1,6 +1,6 @@
-// Table writer (tables/FORMAT.md v1.0). The layout constants here and in
-// lib/bt_internal.h describe the same bytes; tests/gen and the C loader
-// tests keep them in step.
+// Table writer (tables/FORMAT.md v1.0). Every offset and size comes from
+// lib/bt_format.h, the layout the C loader reads; the enums of the table
+// image are the library's, checked below.
 #include "tables/table_write.hpp"
 
 #include <algorithm>
@@ -13,13 +13,37 @@
 #include <stdexcept>
 
 #include "boomtab.h"
+#include "bt_format.h"
 
 namespace boomtab {
+
+// The table image's enums are the library's, in the same stored order (as
+// ints: the two enum types differ).
+constexpr bool same(int a, int b) {
+  return a == b;
+}
+static_assert(same(TQ_TAU1, BT_Q_TAU1) && same(TQ_TAU2, BT_Q_TAU2) && same(TQ_PHI, BT_Q_PHI) &&
+                  same(TQ_CMX, BT_Q_CMX) && same(TQ_CMY, BT_Q_CMY) && same(TQ_CMZ, BT_Q_CMZ) &&
+                  same(TQ_JXX, BT_Q_JXX) && same(TQ_JYY, BT_Q_JYY) && same(TQ_JZZ, BT_Q_JZZ) &&
+                  same(TQ_JXY, BT_Q_JXY) && same(TQ_JXZ, BT_Q_JXZ) && same(TQ_JYZ, BT_Q_JYZ) &&
+                  same(TQ_COUNT, BT_Q_COUNT),
+              "TableQuantity must equal enum bt_quantity");
+static_assert(same(TM_SEVERED, BT_MODE_SEVERED) && same(TM_UNDEPLOYED, BT_MODE_UNDEPLOYED) &&
+                  same(TM_COUNT, BT_MODE_COUNT),
+              "TableMode must equal enum bt_mode");
+static_assert(same(PQ_TX, BT_PQ_TX) && same(PQ_TY, BT_PQ_TY) && same(PQ_CMX, BT_PQ_CMX) &&
+                  same(PQ_CMY, BT_PQ_CMY) && same(PQ_CMZ, BT_PQ_CMZ) && same(PQ_JXX, BT_PQ_JXX) &&
+                  same(PQ_JYY, BT_PQ_JYY) && same(PQ_JZZ, BT_PQ_JZZ) && same(PQ_JXY, BT_PQ_JXY) &&
+                  same(PQ_JXZ, BT_PQ_JXZ) && same(PQ_JYZ, BT_PQ_JYZ) && same(PQ_COUNT, BT_PQ_COUNT),
+              "PairQuantity must equal enum bt_pair_quantity");
+static_assert(kTableFormatMajor == BT_FORMAT_MAJOR && kTableFormatMinor <= BT_FORMAT_MINOR,
+              "the writer's format version must be one the library reads");
+
 namespace {
 
-constexpr uint32_t kHeaderBytes = 320;
-constexpr std::size_t kTextBytes = 64;
-constexpr unsigned char kMagic[8] = {0x42, 0x54, 0x41, 0x42, 0x0D, 0x0A, 0x1A, 0x0A};
+constexpr uint32_t kHeaderBytes = BT_HDR_BYTES_V1;
+constexpr std::size_t kTextBytes = BT_TEXT_BYTES;
+constexpr unsigned char kMagic[BT_MAGIC_BYTES] = BT_MAGIC_INIT;
 // Slack for "monotone by construction" data before rounding: beyond it the
 // fit is wrong and the writer refuses rather than repairs.
 constexpr double kMonoRelSlack = 1e-6;
@@ -32,35 +56,31 @@ std::string idx(const std::string& base, std::size_t i) {
   return base + "[" + std::to_string(i) + "]";
 }
 
+// Little-endian writes at fixed offsets into a buffer of the final size.
 struct Out {
   std::vector<uint8_t> b;
-  void u8(uint8_t v) { b.push_back(v); }
-  void u16(uint16_t v) {
-    for (int i = 0; i < 2; i++) b.push_back(uint8_t(v >> (8 * i)));
+  void u8(std::size_t at, uint8_t v) { b[at] = v; }
+  void u16(std::size_t at, uint16_t v) {
+    for (int i = 0; i < 2; i++) b[at + i] = uint8_t(v >> (8 * i));
   }
-  void u32(uint32_t v) {
-    for (int i = 0; i < 4; i++) b.push_back(uint8_t(v >> (8 * i)));
-  }
-  void u64(uint64_t v) {
-    for (int i = 0; i < 8; i++) b.push_back(uint8_t(v >> (8 * i)));
-  }
-  void f64(double d) {
-    uint64_t u;
-    std::memcpy(&u, &d, 8);
-    u64(u);
-  }
-  void f32(float f) {
-    uint32_t u;
-    std::memcpy(&u, &f, 4);
-    u32(u);
-  }
-  void text(const std::string& s) {
-    b.insert(b.end(), s.begin(), s.end());
-    b.insert(b.end(), kTextBytes - s.size(), 0);
-  }
-  void put_u32(std::size_t at, uint32_t v) {
+  void u32(std::size_t at, uint32_t v) {
     for (int i = 0; i < 4; i++) b[at + i] = uint8_t(v >> (8 * i));
   }
+  void u64(std::size_t at, uint64_t v) {
+    for (int i = 0; i < 8; i++) b[at + i] = uint8_t(v >> (8 * i));
+  }
+  void f64(std::size_t at, double d) {
+    uint64_t u;
+    std::memcpy(&u, &d, 8);
+    u64(at, u);
+  }
+  void f32(std::size_t at, float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    u32(at, u);
+  }
+  // Text fields are zero-padded: the buffer starts zeroed.
+  void text(std::size_t at, const std::string& s) { std::copy(s.begin(), s.end(), b.begin() + at); }
 };
 
 void finite(double v, const std::string& field) {
@@ -212,39 +232,74 @@ void check_image(const TableImage& img) {
   }
 }
 
-void write_boom(Out& o, const BoomSection& s, const std::string& f) {
-  const std::size_t n = s.knots_m.size();
-  o.u32(uint32_t(n));
-  o.u32(uint32_t(s.part_ends_m.size()));
-  o.u32(0);
-  o.u32(0);
-  o.f64(s.length_m);
-  for (double a : s.attachment_m) o.f64(a);
+// Boom section at `at` (FORMAT.md sec. 3).
+void write_boom(Out& o, std::size_t at, const BoomSection& s, const std::string& f) {
+  const uint32_t n = uint32_t(s.knots_m.size()), np = uint32_t(s.part_ends_m.size());
+  o.u32(at + BT_BOOM_N_KNOTS, n);
+  o.u32(at + BT_BOOM_N_PARTS, np);
+  o.f64(at + BT_BOOM_LENGTH, s.length_m);
+  for (int i = 0; i < 3; i++) o.f64(at + BT_BOOM_ATTACHMENT + 8 * i, s.attachment_m[i]);
   for (int m = 0; m < TM_COUNT; m++)
-    for (int q = 0; q < TQ_COUNT; q++) o.u8(uint8_t(int8_t(s.mode[m].q[q].monotone)));
-  for (double e : s.part_ends_m) o.f64(e);
-  for (double x : s.knots_m) o.f64(x);
+    for (int q = 0; q < TQ_COUNT; q++)
+      o.u8(at + BT_BOOM_MONOTONE + bt_fmt_curve(m, q), uint8_t(int8_t(s.mode[m].q[q].monotone)));
+  for (uint32_t k = 0; k < np; k++) o.f64(at + bt_fmt_boom_parts() + 8 * k, s.part_ends_m[k]);
+  for (uint32_t k = 0; k < n; k++) o.f64(at + bt_fmt_boom_knots(np) + 8 * k, s.knots_m[k]);
+  const std::size_t coefs = at + bt_fmt_boom_coefs(np, n);
   std::vector<float> y, dy;
   for (int m = 0; m < TM_COUNT; m++)
     for (int q = 0; q < TQ_COUNT; q++) {
       round_curve(s.mode[m].q[q], s.knots_m, q == TQ_PHI,
                   f + "." + table_mode_name(m) + "." + table_quantity_name(q), y, dy);
-      for (std::size_t k = 0; k < n; k++) {
-        o.f32(y[k]);
-        o.f32(dy[k]);
+      for (uint32_t k = 0; k < n; k++) {
+        const std::size_t c = coefs + bt_fmt_coef(bt_fmt_curve(m, q), n, k);
+        o.f32(c, y[k]);
+        o.f32(c + 4, dy[k]);
       }
     }
 }
 
-void write_pair(Out& o, const PairGrid& g, const std::string& f) {
-  for (int v : {g.boom_i, g.boom_j, g.mode_i, g.mode_j}) o.u32(uint32_t(v));
-  o.u32(uint32_t(g.xi_m.size()));
-  o.u32(uint32_t(g.xj_m.size()));
-  for (double x : g.xi_m) o.f64(x);
-  for (double x : g.xj_m) o.f64(x);
+// Pair section at `at` (FORMAT.md sec. 4).
+void write_pair(Out& o, std::size_t at, const PairGrid& g, const std::string& f) {
+  const uint32_t ni = uint32_t(g.xi_m.size()), nj = uint32_t(g.xj_m.size());
+  o.u32(at + BT_PAIR_BOOM_I, uint32_t(g.boom_i));
+  o.u32(at + BT_PAIR_BOOM_J, uint32_t(g.boom_j));
+  o.u32(at + BT_PAIR_MODE_I, uint32_t(g.mode_i));
+  o.u32(at + BT_PAIR_MODE_J, uint32_t(g.mode_j));
+  o.u32(at + BT_PAIR_N_I, ni);
+  o.u32(at + BT_PAIR_N_J, nj);
+  for (uint32_t k = 0; k < ni; k++) o.f64(at + bt_fmt_pair_xi() + 8 * k, g.xi_m[k]);
+  for (uint32_t k = 0; k < nj; k++) o.f64(at + bt_fmt_pair_xj(ni) + 8 * k, g.xj_m[k]);
+  // g.d[q] holds the 4 values of node (a, b) at 4 (a nj + b), the stored order.
+  const std::size_t data = at + bt_fmt_pair_data(ni, nj);
   for (int q = 0; q < PQ_COUNT; q++)
     for (std::size_t i = 0; i < g.d[q].size(); i++)
-      o.f32(to_f32(g.d[q][i], idx(idx(f + ".d", q), i)));
+      o.f32(data + bt_fmt_pair_node(q, ni, nj, 0, 0) + 4 * i,
+            to_f32(g.d[q][i], idx(idx(f + ".d", q), i)));
+}
+
+// Header fields (FORMAT.md sec. 2); the sizes and the directory come apart.
+void write_header(Out& o, const TableImage& img, std::size_t total) {
+  std::copy(kMagic, kMagic + BT_MAGIC_BYTES, o.b.begin() + BT_HDR_MAGIC);
+  o.u16(BT_HDR_VERSION_MAJOR, kTableFormatMajor);
+  o.u16(BT_HDR_VERSION_MINOR, kTableFormatMinor);
+  o.u32(BT_HDR_HEADER_BYTES, kHeaderBytes);
+  o.u32(BT_HDR_TOTAL_BYTES, uint32_t(total));
+  o.u32(BT_HDR_BOOM_COUNT, uint32_t(img.booms.size()));
+  o.u32(BT_HDR_PAIR_COUNT, uint32_t(img.pairs.size()));
+  o.u32(BT_HDR_FLAGS, 0);
+  o.u64(BT_HDR_SPACECRAFT_HASH, img.spacecraft_hash);
+  o.f64(BT_HDR_FUEL_FRACTION, img.fuel_fraction);
+  o.f64(BT_HDR_TOTAL_MASS, img.total_mass_kg);
+  o.f64(BT_HDR_BUDGET_TILT, img.budget.tilt_deg);
+  o.f64(BT_HDR_BUDGET_CM, img.budget.cm_m);
+  o.f64(BT_HDR_BUDGET_INERTIA, img.budget.inertia_rel);
+  o.f64(BT_HDR_BUDGET_PAIR_TILT, img.budget.pair_tilt_deg);
+  o.u32(BT_HDR_BUDGET_SAMPLES, img.budget.samples);
+  for (int i = 0; i < 3; i++) o.f64(BT_HDR_INTACT_CM + 8 * i, img.intact_cm_m[i]);
+  for (int i = 0; i < 6; i++) o.f64(BT_HDR_INTACT_INERTIA + 8 * i, img.intact_inertia[i]);
+  for (int i = 0; i < 2; i++) o.f64(BT_HDR_INTACT_TILT + 8 * i, img.intact_tilt[i]);
+  o.text(BT_HDR_SPACECRAFT_NAME, img.spacecraft_name);
+  o.text(BT_HDR_GENERATOR_VERSION, img.generator_version);
 }
 
 }  // namespace
@@ -260,59 +315,41 @@ const char* table_mode_name(int m) {
 }
 
 std::size_t boom_section_bytes(std::size_t n_knots, std::size_t n_parts) {
-  return 72 + 8 * n_parts + 200 * n_knots;
+  return std::size_t(bt_fmt_boom_bytes(n_knots, n_parts));
 }
 
 std::size_t pair_section_bytes(std::size_t n_i, std::size_t n_j) {
-  return 24 + 8 * (n_i + n_j) + 16 * PQ_COUNT * n_i * n_j;
+  return std::size_t(bt_fmt_pair_bytes(n_i, n_j));
 }
 
 std::vector<uint8_t> table_bytes(const TableImage& img) {
   check_image(img);
-  Out o;
   const std::size_t nb = img.booms.size(), np = img.pairs.size();
-  std::size_t total = kHeaderBytes + 8 * (nb + np) + 4;
-  for (const auto& b : img.booms)
-    total += boom_section_bytes(b.knots_m.size(), b.part_ends_m.size());
-  for (const auto& p : img.pairs) total += pair_section_bytes(p.xi_m.size(), p.xj_m.size());
+  std::vector<std::size_t> size(nb + np);
+  for (std::size_t i = 0; i < nb; i++)
+    size[i] = boom_section_bytes(img.booms[i].knots_m.size(), img.booms[i].part_ends_m.size());
+  for (std::size_t i = 0; i < np; i++)
+    size[nb + i] = pair_section_bytes(img.pairs[i].xi_m.size(), img.pairs[i].xj_m.size());
+  std::size_t total = std::size_t(bt_fmt_frame_bytes(kHeaderBytes, nb + np));
+  for (std::size_t v : size) total += v;
   if (total > 0xFFFFFFF0u) bad("table", "larger than 4 GiB");
-  o.b.reserve(total);
-  o.b.insert(o.b.end(), kMagic, kMagic + 8);
-  o.u16(kTableFormatMajor);
-  o.u16(kTableFormatMinor);
-  o.u32(kHeaderBytes);
-  o.u32(uint32_t(total));
-  o.u32(uint32_t(nb));
-  o.u32(uint32_t(np));
-  o.u32(0);  // flags
-  o.u64(img.spacecraft_hash);
-  o.f64(img.fuel_fraction);
-  o.f64(img.total_mass_kg);
-  o.f64(img.budget.tilt_deg);
-  o.f64(img.budget.cm_m);
-  o.f64(img.budget.inertia_rel);
-  o.f64(img.budget.pair_tilt_deg);
-  o.u32(img.budget.samples);
-  o.u32(0);
-  for (double v : img.intact_cm_m) o.f64(v);
-  for (double v : img.intact_inertia) o.f64(v);
-  for (double v : img.intact_tilt) o.f64(v);
-  o.u64(0);
-  o.text(img.spacecraft_name);
-  o.text(img.generator_version);
-  const std::size_t dir = o.b.size();
-  o.b.resize(dir + 8 * (nb + np), 0);
+  Out o;
+  o.b.assign(total, 0);
+  write_header(o, img, total);
+  // Directory, then the sections back to back in its order, booms first.
+  std::size_t at = kHeaderBytes + BT_DIR_ENTRY_BYTES * (nb + np);
   for (std::size_t i = 0; i < nb + np; i++) {
-    const std::size_t at = o.b.size();
+    const std::size_t entry = kHeaderBytes + BT_DIR_ENTRY_BYTES * i;
+    o.u32(entry + BT_DIR_OFFSET, uint32_t(at));
+    o.u32(entry + BT_DIR_SIZE, uint32_t(size[i]));
     if (i < nb)
-      write_boom(o, img.booms[i], idx("booms", i));
+      write_boom(o, at, img.booms[i], idx("booms", i));
     else
-      write_pair(o, img.pairs[i - nb], idx("pairs", i - nb));
-    o.put_u32(dir + 8 * i, uint32_t(at));
-    o.put_u32(dir + 8 * i + 4, uint32_t(o.b.size() - at));
+      write_pair(o, at, img.pairs[i - nb], idx("pairs", i - nb));
+    at += size[i];
   }
-  o.u32(bt_crc32(0, o.b.data(), o.b.size()));
-  if (o.b.size() != total) throw std::logic_error("table writer: size bookkeeping is wrong");
+  if (at + BT_CRC_BYTES != total) throw std::logic_error("table writer: size bookkeeping is wrong");
+  o.u32(at, bt_crc32(0, o.b.data(), at));
   return o.b;
 }
 

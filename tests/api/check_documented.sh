@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
-# Fails unless docs/api.md documents, under a heading (`## name`, `### name`
-# or `#### name`, the name may be in backticks or followed by "()"), every
-#   - global symbol the archive defines (nm --defined-only -g, types T/D/R;
-#     B too, so a global variable could not slip in undocumented), and
+# The library's symbols against its header and its manual.  Fails unless
 #   - every function include/boomtab.h declares (read from the preprocessed
-#     header, so comments and macros cannot fool it),
-# and every function the header declares is defined in the archive.
-# Usage: check_documented.sh [build/libboomtab.a] [include/boomtab.h] [docs/api.md]
+#     header, so comments and macros cannot fool it) is defined in the
+#     archive and documented in docs/api.md under a heading (`## name`,
+#     `### name` or `#### name`; the name may be in backticks or followed by
+#     "()");
+#   - every other global symbol of the archive (nm --defined-only -g, types
+#     T/D/R/B) is internal: prefixed bti_ (lib/bt_internal.h), so nothing
+#     else can slip into the archive's namespace;
+#   - the shared library, when given, exports exactly the header's functions
+#     (its version script hides the bti_ ones).
+# Usage: check_documented.sh [build/libboomtab.a] [include/boomtab.h] [docs/api.md] [libboomtab.so]
 set -u
 lib=${1:-build/libboomtab.a}
 hdr=${2:-include/boomtab.h}
 doc=${3:-docs/api.md}
+so=${4:-}
 cc=${CC:-cc}
 
-for f in "$lib" "$hdr" "$doc"; do
+for f in "$lib" "$hdr" "$doc" $so; do
   [ -r "$f" ] || { echo "api-check: cannot read $f"; exit 1; }
 done
 
@@ -28,7 +33,7 @@ decls=$(printf '#include "%s"\n' "$(basename "$hdr")" |
 headed=$(grep -E '^#{2,4}[[:space:]]' "$doc" | grep -oE '\bbt_[A-Za-z0-9_]+' | sort -u)
 
 fail=0
-missing=$(comm -23 <(printf '%s\n' $symbols $decls | sort -u) <(printf '%s\n' $headed))
+missing=$(comm -23 <(printf '%s\n' $decls) <(printf '%s\n' $headed))
 if [ -n "$missing" ]; then
   echo "api-check: not documented in $doc (add a '### name' heading):"
   printf '  %s\n' $missing
@@ -40,9 +45,28 @@ if [ -n "$undefined" ]; then
   printf '  %s\n' $undefined
   fail=1
 fi
-n_sym=$(printf '%s\n' $symbols | wc -l)
+internal=$(comm -23 <(printf '%s\n' $symbols) <(printf '%s\n' $decls))
+stray=$(printf '%s\n' $internal | grep -v '^bti_' || true)
+if [ -n "$stray" ]; then
+  echo "api-check: global in $lib but neither declared in $hdr nor prefixed bti_:"
+  printf '  %s\n' $stray
+  fail=1
+fi
+if [ -n "$so" ]; then
+  exported=$(nm -D --defined-only "$so" | awk '$2 ~ /^[TDRB]$/ { print $3 }' | sed 's/@.*//' |
+             grep -v '^BOOMTAB_' | sort -u)
+  diff_so=$(comm -3 <(printf '%s\n' $exported) <(printf '%s\n' $decls))
+  if [ -n "$diff_so" ]; then
+    echo "api-check: $so exports other symbols than the header's functions (left: only exported," \
+         "right: only declared):"
+    comm -3 <(printf '%s\n' $exported) <(printf '%s\n' $decls) | sed 's/^/  /'
+    fail=1
+  fi
+fi
 n_dec=$(printf '%s\n' $decls | wc -l)
+n_int=$(printf '%s\n' $internal | grep -c . || true)
 if [ $fail = 0 ]; then
-  echo "api-check: $n_sym exported symbols and $n_dec header functions, all documented in $doc"
+  echo "api-check: $n_dec header functions defined and documented in $doc;" \
+       "$n_int internal bti_ symbols${so:+, hidden from $so}"
 fi
 exit $fail

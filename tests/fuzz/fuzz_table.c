@@ -1,13 +1,25 @@
-/* libFuzzer harness: any bytes -> load; a table that loads -> every kind of
- * evaluation and inversion, with the results' invariants checked (a broken
- * invariant traps, so the fuzzer reports it like a crash).  Inputs that
- * fail only on the CRC are retried with the CRC recomputed, so mutations
- * reach the validators behind it. */
+/* libFuzzer harness: any bytes -> load; a table that loads -> every public
+ * function of the library, with the results' invariants checked (a broken
+ * invariant traps, so the fuzzer reports it like a crash).  Inputs that fail
+ * only on the CRC are retried with the CRC recomputed, so mutations reach the
+ * validators behind it.
+ *
+ * Multi-table functions get a table set made from the input: the loaded
+ * table and two copies at other fuel fractions with their intact block
+ * moved (header fields only, so the copies load whenever the original does),
+ * plus sets broken on purpose (another spacecraft, a duplicate fuel).
+ * Invariants: outputs finite; a unit MPA with m_z > 0; principal moments
+ * descending; interpolation weights summing to 1 over tables in ascending
+ * fuel; on a table's fuel, bt_eval_fuel equal to bt_eval; probabilities in
+ * [0, 1] summing to 1; ML X and every interval inside [0, L]; every status
+ * code with a text. */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../lib/bt_format.h"
 #include "boomtab.h"
 
 #define CHECK(c)                \
@@ -15,36 +27,119 @@
     if (!(c)) __builtin_trap(); \
   } while (0)
 
+#define N_SET 3
+
 static double pick(const uint8_t *d, size_t n, size_t i) {
   return n ? (double)d[i % n] / 255.0 : 0.5;
 }
 
-static void check_eval(const bt_table *t, const bt_state *s) {
-  bt_eval_result r;
-  int i, j;
-  if (bt_eval(t, s, &r) != BT_OK) return;
-  for (i = 0; i < 3; i++) {
-    CHECK(isfinite(r.cm_m[i]) && isfinite(r.mpa[i]) && isfinite(r.principal_moments[i]));
-    for (j = 0; j < 3; j++) CHECK(isfinite(r.inertia[i][j]) && isfinite(r.principal_axes[i][j]));
-  }
-  CHECK(r.mpa[2] > 0.0);
-  CHECK(fabs(r.mpa[0] * r.mpa[0] + r.mpa[1] * r.mpa[1] + r.mpa[2] * r.mpa[2] - 1.0) < 1e-9);
-  CHECK(r.principal_moments[0] >= r.principal_moments[1] &&
-        r.principal_moments[1] >= r.principal_moments[2]);
-  CHECK(isfinite(r.phi1_deg) && isfinite(r.phi2_deg));
+static void put_u64(uint8_t *p, uint64_t v) {
+  int i;
+  for (i = 0; i < 8; i++) p[i] = (uint8_t)(v >> (8 * i));
+}
+static void put_f64(uint8_t *p, double d) {
+  uint64_t u;
+  memcpy(&u, &d, 8);
+  put_u64(p, u);
+}
+static void fix_crc(uint8_t *p, size_t n) {
+  const uint32_t crc = bt_crc32(0, p, n - BT_CRC_BYTES);
+  int i;
+  for (i = 0; i < 4; i++) p[n - BT_CRC_BYTES + (size_t)i] = (uint8_t)(crc >> (8 * i));
 }
 
-/* Break location on any valid table: probabilities in [0, 1] summing to 1,
- * ML X and every segment inside [0, L], the likelihood finite there. */
-static void check_locate(const bt_table *t, const uint8_t *d, size_t n) {
-  const bt_table *tp[1];
-  double before[3], after[3], f;
+static void check_result(const bt_eval_result *r) {
+  int i, j;
+  for (i = 0; i < 3; i++) {
+    CHECK(isfinite(r->cm_m[i]) && isfinite(r->mpa[i]) && isfinite(r->principal_moments[i]));
+    for (j = 0; j < 3; j++) CHECK(isfinite(r->inertia[i][j]) && isfinite(r->principal_axes[i][j]));
+  }
+  CHECK(r->mpa[2] > 0.0);
+  CHECK(fabs(r->mpa[0] * r->mpa[0] + r->mpa[1] * r->mpa[1] + r->mpa[2] * r->mpa[2] - 1.0) < 1e-9);
+  CHECK(r->principal_moments[0] >= r->principal_moments[1] &&
+        r->principal_moments[1] >= r->principal_moments[2]);
+  CHECK(isfinite(r->phi1_deg) && isfinite(r->phi2_deg));
+}
+
+static void check_eval(const bt_table *t, const bt_state *s) {
+  bt_eval_result r;
+  const int rc = bt_eval(t, s, &r);
+  CHECK(bt_strerror(rc)[0] != 0);
+  if (rc == BT_OK) check_result(&r);
+}
+
+/* A symmetric matrix from the input: values descending, A v = lambda v. */
+static void check_eigen(const uint8_t *d, size_t n) {
+  double a[3][3], w[3], v[3][3], scale = 0.0;
+  int i, j, k;
+  for (i = 0; i < 3; i++)
+    for (j = i; j < 3; j++) {
+      a[i][j] = a[j][i] =
+          (pick(d, n, (size_t)(3 * i + j + 13)) - 0.5) * 2e3 * (i == j ? 1.0 : 1e-3);
+      if (fabs(a[i][j]) > scale) scale = fabs(a[i][j]);
+    }
+  if (bt_eigen_sym3((const double(*)[3])a, w, v) != BT_OK) return;
+  CHECK(w[0] >= w[1] && w[1] >= w[2]);
+  for (k = 0; k < 3; k++)
+    for (i = 0; i < 3; i++) {
+      double av = 0.0;
+      for (j = 0; j < 3; j++) av += a[i][j] * v[j][k];
+      CHECK(fabs(av - w[k] * v[i][k]) <= 1e-9 * (scale + 1e-300));
+    }
+}
+
+/* PHI between two directions from the input: in [0, pi] when defined, and
+ * its sigma helper. */
+static void check_phi(const uint8_t *d, size_t n) {
+  double a[3], b[3], phi = -1.0;
+  int i, rc;
+  for (i = 0; i < 3; i++) {
+    a[i] = pick(d, n, (size_t)i + 21) - 0.5;
+    b[i] = pick(d, n, (size_t)i + 24) - 0.5;
+  }
+  rc = bt_phi_from_mpa(a, b, &phi);
+  CHECK(rc == BT_OK || rc == BT_E_ZERO_VECTOR);
+  if (rc == BT_OK) CHECK(phi >= 0.0 && phi <= 3.14159265358979324);
+  CHECK(bt_phi_sigma_from_mpa_sigma(pick(d, n, 27)) == 2.0 * pick(d, n, 27));
+}
+
+/* bt_locate's invariants on one result (on `set`, at opt's fuel). */
+static void check_locate_result(const bt_table *const set[], uint32_t n_set,
+                                const bt_locate_options *o, const double before[3],
+                                const double after[3], const bt_locate_result *r) {
+  const bt_table *t = set[0];
+  double sum = r->no_break_probability, f;
+  uint32_t i, k;
+  CHECK(r->no_break_probability >= 0.0 && r->no_break_probability <= 1.0);
+  CHECK(r->n_candidates == t->boom_count * BT_MODE_COUNT);
+  CHECK(r->table_lo < n_set && r->table_hi < n_set);
+  CHECK(r->fuel_weight >= 0.0 && r->fuel_weight <= 1.0);
+  for (i = 0; i < r->n_candidates; i++) {
+    const bt_locate_candidate *c = &r->candidate[i];
+    const double L = t->boom[c->boom].length_m;
+    CHECK(c->probability >= 0.0 && c->probability <= 1.0);
+    CHECK(i == 0 || r->candidate[i - 1].probability >= c->probability);
+    CHECK(c->x_m >= 0.0 && c->x_m <= L && !isnan(c->chi2_min));
+    CHECK(c->n_segments >= 1u && c->n_segments <= BT_LOCATE_MAX_SEGMENTS);
+    for (k = 0; k < c->n_segments; k++)
+      CHECK(c->segment_m[k][0] >= 0.0 && c->segment_m[k][0] <= c->segment_m[k][1] &&
+            c->segment_m[k][1] <= L);
+    sum += c->probability;
+    CHECK(bt_locate_neg2ll(set, n_set, before, after, o, c->boom, c->mode, 1, &c->x_m, &f) ==
+          BT_OK);
+    CHECK(!isnan(f));
+  }
+  CHECK(fabs(sum - 1.0) < 1e-9);
+}
+
+/* Break location on a set: a shift from the input around the intact tilt. */
+static void check_locate(const bt_table *const set[], uint32_t n_set, double fuel, const uint8_t *d,
+                         size_t n) {
+  const bt_table *t = set[0];
+  double before[3], after[3];
   bt_locate_options o;
   bt_locate_result r;
-  uint32_t i, k;
-  double sum;
   int rc;
-  tp[0] = t;
   before[0] = t->intact_tilt[0];
   before[1] = t->intact_tilt[1];
   before[2] = 1.0;
@@ -52,74 +147,168 @@ static void check_locate(const bt_table *t, const uint8_t *d, size_t n) {
   after[1] = before[1] + (pick(d, n, 5) - 0.5) * 2e-3;
   after[2] = 1.0;
   bt_locate_options_init(&o);
-  o.fuel_fraction = t->fuel_fraction;
-  o.sigma_rad = 1e-6 + pick(d, n, 11) * 1e-4;
-  rc = bt_locate(tp, 1, before, after, &o, &r);
-  if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) return;
-  CHECK(r.no_break_probability >= 0.0 && r.no_break_probability <= 1.0);
-  sum = r.no_break_probability;
-  for (i = 0; i < r.n_candidates; i++) {
-    const bt_locate_candidate *c = &r.candidate[i];
-    const double L = t->boom[c->boom].length_m;
-    CHECK(c->probability >= 0.0 && c->probability <= 1.0);
-    CHECK(c->x_m >= 0.0 && c->x_m <= L);
-    CHECK(c->n_segments >= 1u && c->n_segments <= BT_LOCATE_MAX_SEGMENTS);
-    for (k = 0; k < c->n_segments; k++)
-      CHECK(c->segment_m[k][0] >= 0.0 && c->segment_m[k][0] <= c->segment_m[k][1] &&
-            c->segment_m[k][1] <= L);
-    sum += c->probability;
-    CHECK(bt_locate_neg2ll(tp, 1, before, after, &o, c->boom, c->mode, 1, &c->x_m, &f) == BT_OK);
-    CHECK(!isnan(f));
+  o.fuel_fraction = fuel;
+  o.fuel_sigma = pick(d, n, 7) * 0.02;
+  o.mpa_sigma_rad = 1e-6 + pick(d, n, 11) * 1e-4;
+  rc = bt_locate(set, n_set, before, after, &o, &r);
+  CHECK(bt_strerror(rc)[0] != 0);
+  if (rc == BT_OK || rc == BT_E_NO_FIT) check_locate_result(set, n_set, &o, before, after, &r);
+}
+
+/* Fuel interpolation on a set at `fuel`: weights summing to 1 over tables
+ * in ascending fuel, and bt_eval_fuel's invariants. */
+static void check_fuel(const bt_table *const set[], uint32_t n_set, double fuel,
+                       const bt_state *s) {
+  uint32_t idx[BT_FUEL_MAX_NODES], n_used = 0, i;
+  double w[BT_FUEL_MAX_NODES], sum = 0.0;
+  bt_eval_result r, one;
+  int rc = bt_fuel_select(set, n_set, fuel, idx, w, &n_used);
+  CHECK(rc == BT_OK || rc == BT_E_FUEL_RANGE);
+  if (rc != BT_OK) {
+    CHECK(bt_eval_fuel(set, n_set, fuel, s, &r) == BT_E_FUEL_RANGE);
+    return;
+  }
+  CHECK(n_used >= 1u && n_used <= BT_FUEL_MAX_NODES && n_used <= n_set);
+  for (i = 0; i < n_used; i++) {
+    CHECK(idx[i] < n_set && isfinite(w[i]));
+    CHECK(i == 0 || set[idx[i - 1]]->fuel_fraction < set[idx[i]]->fuel_fraction);
+    sum += w[i];
   }
   CHECK(fabs(sum - 1.0) < 1e-9);
+  rc = bt_eval_fuel(set, n_set, fuel, s, &r);
+  CHECK(bt_strerror(rc)[0] != 0);
+  if (rc != BT_OK) return;
+  check_result(&r);
+  if (n_used == 1u) { /* on a table: its own result, bit for bit */
+    CHECK(bt_eval(set[idx[0]], s, &one) == BT_OK);
+    CHECK(memcmp(&one, &r, offsetof(bt_eval_result, n_shortened)) == 0);
+    CHECK(one.n_shortened == r.n_shortened);
+  }
+}
+
+/* The loaded table and two copies at other fuels (intact block moved):
+ * the table sets of the multi-table functions. */
+typedef struct fuel_set {
+  uint8_t *copy[N_SET - 1];
+  bt_table tab[N_SET];
+  const bt_table *set[N_SET];
+} fuel_set;
+
+static int make_set(fuel_set *fs, const bt_table *t, const uint8_t *d, size_t n) {
+  const double f0 = t->fuel_fraction;
+  int i;
+  fs->tab[0] = *t;
+  fs->set[0] = &fs->tab[0];
+  for (i = 0; i < N_SET - 1; i++) {
+    uint8_t *c = fs->copy[i] = (uint8_t *)malloc(t->size);
+    /* distinct distances (0.05..0.25 and 0.3..0.5), so distinct fuels */
+    const double df = i == 0 ? 0.05 + 0.2 * pick(d, n, 31) : -(0.3 + 0.2 * pick(d, n, 32));
+    double f = f0 + df;
+    if (c == NULL) return 0;
+    if (f < 0.0 || f > 1.0) f = f0 - df; /* stay in [0, 1] */
+    memcpy(c, t->bytes, t->size);
+    put_f64(c + BT_HDR_FUEL_FRACTION, f);
+    put_f64(c + BT_HDR_INTACT_TILT, t->intact_tilt[0] * (1.0 + 0.1 * df));
+    put_f64(c + BT_HDR_INTACT_CM + 16u, t->intact_cm_m[2] + 1e-3 * df);
+    fix_crc(c, t->size);
+    CHECK(bt_table_load(&fs->tab[i + 1], c, t->size) == BT_OK);
+    fs->set[i + 1] = &fs->tab[i + 1];
+  }
+  return 1;
+}
+
+/* The set check, on the set and on sets broken on purpose. */
+static void check_sets(fuel_set *fs) {
+  bt_table other = fs->tab[1];
+  const bt_table *broken[N_SET];
+  uint32_t bad = 0;
+  CHECK(bt_table_set_check(fs->set, N_SET, &bad) == BT_OK && bad == BT_NO_INDEX);
+  broken[0] = fs->set[0];
+  broken[1] = fs->set[1];
+  broken[2] = fs->set[0]; /* the same fuel twice */
+  CHECK(bt_table_set_check(broken, N_SET, &bad) == BT_E_SET_FUEL_DUPLICATE && bad == 2u);
+  other.spacecraft_hash ^= 1u; /* another spacecraft */
+  broken[2] = &other;
+  CHECK(bt_table_set_check(broken, N_SET, &bad) == BT_E_SET_SPACECRAFT && bad == 2u);
+  other.loaded = 0;
+  CHECK(bt_table_set_check(broken, N_SET, &bad) == BT_E_NOT_LOADED && bad == 2u);
+  CHECK(bt_table_set_check(broken, 0, &bad) == BT_E_SET_COUNT && bad == BT_NO_INDEX);
+}
+
+static void exercise_set(const bt_table *t, const uint8_t *d, size_t n) {
+  fuel_set fs;
+  bt_state s;
+  double lo = 2.0, hi = -1.0, fuel;
+  int i;
+  memset(&fs, 0, sizeof fs);
+  if (make_set(&fs, t, d, n)) {
+    check_sets(&fs);
+    for (i = 0; i < N_SET; i++) {
+      if (fs.tab[i].fuel_fraction < lo) lo = fs.tab[i].fuel_fraction;
+      if (fs.tab[i].fuel_fraction > hi) hi = fs.tab[i].fuel_fraction;
+    }
+    fuel = lo + (hi - lo) * pick(d, n, 41);
+    bt_state_init(&s, t->boom_count);
+    s.boom[0].fraction = pick(d, n, 43);
+    s.boom[0].mode = (uint32_t)(n ? d[43 % n] & 1u : 0u);
+    check_fuel(fs.set, N_SET, fuel, &s);
+    check_fuel(fs.set, N_SET, fs.tab[2].fuel_fraction, &s);
+    check_fuel(fs.set, N_SET, hi + 1e-3 * (1.0 + pick(d, n, 45)), &s);
+    /* ~1 ms a locate: on a quarter of the tables, chosen by the CRC's last byte */
+    if (n > 0 && d[n - 1] < 64u)
+      check_locate(fs.set, d[n - 1] & 1u ? N_SET : 1u, d[n - 1] & 1u ? fuel : t->fuel_fraction, d,
+                   n);
+  }
+  for (i = 0; i < N_SET - 1; i++) free(fs.copy[i]);
+}
+
+static void exercise_boom(const bt_table *t, uint32_t b, uint32_t m, const uint8_t *d, size_t n) {
+  bt_state s;
+  bt_invert_result r;
+  double y, dy;
+  const double f = pick(d, n, b * 2u + m), L = t->boom[b].length_m;
+  uint32_t c;
+  bt_state_init(&s, t->boom_count);
+  s.ref_boom = b;
+  s.boom[b].fraction = f;
+  s.boom[b].mode = m;
+  check_eval(t, &s);
+  for (c = b + 1; c < t->boom_count; c++) { /* pairs, and a third boom */
+    s.boom[c].fraction = pick(d, n, c + 7u);
+    s.boom[c].mode = n ? (uint32_t)(d[c % n] & 1u) : BT_MODE_SEVERED;
+    check_eval(t, &s);
+    s.boom[c].fraction = 1.0;
+  }
+  CHECK(bt_curve_eval(t, b, m, BT_Q_PHI, 0.0, &y, &dy) == BT_OK);
+  if (bt_invert(t, b, m, y * f * 1.2, 1e-6 + pick(d, n, b) * 1e-3, &r) == BT_OK) {
+    CHECK(r.x_m >= 0.0 && r.x_m <= L);
+    CHECK(r.interval_m[0] >= 0.0 && r.interval_m[1] <= L);
+    CHECK(r.interval_m[0] <= r.x_m + 1e-9 * L && r.x_m <= r.interval_m[1] + 1e-9 * L);
+    CHECK(r.dx_3sigma_m >= 0.0 && r.dx_3sigma_m <= L);
+  }
 }
 
 static void exercise(const bt_table *t, const uint8_t *d, size_t n) {
   bt_state s;
-  uint32_t b, c;
-  int m;
+  uint32_t b, m;
   bt_state_init(&s, t->boom_count);
   check_eval(t, &s);
-  /* ~1 ms each: a quarter of the tables, chosen by the CRC's last byte */
-  if (n > 0 && d[n - 1] < 64u) check_locate(t, d, n);
+  check_eigen(d, n);
+  check_phi(d, n);
+  exercise_set(t, d, n);
   for (b = 0; b < t->boom_count; b++)
-    for (m = 0; m < BT_MODE_COUNT; m++) {
-      bt_invert_result r;
-      double y, dy, f = pick(d, n, b * 2u + (uint32_t)m), L = t->boom[b].length_m;
-      bt_state_init(&s, t->boom_count);
-      s.ref_boom = b;
-      s.boom[b].fraction = f;
-      s.boom[b].mode = m;
-      check_eval(t, &s);
-      for (c = b + 1; c < t->boom_count; c++) { /* pairs, and a third boom */
-        s.boom[c].fraction = pick(d, n, c + 7u);
-        s.boom[c].mode = n ? (int)(d[c % n] & 1u) : BT_MODE_SEVERED;
-        check_eval(t, &s);
-        s.boom[c].fraction = 1.0;
-      }
-      CHECK(bt_curve_eval(t, b, m, BT_Q_PHI, 0.0, &y, &dy) == BT_OK);
-      if (bt_invert(t, b, m, y * f * 1.2, 1e-6 + pick(d, n, b) * 1e-3, &r) == BT_OK) {
-        CHECK(r.x_m >= 0.0 && r.x_m <= L);
-        CHECK(r.interval_m[0] >= 0.0 && r.interval_m[1] <= L);
-        CHECK(r.interval_m[0] <= r.x_m + 1e-9 * L && r.x_m <= r.interval_m[1] + 1e-9 * L);
-        CHECK(r.dx_3sigma_m >= 0.0 && r.dx_3sigma_m <= L);
-      }
-    }
+    for (m = 0; m < BT_MODE_COUNT; m++) exercise_boom(t, b, m, d, n);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   bt_table t;
   int rc = bt_table_load(&t, data, size);
+  CHECK(bt_strerror(rc)[0] != 0);
   if (rc == BT_E_CRC) {
     uint8_t *copy = (uint8_t *)malloc(size);
-    uint32_t crc;
     if (copy == NULL) return 0;
     memcpy(copy, data, size);
-    crc = bt_crc32(0, copy, size - 4);
-    copy[size - 4] = (uint8_t)crc;
-    copy[size - 3] = (uint8_t)(crc >> 8);
-    copy[size - 2] = (uint8_t)(crc >> 16);
-    copy[size - 1] = (uint8_t)(crc >> 24);
+    fix_crc(copy, size);
     if (bt_table_load(&t, copy, size) == BT_OK) exercise(&t, data, size);
     free(copy);
     return 0;
@@ -127,6 +316,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (rc == BT_OK)
     exercise(&t, data, size);
   else
-    CHECK(t.loaded == 0 && bt_strerror(rc)[0] != 0);
+    CHECK(t.loaded == 0 && t.fail_section <= BT_SECTION_PAIR);
   return 0;
 }

@@ -4,6 +4,7 @@
 // images are refused with the field named.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -75,7 +76,8 @@ static TableImage image(int n_booms, int n_knots, bool pair) {
     g.boom_j = 1;
     g.xi_m = {0, 20, 40, 58.9};
     g.xj_m = {0, 30, 58.9};
-    for (auto& d : g.d) d.assign(4 * 4 * 3, 1e-6);
+    for (int q = 0; q < PQ_COUNT; q++)  // distinct values, so the layout shows
+      for (int i = 0; i < 4 * 4 * 3; i++) g.d[q].push_back(1e-6 * (1 + q + 0.01 * i));
     img.pairs.push_back(g);
   }
   return img;
@@ -99,6 +101,18 @@ static void round_trip(void**) {
           assert_int_equal(bt_curve_eval(&t, b, m, q, img.booms[b].knots_m[k], &y, &dy), BT_OK);
           assert_rel_near(y, c.y[k], 1e-7, 1e-9);
           assert_rel_near(dy, c.dy[k], 1e-6, 1e-9);
+        }
+  // The pair grid where FORMAT.md sec. 4 puts it: node (a, b) of quantity q
+  // at 16 ((q n_i + a) n_j + b) after the nodes, value first.
+  const bt_pair_view& pv = t.pair[0];
+  assert_int_equal(pv.d_offset, pv.section_offset + 24 + 8 * (4 + 3));
+  for (int q = 0; q < PQ_COUNT; q++)
+    for (int a = 0; a < 4; a++)
+      for (int nb = 0; nb < 3; nb++)
+        for (int c = 0; c < 4; c++) {
+          float f;
+          std::memcpy(&f, bytes.data() + pv.d_offset + 16 * ((q * 4 + a) * 3 + nb) + 4 * c, 4);
+          assert_true(f == float(img.pairs[0].d[q][4 * (a * 3 + nb) + c]));
         }
   assert_true(table_bytes(img) == bytes);  // deterministic
 }

@@ -154,7 +154,7 @@ static void same_constant_as_library(void** state) {
   const PairLikelihood like(sc(), obs, o, {0, 1, BoomMode::Severed, BoomMode::Severed});
   bt_locate_options lo;
   bt_locate_options_init(&lo);
-  lo.sigma_rad = o.sigma_rad;
+  lo.mpa_sigma_rad = o.sigma_rad;
   lo.fuel_fraction = o.fuel;
   lo.fuel_sigma = o.fuel_sigma;
   const double xs[3] = {24.0, 25.0, 26.5};

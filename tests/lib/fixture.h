@@ -19,13 +19,14 @@
 #include <string.h>
 
 #include "boomtab.h"
+#include "../../lib/bt_format.h" /* the table layout, shared with the loader and writer */
 
 #define FX_L 16.0 /* every boom's length, m */
 #define FX_FUEL 0.3
 #define FX_MASS 1360.0
 #define FX_TX0 1.0e-4 /* intact OCS tilt */
 #define FX_TY0 -2.0e-4
-#define FX_HDR 320u
+#define FX_HDR BT_HDR_BYTES_V1
 #define FX_PAIR_NODES 5u
 #define FX_CAP 65536u /* enough for every spec the tests use */
 
@@ -137,10 +138,10 @@ static inline uint32_t fx_rd_u32(const unsigned char *p) {
 }
 
 static inline uint32_t fx_boom_bytes(const fx_spec *s) {
-  return 72u + 8u * s->n_parts + 200u * s->n_knots;
+  return (uint32_t)bt_fmt_boom_bytes(s->n_knots, s->n_parts);
 }
 static inline uint32_t fx_pair_bytes(void) {
-  return 24u + 16u * FX_PAIR_NODES + 176u * FX_PAIR_NODES * FX_PAIR_NODES;
+  return (uint32_t)bt_fmt_pair_bytes(FX_PAIR_NODES, FX_PAIR_NODES);
 }
 static inline uint32_t fx_pair_count(const fx_spec *s) {
   return (s->with_pair && s->n_booms >= 2) ? 2u : 0u;
@@ -148,21 +149,22 @@ static inline uint32_t fx_pair_count(const fx_spec *s) {
 
 /* Recomputes the trailing CRC-32 after a test edits the bytes. */
 static inline void fx_fix_crc(unsigned char *buf, size_t len) {
-  fx_u32(buf + len - 4, bt_crc32(0, buf, len - 4));
+  fx_u32(buf + len - BT_CRC_BYTES, bt_crc32(0, buf, len - BT_CRC_BYTES));
 }
 
 /* Offset of boom b's section / pair p's section, read from the directory. */
 static inline uint32_t fx_section(const unsigned char *buf, uint32_t i) {
-  return fx_rd_u32(buf + fx_rd_u32(buf + 12) + 8u * i);
+  return fx_rd_u32(buf + fx_rd_u32(buf + BT_HDR_HEADER_BYTES) + BT_DIR_ENTRY_BYTES * i +
+                   BT_DIR_OFFSET);
 }
 static inline uint32_t fx_knots_at(const unsigned char *buf, uint32_t b) {
   uint32_t o = fx_section(buf, b);
-  return o + 72u + 8u * fx_rd_u32(buf + o + 4);
+  return o + bt_fmt_boom_knots(fx_rd_u32(buf + o + BT_BOOM_N_PARTS));
 }
 /* Offset of (y, dy) of knot k of curve (m, q) in boom b. */
 static inline uint32_t fx_coef_at(const unsigned char *buf, uint32_t b, int m, int q, uint32_t k) {
-  uint32_t o = fx_section(buf, b), n = fx_rd_u32(buf + o);
-  return fx_knots_at(buf, b) + 8u * n + 8u * (((uint32_t)m * BT_Q_COUNT + (uint32_t)q) * n + k);
+  uint32_t o = fx_section(buf, b), n = fx_rd_u32(buf + o + BT_BOOM_N_KNOTS);
+  return fx_knots_at(buf, b) + 8u * n + bt_fmt_coef(bt_fmt_curve((uint32_t)m, (uint32_t)q), n, k);
 }
 
 static inline void fx_write_boom(unsigned char *p, const fx_spec *s, uint32_t b) {
@@ -170,18 +172,20 @@ static inline void fx_write_boom(unsigned char *p, const fx_spec *s, uint32_t b)
   int m, q;
   double a[3];
   unsigned char *c;
-  fx_u32(p, n);
-  fx_u32(p + 4, s->n_parts);
-  fx_f64(p + 16, FX_L);
+  fx_u32(p + BT_BOOM_N_KNOTS, n);
+  fx_u32(p + BT_BOOM_N_PARTS, s->n_parts);
+  fx_f64(p + BT_BOOM_LENGTH, FX_L);
   fx_attachment(b, s->n_booms, a);
-  for (k = 0; k < 3; k++) fx_f64(p + 24 + 8 * k, a[k]);
+  for (k = 0; k < 3; k++) fx_f64(p + BT_BOOM_ATTACHMENT + 8 * k, a[k]);
   for (m = 0; m < BT_MODE_COUNT; m++)
     for (q = 0; q < BT_Q_COUNT; q++)
-      p[48 + m * BT_Q_COUNT + q] = (unsigned char)(signed char)fx_monotone(q);
-  for (k = 0; k < s->n_parts; k++) fx_f64(p + 72 + 8 * k, FX_L * (0.90 + 0.05 * (double)k));
-  p += 72 + 8 * s->n_parts;
-  for (k = 0; k < n; k++) fx_f64(p + 8 * k, fx_knot(k, n));
-  c = p + 8 * n;
+      p[BT_BOOM_MONOTONE + bt_fmt_curve((uint32_t)m, (uint32_t)q)] =
+          (unsigned char)(signed char)fx_monotone(q);
+  for (k = 0; k < s->n_parts; k++)
+    fx_f64(p + bt_fmt_boom_parts() + 8 * k, FX_L * (0.90 + 0.05 * (double)k));
+  for (k = 0; k < n; k++) fx_f64(p + bt_fmt_boom_knots(s->n_parts) + 8 * k, fx_knot(k, n));
+  /* the coefficients in stored order: mode, quantity, knot */
+  c = p + bt_fmt_boom_coefs(s->n_parts, n);
   for (m = 0; m < BT_MODE_COUNT; m++)
     for (q = 0; q < BT_Q_COUNT; q++)
       for (k = 0; k < n; k++, c += 8) {
@@ -195,17 +199,18 @@ static inline void fx_write_pair(unsigned char *p, int mode_j) {
   uint32_t n = FX_PAIR_NODES, a, bb;
   int q;
   unsigned char *d;
-  fx_u32(p, 0);
-  fx_u32(p + 4, 1);
-  fx_u32(p + 8, BT_MODE_SEVERED);
-  fx_u32(p + 12, (uint32_t)mode_j);
-  fx_u32(p + 16, n);
-  fx_u32(p + 20, n);
+  fx_u32(p + BT_PAIR_BOOM_I, 0);
+  fx_u32(p + BT_PAIR_BOOM_J, 1);
+  fx_u32(p + BT_PAIR_MODE_I, BT_MODE_SEVERED);
+  fx_u32(p + BT_PAIR_MODE_J, (uint32_t)mode_j);
+  fx_u32(p + BT_PAIR_N_I, n);
+  fx_u32(p + BT_PAIR_N_J, n);
   for (a = 0; a < n; a++) {
-    fx_f64(p + 24 + 8 * a, fx_knot(a, n));
-    fx_f64(p + 24 + 8 * (n + a), fx_knot(a, n));
+    fx_f64(p + bt_fmt_pair_xi() + 8 * a, fx_knot(a, n));
+    fx_f64(p + bt_fmt_pair_xj(n) + 8 * a, fx_knot(a, n));
   }
-  d = p + 24 + 16 * n;
+  /* the nodes in stored order: quantity, a, b */
+  d = p + bt_fmt_pair_data(n, n);
   for (q = 0; q < BT_PQ_COUNT; q++)
     for (a = 0; a < n; a++)
       for (bb = 0; bb < n; bb++, d += 16) {
@@ -220,37 +225,37 @@ static inline void fx_write_pair(unsigned char *p, int mode_j) {
 /* Writes the table; returns its size, or 0 if `cap` is too small. */
 static inline size_t fx_build(unsigned char *buf, size_t cap, const fx_spec *s) {
   uint32_t np = fx_pair_count(s), ns = s->n_booms + np, i, at;
-  size_t total =
-      FX_HDR + 8u * ns + 4u + (size_t)s->n_booms * fx_boom_bytes(s) + np * fx_pair_bytes();
-  static const unsigned char magic[8] = {0x42, 0x54, 0x41, 0x42, 0x0D, 0x0A, 0x1A, 0x0A};
+  size_t total = (size_t)bt_fmt_frame_bytes(FX_HDR, ns) + (size_t)s->n_booms * fx_boom_bytes(s) +
+                 np * fx_pair_bytes();
+  static const unsigned char magic[BT_MAGIC_BYTES] = BT_MAGIC_INIT;
   if (total > cap) return 0;
   memset(buf, 0, total);
-  memcpy(buf, magic, 8);
-  fx_u16(buf + 8, 1);
-  fx_u16(buf + 10, 0);
-  fx_u32(buf + 12, FX_HDR);
-  fx_u32(buf + 16, (uint32_t)total);
-  fx_u32(buf + 20, s->n_booms);
-  fx_u32(buf + 24, np);
-  fx_u64(buf + 32, 0x0123456789ABCDEFull);
-  fx_f64(buf + 40, FX_FUEL);
-  fx_f64(buf + 48, FX_MASS);
-  fx_f64(buf + 56, 1e-4);
-  fx_f64(buf + 64, 1e-6);
-  fx_f64(buf + 72, 1e-7);
-  fx_f64(buf + 80, 2e-4);
-  fx_u32(buf + 88, 4096);
-  for (i = 0; i < 3; i++) fx_f64(buf + 96 + 8 * i, fx_cm0[i]);
-  for (i = 0; i < 6; i++) fx_f64(buf + 120 + 8 * i, fx_j0[i]);
-  fx_f64(buf + 168, FX_TX0);
-  fx_f64(buf + 176, FX_TY0);
-  memcpy(buf + 192, "fixture", 7);
-  memcpy(buf + 256, "fixture.h 1", 11);
-  at = FX_HDR + 8u * ns;
+  memcpy(buf + BT_HDR_MAGIC, magic, BT_MAGIC_BYTES);
+  fx_u16(buf + BT_HDR_VERSION_MAJOR, BT_FORMAT_MAJOR);
+  fx_u16(buf + BT_HDR_VERSION_MINOR, 0);
+  fx_u32(buf + BT_HDR_HEADER_BYTES, FX_HDR);
+  fx_u32(buf + BT_HDR_TOTAL_BYTES, (uint32_t)total);
+  fx_u32(buf + BT_HDR_BOOM_COUNT, s->n_booms);
+  fx_u32(buf + BT_HDR_PAIR_COUNT, np);
+  fx_u64(buf + BT_HDR_SPACECRAFT_HASH, 0x0123456789ABCDEFull);
+  fx_f64(buf + BT_HDR_FUEL_FRACTION, FX_FUEL);
+  fx_f64(buf + BT_HDR_TOTAL_MASS, FX_MASS);
+  fx_f64(buf + BT_HDR_BUDGET_TILT, 1e-4);
+  fx_f64(buf + BT_HDR_BUDGET_CM, 1e-6);
+  fx_f64(buf + BT_HDR_BUDGET_INERTIA, 1e-7);
+  fx_f64(buf + BT_HDR_BUDGET_PAIR_TILT, 2e-4);
+  fx_u32(buf + BT_HDR_BUDGET_SAMPLES, 4096);
+  for (i = 0; i < 3; i++) fx_f64(buf + BT_HDR_INTACT_CM + 8 * i, fx_cm0[i]);
+  for (i = 0; i < 6; i++) fx_f64(buf + BT_HDR_INTACT_INERTIA + 8 * i, fx_j0[i]);
+  fx_f64(buf + BT_HDR_INTACT_TILT, FX_TX0);
+  fx_f64(buf + BT_HDR_INTACT_TILT + 8, FX_TY0);
+  memcpy(buf + BT_HDR_SPACECRAFT_NAME, "fixture", 7);
+  memcpy(buf + BT_HDR_GENERATOR_VERSION, "fixture.h 1", 11);
+  at = FX_HDR + BT_DIR_ENTRY_BYTES * ns;
   for (i = 0; i < ns; i++) {
     uint32_t size = i < s->n_booms ? fx_boom_bytes(s) : fx_pair_bytes();
-    fx_u32(buf + FX_HDR + 8 * i, at);
-    fx_u32(buf + FX_HDR + 8 * i + 4, size);
+    fx_u32(buf + FX_HDR + BT_DIR_ENTRY_BYTES * i + BT_DIR_OFFSET, at);
+    fx_u32(buf + FX_HDR + BT_DIR_ENTRY_BYTES * i + BT_DIR_SIZE, size);
     if (i < s->n_booms)
       fx_write_boom(buf + at, s, i);
     else

@@ -193,7 +193,7 @@ static void input_errors(void **state) {
   assert_int_equal(bt_eval(&empty, &s, &r), BT_E_NOT_LOADED);
   assert_int_equal(bt_curve_eval(&tab, NB, 0, 0, 1.0, &y, &dy), BT_E_BOOM_INDEX);
   assert_int_equal(bt_curve_eval(&tab, 0, 2, 0, 1.0, &y, &dy), BT_E_MODE);
-  assert_int_equal(bt_curve_eval(&tab, 0, 0, BT_Q_COUNT, 1.0, &y, &dy), BT_E_RANGE);
+  assert_int_equal(bt_curve_eval(&tab, 0, 0, BT_Q_COUNT, 1.0, &y, &dy), BT_E_QUANTITY);
   assert_int_equal(bt_curve_eval(&tab, 0, 0, 0, NAN, &y, &dy), BT_E_INPUT_NONFINITE);
   assert_int_equal(bt_curve_eval(&empty, 0, 0, 0, 1.0, &y, &dy), BT_E_NOT_LOADED);
 }

@@ -1,6 +1,6 @@
 /* bt_eval_fuel / bt_fuel_select on fixture tables: the stencil reproduces a
- * cubic in fuel exactly, and every refusal has its own status code and
- * names the table that caused it. */
+ * cubic in fuel exactly; the refusals of their own (the table-set ones are
+ * in test_table_set.c). */
 #include "bt_test.h"
 #include "boomtab.h"
 #include "fixture.h"
@@ -41,13 +41,11 @@ static void cubic_reproduced_any_order(void **state) {
   const bt_table *t[NT] = {&tab[3], &tab[0], &tab[4], &tab[2], &tab[1]};
   bt_state s;
   bt_eval_result r;
-  unsigned idx[BT_FUEL_MAX_NODES], n = 0, i;
+  uint32_t idx[BT_FUEL_MAX_NODES], n = 0, i;
   double w[BT_FUEL_MAX_NODES], sum = 0;
-  int bad = 7;
   (void)state;
   bt_state_init(&s, 4);
-  assert_int_equal(bt_fuel_select(t, NT, 0.25, idx, w, &n, &bad), BT_OK);
-  assert_int_equal(bad, -1);
+  assert_int_equal(bt_fuel_select(t, NT, 0.25, idx, w, &n), BT_OK);
   assert_int_equal(n, 4);
   for (i = 0; i < n; i++) sum += w[i];
   assert_near(sum, 1.0, 1e-14);
@@ -59,7 +57,7 @@ static void cubic_reproduced_any_order(void **state) {
   assert_int_equal(bt_eval_fuel(t, NT, 0.3, &s, &r), BT_OK); /* on a table */
   assert_near(r.cm_m[0], cubic(0.3), 0.0);
   /* Two tables: linear. */
-  assert_int_equal(bt_fuel_select(t + 3, 2, 0.25, idx, w, &n, NULL), BT_OK);
+  assert_int_equal(bt_fuel_select(t + 3, 2, 0.25, idx, w, &n), BT_OK);
   assert_int_equal(n, 2);
   assert_near(w[0], 0.5, 1e-15);
   /* A shortened boom goes through bt_eval of each table. */
@@ -72,36 +70,19 @@ static void cubic_reproduced_any_order(void **state) {
 static void refusals(void **state) {
   const bt_table *ok[NT] = {&tab[0], &tab[1], &tab[2], &tab[3], &tab[4]};
   const bt_table *hash[3] = {&tab[0], &tab[NT], &tab[1]};
-  const bt_table *booms[3] = {&tab[0], &tab[1], &tab[NT + 1]};
-  const bt_table *dup[3] = {&tab[0], &tab[1], &tab[0]};
-  const bt_table *null1[2] = {&tab[0], NULL};
-  const bt_table *many[BT_FUEL_MAX_TABLES + 1];
-  bt_table unloaded;
-  const bt_table *notl[2] = {&tab[0], &unloaded};
   bt_state s;
   bt_eval_result r;
-  unsigned idx[BT_FUEL_MAX_NODES], n, i;
+  uint32_t idx[BT_FUEL_MAX_NODES], n;
   double w[BT_FUEL_MAX_NODES];
-  int bad = 99;
   (void)state;
-  memset(&unloaded, 0, sizeof unloaded);
-  for (i = 0; i <= BT_FUEL_MAX_TABLES; i++) many[i] = &tab[0];
   bt_state_init(&s, 4);
   assert_int_equal(bt_eval_fuel(NULL, 1, 0.2, &s, &r), BT_E_NULL);
   assert_int_equal(bt_eval_fuel(ok, NT, 0.2, NULL, &r), BT_E_NULL);
   assert_int_equal(bt_eval_fuel(ok, NT, 0.2, &s, NULL), BT_E_NULL);
-  assert_int_equal(bt_fuel_select(null1, 2, 0.2, idx, w, &n, &bad), BT_E_NULL);
-  assert_int_equal(bad, 1);
-  assert_int_equal(bt_eval_fuel(ok, 0, 0.2, &s, &r), BT_E_FUEL_COUNT);
-  assert_int_equal(bt_eval_fuel(many, BT_FUEL_MAX_TABLES + 1, 0.2, &s, &r), BT_E_FUEL_COUNT);
-  assert_int_equal(bt_fuel_select(notl, 2, 0.2, idx, w, &n, &bad), BT_E_NOT_LOADED);
-  assert_int_equal(bad, 1);
-  assert_int_equal(bt_fuel_select(hash, 3, 0.2, idx, w, &n, &bad), BT_E_FUEL_SPACECRAFT);
-  assert_int_equal(bad, 1);
-  assert_int_equal(bt_fuel_select(booms, 3, 0.2, idx, w, &n, &bad), BT_E_FUEL_BOOMS);
-  assert_int_equal(bad, 2);
-  assert_int_equal(bt_fuel_select(dup, 3, 0.15, idx, w, &n, &bad), BT_E_FUEL_DUPLICATE);
-  assert_int_equal(bad, 2);
+  assert_int_equal(bt_fuel_select(ok, NT, 0.2, NULL, w, &n), BT_E_NULL);
+  assert_int_equal(bt_fuel_select(ok, NT, 0.2, idx, NULL, &n), BT_E_NULL);
+  assert_int_equal(bt_fuel_select(ok, NT, 0.2, idx, w, NULL), BT_E_NULL);
+  assert_int_equal(bt_eval_fuel(hash, 3, 0.2, &s, &r), BT_E_SET_SPACECRAFT);
   assert_int_equal(bt_eval_fuel(ok, NT, 0.0999, &s, &r), BT_E_FUEL_RANGE);
   assert_int_equal(bt_eval_fuel(ok, NT, 0.61, &s, &r), BT_E_FUEL_RANGE);
   assert_int_equal(bt_eval_fuel(ok, NT, NAN, &s, &r), BT_E_INPUT_NONFINITE);
@@ -109,9 +90,7 @@ static void refusals(void **state) {
   assert_int_equal(bt_eval_fuel(ok, 1, 0.1, &s, &r), BT_OK); /* one table, its fuel */
   s.n_booms = 3;                                             /* bt_eval's own checks pass through */
   assert_int_equal(bt_eval_fuel(ok, NT, 0.2, &s, &r), BT_E_BOOM_COUNT);
-  /* Texts exist and are distinct from the unknown-code text. */
-  for (i = BT_E_FUEL_COUNT; i <= BT_E_FUEL_RANGE; i++)
-    assert_string_not_equal(bt_strerror((int)i), bt_strerror(-12345));
+  assert_int_equal(bt_eval_fuel(ok, NT, 0.25, &s, &r), BT_E_BOOM_COUNT);
 }
 
 int main(void) {

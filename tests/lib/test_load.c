@@ -226,8 +226,10 @@ static void boom_fields(void **state) {
   work[b + 48 + BT_Q_COUNT + BT_Q_PHI] = 1;
   assert_int_equal(load_fixed(len), BT_E_PHI_CURVE);
   assert_int_equal(bt_table_load(&t, work, len), BT_E_PHI_CURVE);
-  assert_int_equal(t.fail_section, 1);
-  assert_int_equal(t.fail_curve, BT_Q_COUNT + BT_Q_PHI);
+  assert_int_equal(t.fail_section, BT_SECTION_BOOM);
+  assert_int_equal(t.fail_index, 1);
+  assert_int_equal(t.fail_mode, BT_MODE_UNDEPLOYED);
+  assert_int_equal(t.fail_quantity, BT_Q_PHI);
   expect_f32(fx_coef_at(buf, 1, 0, BT_Q_PHI, 8), 1e-3, BT_E_PHI_CURVE);
   /* Part ends: ordered, inside (0, L]. */
   expect_f64(b + 72, FX_L * 0.99, BT_E_KNOTS);

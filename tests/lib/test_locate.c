@@ -5,6 +5,7 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "boomtab.h"
@@ -50,7 +51,7 @@ static void opts(bt_locate_options *o) {
   o->fuel_sigma = 0.01;
 }
 
-static const bt_locate_candidate *find(const bt_locate_result *r, unsigned k, int m) {
+static const bt_locate_candidate *find(const bt_locate_result *r, uint32_t k, uint32_t m) {
   uint32_t i;
   for (i = 0; i < r->n_candidates; i++)
     if (r->candidate[i].boom == k && r->candidate[i].mode == m) return &r->candidate[i];
@@ -145,38 +146,50 @@ static void input_rules(void **state) {
   (void)state;
   opts(&o);
   /* a shift far outside every curve */
-  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_LOCATE_NO_FIT);
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_NO_FIT);
   assert_int_equal(bt_locate(NULL, 3, before, after, &o, &r), BT_E_NULL);
   assert_int_equal(bt_locate(tp, 3, NULL, after, &o, &r), BT_E_NULL);
   assert_int_equal(bt_locate(tp, 3, before, after, NULL, &r), BT_E_NULL);
   assert_int_equal(bt_locate(tp, 3, before, after, &o, NULL), BT_E_NULL);
-  assert_int_equal(bt_locate(tp, 0, before, after, &o, &r), BT_E_LOCATE_TABLES);
-  assert_int_equal(bt_locate(tp, BT_LOCATE_MAX_TABLES + 1u, before, after, &o, &r),
-                   BT_E_LOCATE_TABLES);
-  bad.loaded = 0;
-  assert_int_equal(bt_locate(bp, 1, before, after, &o, &r), BT_E_LOCATE_TABLES);
-  assert_int_equal(bt_locate(dup, 2, before, after, &o, &r), BT_E_LOCATE_FUEL);
+  /* the table-set refusals are those of every multi-table function
+   * (test_table_set.c); here the real tables */
+  assert_int_equal(bt_locate(tp, 0, before, after, &o, &r), BT_E_SET_COUNT);
+  assert_int_equal(bt_locate(tp, BT_MAX_TABLES + 1u, before, after, &o, &r), BT_E_SET_COUNT);
+  memset(&bad, 0, sizeof bad);
+  assert_int_equal(bt_locate(bp, 1, before, after, &o, &r), BT_E_NOT_LOADED);
+  assert_int_equal(bt_locate(dup, 2, before, after, &o, &r), BT_E_SET_FUEL_DUPLICATE);
   assert_int_equal(bt_locate(tp, 3, zero, after, &o, &r), BT_E_ZERO_VECTOR);
-  assert_int_equal(bt_locate(tp, 3, before, down, &o, &r), BT_E_LOCATE_DIRECTION);
+  assert_int_equal(bt_locate(tp, 3, before, down, &o, &r), BT_E_DIRECTION);
   assert_int_equal(bt_locate(tp, 3, nanv, after, &o, &r), BT_E_INPUT_NONFINITE);
-  o.sigma_rad = 0.0;
+  o.mpa_sigma_rad = 0.0;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_SIGMA);
-  o.sigma_rad = -1e-5;
+  o.mpa_sigma_rad = -1e-5;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_SIGMA);
   opts(&o);
   o.fuel_sigma = -0.1;
-  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_LOCATE_FUEL);
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_SIGMA);
+  opts(&o);
+  o.model_sigma_rad = -1e-9;
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_SIGMA);
+  opts(&o);
+  o.model_sigma_rad = 1e200; /* its square overflows */
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_SIGMA);
   opts(&o);
   o.fuel_fraction = 1.5;
-  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_LOCATE_FUEL);
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_FUEL_RANGE);
+  opts(&o);
+  o.fuel_fraction = 0.0; /* inside [0, 1] but below the tables: never extrapolated */
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_FUEL_RANGE);
+  o.fuel_fraction = 0.45;
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_FUEL_RANGE);
+  bt_locate_options_init(&o); /* no default fuel */
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_INPUT_NONFINITE);
   opts(&o);
   o.prior_no_break = 1.0;
-  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_LOCATE_PRIOR);
+  assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_PRIOR);
   opts(&o);
   o.model_sigma_rad = NAN;
   assert_int_equal(bt_locate(tp, 3, before, after, &o, &r), BT_E_INPUT_NONFINITE);
-  assert_true(bt_strerror(BT_E_LOCATE_NO_FIT)[0] != 'u');
-  assert_true(bt_strerror(BT_E_LOCATE_TABLES)[0] != 'u');
 }
 
 /* bt_locate_neg2ll is the likelihood bt_locate scans: on a dense grid its
@@ -218,11 +231,11 @@ static void likelihood_profile(void **state) {
   assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 4, 0, 1, x, f), BT_E_BOOM_INDEX);
   assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 7, 1, x, f), BT_E_MODE);
   x[0] = L + 1e-6;
-  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, x, f), BT_E_FRACTION);
+  assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, x, f), BT_E_LOCATION);
   x[0] = NAN;
   assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, x, f), BT_E_INPUT_NONFINITE);
   assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, NULL, f), BT_E_NULL);
-  o.sigma_rad = 0.0;
+  o.mpa_sigma_rad = 0.0;
   assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, &c->x_m, f), BT_E_SIGMA);
 }
 

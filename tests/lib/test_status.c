@@ -1,4 +1,7 @@
-/* Every status code has its own non-empty text; unknown codes get one too. */
+/* bt_strerror against BT_STATUS_LIST, the one list the enum and the texts
+ * are generated from: a sweep of 0..255 (and values outside) finds every
+ * listed code with its own distinct text and no text for any other value. */
+#include <limits.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,69 +10,81 @@
 
 #include "boomtab.h"
 
-static const int codes[] = {BT_OK,
-                            BT_E_TRUNCATED,
-                            BT_E_BAD_MAGIC,
-                            BT_E_VERSION,
-                            BT_E_SIZE_MISMATCH,
-                            BT_E_CRC,
-                            BT_E_COUNT,
-                            BT_E_RESERVED,
-                            BT_E_STRING,
-                            BT_E_NONFINITE,
-                            BT_E_RANGE,
-                            BT_E_KNOTS,
-                            BT_E_NOT_MONOTONE,
-                            BT_E_PHI_CURVE,
-                            BT_E_DUPLICATE_PAIR,
-                            BT_E_NULL,
-                            BT_E_NOT_LOADED,
-                            BT_E_INPUT_NONFINITE,
-                            BT_E_FRACTION,
-                            BT_E_BOOM_INDEX,
-                            BT_E_BOOM_COUNT,
-                            BT_E_MODE,
-                            BT_E_SIGMA,
-                            BT_E_UNSUPPORTED,
-                            BT_E_NO_PAIR_GRID,
-                            BT_E_NO_SOLUTION,
-                            BT_E_ZERO_VECTOR,
-                            BT_E_NO_CONVERGENCE,
-                            BT_E_DEGENERATE};
+typedef struct code_entry {
+  int code;
+  const char *name, *text;
+} code_entry;
+
+#define CODE_ENTRY(name, value, text) {name, #name, text},
+static const code_entry codes[] = {BT_STATUS_LIST(CODE_ENTRY)};
 #define N_CODES (sizeof codes / sizeof codes[0])
 
-static void texts_nonempty_and_distinct(void **state) {
-  const char *unknown = bt_strerror(-12345);
-  size_t i, j;
-  (void)state;
-  assert_non_null(unknown);
-  assert_true(strlen(unknown) > 0);
-  for (i = 0; i < N_CODES; i++) {
-    const char *s = bt_strerror(codes[i]);
-    assert_non_null(s);
-    assert_true(strlen(s) > 0);
-    assert_string_not_equal(s, unknown);
-    for (j = 0; j < i; j++) {
-      assert_int_not_equal(codes[i], codes[j]);
-      assert_string_not_equal(s, bt_strerror(codes[j]));
-    }
-  }
+static const char *unknown(void) {
+  return bt_strerror(INT_MIN);
 }
 
+/* The listed code with value v, or NULL. */
+static const code_entry *listed(int v) {
+  size_t i;
+  for (i = 0; i < N_CODES; i++)
+    if (codes[i].code == v) return &codes[i];
+  return NULL;
+}
+
+static void sweep_finds_every_code_and_nothing_else(void **state) {
+  size_t found = 0;
+  int v;
+  (void)state;
+  assert_non_null(unknown());
+  assert_true(strlen(unknown()) > 0);
+  for (v = -3; v <= 258; v++) {
+    const code_entry *e = listed(v);
+    const char *s = bt_strerror(v);
+    assert_non_null(s);
+    if (e == NULL) {
+      assert_string_equal(s, unknown());
+      continue;
+    }
+    found++;
+    assert_string_equal(s, e->text);
+    assert_true(strlen(s) > 0);
+    assert_string_not_equal(s, unknown());
+  }
+  assert_int_equal(found, N_CODES);
+  assert_string_equal(bt_strerror(INT_MAX), unknown());
+  assert_string_equal(bt_strerror(1000), unknown());
+  assert_string_equal(bt_strerror(-1), unknown());
+}
+
+static void codes_and_texts_are_distinct(void **state) {
+  size_t i, j;
+  (void)state;
+  for (i = 0; i < N_CODES; i++)
+    for (j = 0; j < i; j++) {
+      assert_int_not_equal(codes[i].code, codes[j].code);
+      assert_string_not_equal(codes[i].text, codes[j].text);
+      assert_string_not_equal(codes[i].name, codes[j].name);
+    }
+}
+
+/* Every code lies in the range the header documents for it: 0, load
+ * 10..39, input 40..79, numerical 80..99, table sets 100..119. */
 static void ranges_are_kept(void **state) {
   size_t i;
   (void)state;
-  for (i = 1; i < N_CODES; i++) {
-    int c = codes[i];
-    assert_true((c >= 10 && c < 40) || (c >= 40 && c < 80) || (c >= 80 && c < 100));
+  assert_int_equal(BT_OK, 0);
+  for (i = 0; i < N_CODES; i++) {
+    const int c = codes[i].code;
+    assert_true(c == 0 || (c >= 10 && c <= 39) || (c >= 40 && c <= 79) || (c >= 80 && c <= 99) ||
+                (c >= 100 && c <= 119));
+    assert_true(c <= 255); /* the sweep above covers them all */
   }
-  assert_string_equal(bt_strerror(99), bt_strerror(-1));
-  assert_string_equal(bt_strerror(1000000), bt_strerror(-1));
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(texts_nonempty_and_distinct),
+      cmocka_unit_test(sweep_finds_every_code_and_nothing_else),
+      cmocka_unit_test(codes_and_texts_are_distinct),
       cmocka_unit_test(ranges_are_kept),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
