@@ -30,7 +30,7 @@ TEST_CFLAGS := -std=c99 -Wall -Wextra -Werror -Iinclude -Itests
 # Debian packages the project needs (build, tests, plots, checks).
 DEB_PKGS := g++ gcc clang make pkg-config libeigen3-dev liblapacke-dev libopenblas-dev \
             libceres-dev libcmocka-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
-            libgsl-dev cppcheck valgrind libclang-rt-14-dev jq clang-format \
+            libgsl-dev cppcheck valgrind libclang-rt-14-dev jq clang-format gcovr \
             python3-cffi python3-numpy python3-pytest python3-pip python3-setuptools help2man \
             dpkg-dev lintian
 

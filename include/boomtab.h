@@ -515,7 +515,7 @@ typedef struct bt_locate_result {
  * Bounds: per boom and mode (n_knots - 1) BT_LOCATE_SUB scan cells of
  * <= BT_LOCATE_MAX_STEPS integration steps plus <= 60 golden and 40
  * bisection steps, in a scan pass and an integration pass that runs at most
- * twice; stack 1.3 KiB plus the caller's bt_locate_result (3.6 KiB). */
+ * twice; stack 1.3 KiB plus the caller's bt_locate_result (3000 B). */
 int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double before[3],
               const double after[3], const bt_locate_options *opt, bt_locate_result *out);
 

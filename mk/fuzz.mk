@@ -1,6 +1,8 @@
 # Fuzzing the table loader and evaluators (libFuzzer, clang).
 #   make fuzz            FUZZ_SECONDS (default 60) over tests/fuzz/corpus
 #   make fuzz-short      20 s, for CI
+#   make fuzz-long       FUZZ_RUNS (default 1e7) executions, for a release
+#                        (the result is in docs/api.md, "Coverage and fuzzing")
 #   make fuzz-corpus     rewrite the seed tables from tests/lib/fixture.h
 # The corpus in the repository is only read; new inputs the fuzzer finds go
 # to $(BUILD)/fuzz/corpus, so runs never dirty the tree.
@@ -12,7 +14,9 @@ FUZZ_FLAGS   := -std=c99 -g -O1 -Iinclude -Itests -fsanitize=fuzzer,address,unde
 FUZZ_BIN     := $(BUILD)/fuzz/fuzz_table
 FUZZ_CORPUS  := tests/fuzz/corpus
 
-.PHONY: fuzz fuzz-short fuzz-corpus
+FUZZ_RUNS    ?= 10000000
+
+.PHONY: fuzz fuzz-short fuzz-long fuzz-corpus
 
 # One clang command over the harness and every library source (-MMD would
 # write one dependency file per input, so the headers are listed instead).
@@ -27,6 +31,13 @@ fuzz: $(FUZZ_BIN)
 
 fuzz-short:
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
+
+# One process per core (-fork), until FUZZ_RUNS inputs in all; the log keeps
+# libFuzzer's final statistics.
+fuzz-long: $(FUZZ_BIN)
+	@mkdir -p $(BUILD)/fuzz/corpus
+	$(FUZZ_BIN) -runs=$(FUZZ_RUNS) -max_len=65536 -timeout=10 -print_final_stats=1 \
+	  -artifact_prefix=$(BUILD)/fuzz/ $(BUILD)/fuzz/corpus $(FUZZ_CORPUS) 2>&1 | tee $(BUILD)/fuzz/long.log
 
 $(BUILD)/fuzz/mkcorpus: tests/fuzz/mkcorpus.c $(LIB_A)
 	@mkdir -p $(@D)

@@ -37,3 +37,33 @@ api-check: $(LIB_A) $(LIB_SO)
 # even after a failure; the last line says which failed (mk/quality.sh).
 quality:
 	@bash mk/quality.sh "$(MAKE) --no-print-directory -s" $(BUILD) quality-cppcheck quality-valgrind fuzz-short api-check
+
+# ---------------------------------------------------------------- coverage
+#   make coverage   lib/ line and branch coverage (gcov, summarised by gcovr)
+#                   from every C library test plus a replay of the fuzz corpus
+#                   (tests/fuzz/corpus, and $(BUILD)/fuzz/corpus when fuzz runs
+#                   left one) through the fuzz harness, built with gcc
+#                   --coverage at -O0; the report is $(COV_DIR)/coverage.txt.
+# Not part of `make test` (it builds the library a fourth time).
+COV_DIR      := $(BUILD)/cov
+COV_FLAGS    := -O0 -g --coverage
+COV_TEST_BIN := $(TEST_LIB_SRC:tests/lib/%.c=$(COV_DIR)/tests/lib/%)
+COV_REPLAY   := $(COV_DIR)/fuzz/replay
+
+$(eval $(call lib_variant,COV_LIB,$(COV_DIR),$$(CC),$$(LIB_CFLAGS) $$(COV_FLAGS)))
+$(eval $(call test_c_variant,$(COV_DIR),$(COV_LIB_A),$$(COV_FLAGS)))
+
+$(COV_REPLAY): tests/fuzz/fuzz_table.c tests/fuzz/replay.c $(COV_LIB_A)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -Iinclude $(COV_FLAGS) tests/fuzz/fuzz_table.c \
+	  tests/fuzz/replay.c $(COV_LIB_A) -lm -o $@
+
+.PHONY: coverage
+coverage: $(COV_TEST_BIN) $(COV_REPLAY)
+	@find $(COV_DIR) -name '*.gcda' -delete
+	@for t in $(COV_TEST_BIN); do $$t > $(COV_DIR)/$$(basename $$t).log 2>&1 || \
+	  { echo "coverage: $$t failed"; tail -5 $(COV_DIR)/$$(basename $$t).log; exit 1; }; done
+	@$(COV_REPLAY) $(FUZZ_CORPUS) $(BUILD)/fuzz/corpus
+	@gcovr --root . --filter 'lib/' $(COV_DIR)/lib > $(COV_DIR)/coverage.txt
+	@gcovr --root . --filter 'lib/' --branches $(COV_DIR)/lib >> $(COV_DIR)/coverage.txt
+	@gcovr --root . --filter 'lib/' --print-summary $(COV_DIR)/lib -o /dev/null | tee -a $(COV_DIR)/coverage.txt

@@ -3,8 +3,8 @@
 //
 // --sigma-deg S is the MPA 3-sigma of one observation (paper: 0.003 deg).
 // PHI is a difference of two MPAs, so Delta PHI = 2 S (paper: 0.006 deg);
-// the library takes the 1-sigma of PHI and uses 3 sigma, hence
-// sigma_phi = 2 S / 3, i.e. twice the MPA 1-sigma.
+// the library takes the 1-sigma of PHI and uses 3 sigma: the MPA's 1-sigma
+// S / 3 becomes PHI's through bt_phi_sigma_from_mpa_sigma (2 S / 3).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -62,9 +62,10 @@ void run(const Args& a, bool have_phi) {
     rc = bt_phi_from_mpa(b.data(), f.data(), &phi_rad);
     if (rc != BT_OK) fail("--before/--after: " + std::string(bt_strerror(rc)));
   }
-  const double sigma_phi_rad = 2.0 * a.sigma_deg / 3.0 / kDegPerRad;
+  // (2 S / 3) / k bit for bit: scaling by 2 is exact.
+  const double sigma_phi_rad = bt_phi_sigma_from_mpa_sigma(a.sigma_deg / 3.0 / kDegPerRad);
   bt_invert_result r;
-  rc = bt_invert(&t, static_cast<unsigned>(a.boom - 1),
+  rc = bt_invert(&t, static_cast<uint32_t>(a.boom - 1),
                  a.undeployed ? BT_MODE_UNDEPLOYED : BT_MODE_SEVERED, phi_rad, sigma_phi_rad, &r);
   if (rc != BT_OK) fail(a.table + ": boom " + std::to_string(a.boom) + ": " + bt_strerror(rc));
 
