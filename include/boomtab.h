@@ -160,7 +160,7 @@ enum bt_mode {
   X(BT_E_PRIOR, 55, "no-break prior outside (0, 1)")                                              \
   X(BT_E_NO_FIT, 56, "the MPA shift lies outside every boom's curve (no hypothesis fits)")        \
   X(BT_E_NO_CONVERGENCE, 80, "eigen-solve did not converge within its sweep bound")               \
-  X(BT_E_DEGENERATE, 81, "MPA undefined (degenerate tilt or non-finite tensor)")                  \
+  X(BT_E_DEGENERATE, 81, "result undefined (degenerate tilt, non-finite tensor or likelihood)")   \
   X(BT_E_SET_COUNT, 100, "table set: no tables, or more than BT_MAX_TABLES")                      \
   X(BT_E_SET_SPACECRAFT, 101, "table set: tables of different spacecraft (hash differs)")         \
   X(BT_E_SET_GEOMETRY, 102, "table set: tables differ in boom count, length or attachment")       \
@@ -511,7 +511,9 @@ typedef struct bt_locate_result {
  *
  * Returns: BT_OK; BT_E_NO_FIT (out written); BT_E_NULL, the codes of
  * bt_table_set_check, BT_E_INPUT_NONFINITE, BT_E_SIGMA, BT_E_FUEL_RANGE,
- * BT_E_PRIOR, BT_E_ZERO_VECTOR, BT_E_DIRECTION.
+ * BT_E_PRIOR, BT_E_ZERO_VECTOR, BT_E_DIRECTION; BT_E_DEGENERATE (out
+ * undefined) when table values so large that their squares overflow leave
+ * no finite likelihood.
  * Bounds: per boom and mode (n_knots - 1) BT_LOCATE_SUB scan cells of
  * <= BT_LOCATE_MAX_STEPS integration steps plus <= 60 golden and 40
  * bisection steps, in a scan pass and an integration pass that runs at most

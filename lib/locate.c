@@ -84,6 +84,10 @@ static void sample_at(const loc_model *c, double x, loc_sample *s, double *chi2)
   if (chi2) *chi2 = q;
   s->x = x;
   s->f = q + log(den / c->var_noise);
+  /* Values so large that their squares overflow (only adversarial tables
+   * hold them) give inf - inf: such an X counts as impossible, and
+   * bt_locate reports the hypothesis as degenerate if it is all there is. */
+  if (isnan(s->f)) s->f = HUGE_VAL;
 }
 
 static double f_at(const loc_model *c, double x) {
@@ -279,7 +283,9 @@ static void pass_cell(const loc_model *c, loc_pass *p, bt_locate_candidate *cd, 
 }
 
 /* A whole pass over [0, L] against the minimum f_ref at x_ref.  Cells far
- * above the minimum only close an open segment. */
+ * above the minimum are skipped; none of them can close an open segment:
+ * `inside` always says whether the cell's left end lies in the set, and an
+ * inactive cell's left end lies above f_ref + LOC_ACTIVE, above the level. */
 static void integrate(const loc_model *c, double f_ref, double x_ref, loc_pass *p,
                       bt_locate_candidate *cd) {
   const uint32_t n = n_cells(c);
@@ -300,10 +306,6 @@ static void integrate(const loc_model *c, double f_ref, double x_ref, loc_pass *
     sample_at(c, cell_end(c, j), &cur, NULL);
     if (cell_bound(c, &prev, &cur) <= active || prev.f <= active || cur.f <= active)
       pass_cell(c, p, cd, &prev, &cur);
-    else if (p->inside) {
-      p->inside = 0;
-      add_segment(cd, p->segment_start, prev.x);
-    }
     prev = cur;
   }
 }
@@ -438,15 +440,18 @@ static int loc_setup(const bt_table *const tables[], uint32_t n_tables, const do
 }
 
 /* Posterior of every candidate and of no break from the log weights
- * (no break last), normalised with the largest taken out. */
-static void posterior(bt_locate_result *r, const double logp[], uint32_t nc) {
+ * (no break last), normalised with the largest taken out.  0 if they
+ * cannot be normalised (no finite weight: a degenerate likelihood). */
+static int posterior(bt_locate_result *r, const double logp[], uint32_t nc) {
   double lmax = logp[nc], sum = 0.0;
   uint32_t i;
   for (i = 0; i < nc; i++)
     if (logp[i] > lmax) lmax = logp[i];
   for (i = 0; i <= nc; i++) sum += exp(logp[i] - lmax);
+  if (!(sum >= 1.0 && sum <= (double)(nc + 1u))) return 0; /* also NaN */
   r->no_break_probability = exp(logp[nc] - lmax) / sum;
   for (i = 0; i < nc; i++) r->candidate[i].probability = exp(logp[i] - lmax) / sum;
+  return 1;
 }
 
 /* Insertion sort by descending probability (nc <= 16), stable. */
@@ -499,8 +504,9 @@ int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double be
     cd->log_evidence = h.log_mass - 0.5 * h.f_min - log(L);
     logp[i] = log((1.0 - opt->prior_no_break) / (double)nc) + cd->log_evidence;
     if (h.chi2 < chi2_min) chi2_min = h.chi2;
+    if (isnan(h.chi2) || isnan(cd->log_evidence)) return BT_E_DEGENERATE;
   }
-  posterior(r, logp, nc);
+  if (!posterior(r, logp, nc)) return BT_E_DEGENERATE;
   sort_candidates(r, nc);
   return chi2_min > BT_LOCATE_FIT_CHI2 ? BT_E_NO_FIT : BT_OK;
 }
