@@ -11,7 +11,9 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   double x0 = bti_rd_f64(knots), xn = bti_rd_f64(knots + 8u * (n - 1u));
   if (!(x > x0)) x = x0; /* also maps NaN to the first knot */
   if (x > xn) x = xn;
-  /* 32 halvings cover any uint32 count; BT_MAX_KNOTS needs 10. */
+  /* 32 halvings cover any uint32 count; BT_MAX_KNOTS needs 10, so the
+   * count is a stated bound that never ends the loop (coverage: never
+   * taken). */
   for (it = 0; it < 32 && hi - lo > 1u; it++) {
     uint32_t mid = lo + (hi - lo) / 2u;
     if (bti_rd_f64(knots + 8u * mid) <= x)

@@ -29,6 +29,8 @@ static double solve_segment(const phi_curve *c, uint32_t k, double p) {
   s.k = k;
   s.h = bti_rd_f64(c->knots + 8u * (k + 1u)) - x0;
   s.t = (y0 - p) / (y0 - y1);
+  /* The bracket halves at least every other step, so 64 steps are never
+   * used up before it closes (a stated bound; coverage: never taken). */
   for (it = 0; it < BT_ROOT_MAX_STEPS; it++) {
     double y, dy, tn;
     bti_hermite(&s, y0, bti_rd_f32(q + 4), y1, bti_rd_f32(q + 12), &y, &dy);
@@ -53,7 +55,8 @@ static double phi_inverse(const phi_curve *c, double p, int largest) {
   int it;
   if (largest ? p <= 0.0 : p < 0.0) return c->b->length_m;
   if (largest ? p > knot_y(c, 0) : p >= knot_y(c, 0)) return 0.0;
-  /* Invariant: y_lo on the "above" side of p, y_hi on the other. */
+  /* Invariant: y_lo on the "above" side of p, y_hi on the other.  32
+   * halvings bound any uint32 count (BT_MAX_KNOTS needs 10): never taken. */
   for (it = 0; it < 32 && hi - lo > 1u; it++) {
     uint32_t mid = lo + (hi - lo) / 2u;
     int above = largest ? knot_y(c, mid) >= p : knot_y(c, mid) > p;

@@ -134,6 +134,9 @@ static double golden(const loc_model *c, double a, double b, double *f_min) {
   const double fa = f_at(c, a), fb = f_at(c, b);
   double x_best, f_best;
   int i;
+  /* The tolerance ends the loop on cells narrower than about 3 m (all the
+   * tables tested); the 60 steps (0.618^60 = 3e-13 of the cell) end it on
+   * wider cells near X = 0. */
   for (i = 0; i < LOC_GOLDEN_STEPS && b - a > 1e-12 * (1.0 + fabs(a)); i++) {
     if (f1 < f2) {
       b = x2;

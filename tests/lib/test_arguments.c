@@ -17,7 +17,13 @@ static int setup(void **state) {
 static void curve_and_eval_arguments(void **state) {
   double y, dy;
   bt_eval_result r;
+  bt_table no_bytes = tab; /* marked loaded, but without its buffer */
+  bt_state s;
   (void)state;
+  no_bytes.bytes = NULL;
+  bt_state_init(&s, 4);
+  assert_int_equal(bt_curve_eval(&no_bytes, 0, 0, 0, 1.0, &y, &dy), BT_E_NOT_LOADED);
+  assert_int_equal(bt_eval(&no_bytes, &s, &r), BT_E_NOT_LOADED);
   assert_int_equal(bt_curve_eval(NULL, 0, 0, 0, 1.0, &y, &dy), BT_E_NULL);
   assert_int_equal(bt_curve_eval(&tab, 0, 0, 0, 1.0, NULL, &dy), BT_E_NULL);
   assert_int_equal(bt_curve_eval(&tab, 0, 0, 0, 1.0, &y, NULL), BT_E_NULL);
@@ -140,6 +146,37 @@ static void locate_degenerate(void **state) {
   assert_true(f == HUGE_VAL); /* cannot be evaluated: impossible */
 }
 
+/* Finite table values whose combination is not: an intact tilt whose
+ * square overflows, and an inertia whose interpolation across fuels does
+ * (partial sums of 1.7e308 with weights 0.70 + 0.39). */
+static void eval_degenerate(void **state) {
+  static unsigned char b[4][FX_CAP];
+  static const double fuels[4] = {0.1, 0.2, 0.35, 0.5};
+  bt_table t[4];
+  const bt_table *set[4];
+  bt_state s;
+  bt_eval_result r;
+  size_t n;
+  int i;
+  (void)state;
+  n = fx_build(b[0], FX_CAP, &fx_default);
+  fx_f64(b[0] + BT_HDR_INTACT_TILT, 1e200);
+  fx_fix_crc(b[0], n);
+  assert_int_equal(bt_table_load(&t[0], b[0], n), BT_OK);
+  bt_state_init(&s, 4);
+  assert_int_equal(bt_eval(&t[0], &s, &r), BT_E_DEGENERATE);
+  for (i = 0; i < 4; i++) {
+    n = fx_build(b[i], FX_CAP, &fx_default);
+    fx_f64(b[i] + BT_HDR_FUEL_FRACTION, fuels[i]);
+    fx_f64(b[i] + BT_HDR_INTACT_INERTIA, 1.7e308);
+    fx_fix_crc(b[i], n);
+    assert_int_equal(bt_table_load(&t[i], b[i], n), BT_OK);
+    set[i] = &t[i];
+    assert_int_equal(bt_eval(&t[i], &s, &r), BT_OK); /* each table alone is fine */
+  }
+  assert_int_equal(bt_eval_fuel(set, 4, 0.12, &s, &r), BT_E_DEGENERATE);
+}
+
 /* Loader corners: an attachment so far out that its distance from the axis
  * overflows, flags above +1, a pair section too short for its fixed part,
  * a directory running past the body, sections that leave a gap. */
@@ -204,7 +241,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(curve_and_eval_arguments), cmocka_unit_test(eigen_arguments_and_corners),
       cmocka_unit_test(invert_and_phi_arguments), cmocka_unit_test(locate_arguments),
-      cmocka_unit_test(locate_degenerate),        cmocka_unit_test(loader_corners),
+      cmocka_unit_test(locate_degenerate),        cmocka_unit_test(eval_degenerate),
+      cmocka_unit_test(loader_corners),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

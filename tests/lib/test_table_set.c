@@ -132,6 +132,7 @@ static void fuel_range_is_one_rule(void **state) {
   assert_int_equal(every_entry_point(ok, NT, 0.1), BT_OK);
   assert_int_equal(every_entry_point(ok, NT, 0.5), BT_OK);
   assert_int_equal(every_entry_point(ok, NT, 0.27), BT_OK);
+  assert_int_equal(every_entry_point(ok, NT, 0.12), BT_OK); /* stencil one-sided, upward */
   assert_int_equal(every_entry_point(one, 1, 0.2), BT_OK);
   assert_int_equal(every_entry_point(one, 1, 0.21), BT_E_FUEL_RANGE);
   assert_int_equal(every_entry_point(ok, NT, NAN), BT_E_INPUT_NONFINITE);
