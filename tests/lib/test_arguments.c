@@ -177,6 +177,54 @@ static void eval_degenerate(void **state) {
   assert_int_equal(bt_eval_fuel(set, 4, 0.12, &s, &r), BT_E_DEGENERATE);
 }
 
+/* More interval segments than room: boom 0's tau1 zig-zags between two
+ * values over 21 knots (10 peaks) with tau2 constant, and the shift sits on
+ * the peak value, so the likelihood-ratio set has one segment per peak. */
+static void many_segments(void **state) {
+  static unsigned char b[FX_CAP];
+  const fx_spec spec = {4, 21, 0, 0};
+  const size_t n = fx_build(b, sizeof b, &spec);
+  const uint32_t sec = fx_section(b, 0);
+  const double base = fx_intact(0, 4, BT_Q_TAU1), tau2 = fx_intact(0, 4, BT_Q_TAU2);
+  double u[3], v[3], before[3] = {FX_TX0, FX_TY0, 1.0}, after[3];
+  bt_table t;
+  const bt_table *set[1] = {&t};
+  bt_locate_options o;
+  bt_locate_result r;
+  uint32_t k;
+  int found = 0;
+  (void)state;
+  b[sec + BT_BOOM_MONOTONE + BT_Q_TAU1] = 0; /* mode 0: free curves */
+  b[sec + BT_BOOM_MONOTONE + BT_Q_TAU2] = 0;
+  for (k = 0; k < spec.n_knots; k++) {
+    fx_f32(b + fx_coef_at(b, 0, 0, BT_Q_TAU1, k), base + (k % 2u ? 1e-3 : 0.0));
+    fx_f32(b + fx_coef_at(b, 0, 0, BT_Q_TAU1, k) + 4, 0.0);
+    fx_f32(b + fx_coef_at(b, 0, 0, BT_Q_TAU2, k), tau2);
+    fx_f32(b + fx_coef_at(b, 0, 0, BT_Q_TAU2, k) + 4, 0.0);
+  }
+  fx_fix_crc(b, n);
+  assert_int_equal(bt_table_load(&t, b, n), BT_OK);
+  fx_frame(0, 4, u, v);
+  after[0] = (double)(float)(base + 1e-3) * u[0] + (double)(float)tau2 * v[0];
+  after[1] = (double)(float)(base + 1e-3) * u[1] + (double)(float)tau2 * v[1];
+  after[2] = 1.0;
+  bt_locate_options_init(&o);
+  o.fuel_fraction = FX_FUEL;
+  o.mpa_sigma_rad = 1e-5;
+  assert_int_equal(bt_locate(set, 1, before, after, &o, &r), BT_OK);
+  for (k = 0; k < r.n_candidates; k++) {
+    const bt_locate_candidate *c = &r.candidate[k];
+    if (c->boom != 0 || c->mode != BT_MODE_SEVERED) continue;
+    found = 1;
+    assert_int_equal(c->n_segments, BT_LOCATE_MAX_SEGMENTS);
+    assert_int_equal(c->merged, 1);
+    assert_true(c->segment_m[0][0] < fx_knot(1, 21) && c->segment_m[0][1] > fx_knot(1, 21));
+    /* the last segment runs on to the last peak */
+    assert_true(c->segment_m[BT_LOCATE_MAX_SEGMENTS - 1][1] > fx_knot(19, 21));
+  }
+  assert_true(found);
+}
+
 /* Loader corners: an attachment so far out that its distance from the axis
  * overflows, flags above +1, a pair section too short for its fixed part,
  * a directory running past the body, sections that leave a gap. */
@@ -239,9 +287,13 @@ static void loader_corners(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(curve_and_eval_arguments), cmocka_unit_test(eigen_arguments_and_corners),
-      cmocka_unit_test(invert_and_phi_arguments), cmocka_unit_test(locate_arguments),
-      cmocka_unit_test(locate_degenerate),        cmocka_unit_test(eval_degenerate),
+      cmocka_unit_test(curve_and_eval_arguments),
+      cmocka_unit_test(eigen_arguments_and_corners),
+      cmocka_unit_test(invert_and_phi_arguments),
+      cmocka_unit_test(locate_arguments),
+      cmocka_unit_test(locate_degenerate),
+      cmocka_unit_test(eval_degenerate),
+      cmocka_unit_test(many_segments),
       cmocka_unit_test(loader_corners),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
