@@ -22,7 +22,8 @@ TARGET_TIMEOUT ?= 120
 # Functions whose stack bound target-check prints (all of the API).
 TARGET_STACK_FNS := bt_eval bt_invert bt_table_load bt_curve_eval bt_eigen_sym3 \
                     bt_phi_from_mpa bt_crc32 bt_strerror bt_state_init bt_locate \
-                    bt_locate_neg2ll bt_eval_fuel bt_fuel_select
+                    bt_locate_neg2ll bt_locate_options_init bt_eval_fuel bt_fuel_select \
+                    bt_table_set_check bt_phi_sigma_from_mpa_sigma
 
 ARM_CC    := arm-none-eabi-gcc
 ARM_CPU   := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16

@@ -71,7 +71,8 @@ static void put_invert(const char *c, int rc, const bt_invert_result *r) {
   if (rc != BT_OK) return;
   printf("%s x %.17g %.17g\n", c, r->x_m, r->f_b);
   printf("%s slope %.17g dphi %.17g dx3s %.17g\n", c, r->dphi_dx, r->dphi, r->dx_3sigma_m);
-  printf("%s interval %.17g %.17g clipped %d\n", c, r->interval_m[0], r->interval_m[1], r->clipped);
+  printf("%s interval %.17g %.17g clipped %lu\n", c, r->interval_m[0], r->interval_m[1],
+         (unsigned long)r->clipped);
 }
 
 static void header_cases(void) {
