@@ -269,7 +269,7 @@ typedef struct bt_table {
  *
  * Returns: BT_OK; BT_E_NULL; the first load failure, 10..39.
  * Bounds: linear in the table size (one CRC pass, one pass over the
- * values); stack 176 B / 280 B. */
+ * values); stack 184 B / 312 B. */
 int bt_table_load(bt_table *t, const void *buf, size_t len);
 
 /* bt_curve_eval — one tabulated curve at one location.
@@ -328,7 +328,7 @@ typedef struct bt_eval_result {
  * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_NO_CONVERGENCE,
  * BT_E_DEGENERATE.
  * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 binary
- * searches, one Jacobi solve; stack 992 B / 952 B. */
+ * searches, one Jacobi solve; stack 992 B / 944 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
 /* bt_eigen_sym3 — eigen-decomposition of a symmetric 3x3 matrix.
@@ -339,7 +339,7 @@ int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
  * values (two close transverse moments).
  *
  * Returns: BT_OK; BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_NO_CONVERGENCE.
- * Bounds: BT_JACOBI_MAX_SWEEPS sweeps of 3 rotations; stack 352 B / 424 B. */
+ * Bounds: BT_JACOBI_MAX_SWEEPS sweeps of 3 rotations; stack 352 B / 416 B. */
 #define BT_JACOBI_MAX_SWEEPS 32
 int bt_eigen_sym3(const double a[3][3], double values[3], double vectors[3][3]);
 
@@ -381,7 +381,7 @@ int bt_invert(const bt_table *t, uint32_t boom, uint32_t mode, double phi_rad, d
  * mpa_sigma_rad), so this is the conservative reading (docs/api.md).
  *
  * Returns: 2 mpa_sigma_rad, unchecked (bt_invert checks what it is given).
- * Bounds: no loop; stack 0 B. */
+ * Bounds: no loop; stack 8 B / 8 B. */
 double bt_phi_sigma_from_mpa_sigma(double mpa_sigma_rad);
 
 /* bt_phi_from_mpa — PHI, the angle between two MPA directions.
@@ -410,7 +410,7 @@ int bt_phi_from_mpa(const double before[3], const double after[3], double *phi_r
  *
  * Returns: BT_OK; BT_E_NULL, BT_E_SET_COUNT, BT_E_NOT_LOADED,
  * BT_E_SET_SPACECRAFT, BT_E_SET_GEOMETRY, BT_E_SET_FUEL_DUPLICATE.
- * Bounds: n_tables (BT_MAX_BOOMS + n_tables / 2) comparisons; stack 8 B. */
+ * Bounds: <= n_tables (4 BT_MAX_BOOMS + n_tables) comparisons; stack 16 B / 96 B. */
 int bt_table_set_check(const bt_table *const tables[], uint32_t n_tables, uint32_t *bad_index);
 
 /* ------------------------------------------------------------ fuel interpolation */
@@ -428,7 +428,7 @@ int bt_table_set_check(const bt_table *const tables[], uint32_t n_tables, uint32
  *
  * Returns: BT_OK; BT_E_NULL, the codes of bt_table_set_check,
  * BT_E_INPUT_NONFINITE, BT_E_FUEL_RANGE.
- * Bounds: bt_table_set_check, then <= 6 n_tables + 16 steps; stack 96 B. */
+ * Bounds: bt_table_set_check, then <= 6 n_tables + 16 steps; stack 176 B / 244 B. */
 int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fuel,
                    uint32_t idx[BT_FUEL_MAX_NODES], double weight[BT_FUEL_MAX_NODES],
                    uint32_t *n_used);
@@ -441,8 +441,8 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
  * Exactly on a table's fuel, that table's bt_eval result bit for bit.
  *
  * Returns: BT_OK; the codes of bt_fuel_select and of bt_eval.
- * Bounds: bt_fuel_select, <= 4 bt_eval, one Jacobi solve;
- * stack 1.5 KiB (results are accumulated one bt_eval_result at a time). */
+ * Bounds: bt_fuel_select, <= 4 bt_eval, one Jacobi solve; stack 1584 B /
+ * 1480 B (results are accumulated one bt_eval_result at a time). */
 int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out);
 
@@ -473,7 +473,7 @@ typedef struct bt_locate_options {
 } bt_locate_options;
 
 /* bt_locate_options_init — the defaults above; a NULL o does nothing.
- * Bounds: no loop; stack 0 B. */
+ * Bounds: no loop; stack 8 B / 0 B. */
 void bt_locate_options_init(bt_locate_options *o);
 
 typedef struct bt_locate_candidate {
@@ -517,7 +517,7 @@ typedef struct bt_locate_result {
  * Bounds: per boom and mode (n_knots - 1) BT_LOCATE_SUB scan cells of
  * <= BT_LOCATE_MAX_STEPS integration steps plus <= 60 golden and 40
  * bisection steps, in a scan pass and an integration pass that runs at most
- * twice; stack 1.3 KiB plus the caller's bt_locate_result (3000 B). */
+ * twice; stack 1392 B / 1272 B plus the caller's bt_locate_result (3000 B). */
 int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double before[3],
               const double after[3], const bt_locate_options *opt, bt_locate_result *out);
 
@@ -531,7 +531,7 @@ int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double be
  *
  * Returns: BT_OK; the codes of bt_locate except BT_E_NO_FIT, and
  * BT_E_BOOM_INDEX, BT_E_MODE, BT_E_LOCATION.
- * Bounds: n_x evaluations of 4 curve look-ups each; stack 1 KiB. */
+ * Bounds: n_x evaluations of 4 curve look-ups each; stack 640 B / 712 B. */
 int bt_locate_neg2ll(const bt_table *const tables[], uint32_t n_tables, const double before[3],
                      const double after[3], const bt_locate_options *opt, uint32_t boom,
                      uint32_t mode, uint32_t n_x, const double *x_m, double *neg2ll);
