@@ -237,15 +237,20 @@ typedef struct loc_pass {
   double segment_start; /* where the open segment began */
 } loc_pass;
 
+/* Appends [lo, hi]; when there is no room, the last segment grows to hold
+ * it (a segment found later lies further out; the ML point added at the end
+ * may lie anywhere, so both ends are widened as needed). */
 static void add_segment(bt_locate_candidate *cd, double lo, double hi) {
+  double *last = cd->segment_m[BT_LOCATE_MAX_SEGMENTS - 1u];
   if (cd->n_segments < BT_LOCATE_MAX_SEGMENTS) {
     cd->segment_m[cd->n_segments][0] = lo;
     cd->segment_m[cd->n_segments][1] = hi;
     cd->n_segments++;
-  } else {
-    cd->segment_m[BT_LOCATE_MAX_SEGMENTS - 1u][1] = hi;
-    cd->merged = 1u;
+    return;
   }
+  if (lo < last[0]) last[0] = lo;
+  if (hi > last[1]) last[1] = hi;
+  cd->merged = 1u;
 }
 
 /* One trapezoid step from (xa, fa) to (xb, fb). */
