@@ -27,7 +27,7 @@ class Error(Exception):
     message  bt_strerror(code), where what was being done (file, call),
     index    the element of an array input that failed first (else None),
     result   a partial result where the library fills one (bt_locate's
-             BT_E_LOCATE_NO_FIT), else None.
+             BT_E_NO_FIT), else None.
     """
 
     def __init__(self, code, where="", index=None, result=None, detail=""):

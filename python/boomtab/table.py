@@ -34,10 +34,10 @@ class Table:
         if rc != lib.BT_OK:
             t = self._t
             where = f" (at byte {t.fail_offset}"
-            if t.fail_section >= 0:
-                where += f", section {t.fail_section}"
-            if t.fail_curve >= 0:
-                where += f", curve {t.fail_curve}"
+            if t.fail_index != 0xFFFFFFFF:  # BT_NO_INDEX; section: header 0, boom 1, pair 2
+                where += f", section {t.fail_section}.{t.fail_index}"
+            if t.fail_mode != 0xFFFFFFFF:
+                where += f", curve {t.fail_mode}.{t.fail_quantity}"
             raise Error(rc, source, detail=where + ")")
 
     @classmethod
@@ -296,11 +296,11 @@ def locate(tables, before, after, sigma_rad, fuel=None, fuel_sigma=0.0, prior_no
     each observation; fuel: nominal fill fraction (default: the first
     table's); fuel_sigma: its 1-sigma; prior_no_break, model_sigma_rad:
     default bt_locate_options_init's.  Returns LocateResult; a shift no
-    hypothesis fits raises Error BT_E_LOCATE_NO_FIT with .result filled."""
+    hypothesis fits raises Error BT_E_NO_FIT with .result filled."""
     tables, tp = _table_array(tables)
     o = ffi.new("bt_locate_options *")
     lib.bt_locate_options_init(o)
-    o.sigma_rad = sigma_rad
+    o.mpa_sigma_rad = sigma_rad
     o.fuel_fraction = tables[0].fuel_fraction if (fuel is None and tables) else \
         (o.fuel_fraction if fuel is None else fuel)
     o.fuel_sigma = fuel_sigma
@@ -310,7 +310,7 @@ def locate(tables, before, after, sigma_rad, fuel=None, fuel_sigma=0.0, prior_no
         o.model_sigma_rad = model_sigma_rad
     r = ffi.new("bt_locate_result *")
     rc = lib.bt_locate(tp, len(tables), _vec3(before, "before"), _vec3(after, "after"), o, r)
-    if rc == lib.BT_E_LOCATE_NO_FIT:
+    if rc == lib.BT_E_NO_FIT:
         raise Error(rc, "locate", result=LocateResult.from_c(r))
     check(rc, "locate")
     return LocateResult.from_c(r)

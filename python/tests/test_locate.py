@@ -66,20 +66,20 @@ def test_no_fit_raises_with_the_filled_result(table):
     after = [0.3, -0.2, 1.0]  # a 20 deg shift: no boom can do that
     with pytest.raises(boomtab.Error) as e:
         boomtab.locate([table], before, after, sigma_rad=1e-5)
-    assert e.value.name == "BT_E_LOCATE_NO_FIT"
+    assert e.value.name == "BT_E_NO_FIT"
     assert isinstance(e.value.result, boomtab.LocateResult) and len(e.value.result.candidates) == 8
 
 
 def test_locate_errors(table):
     with pytest.raises(boomtab.Error) as e:
         boomtab.locate([table], [0, 0, 1], [0, 0, -1], sigma_rad=1e-5)
-    assert e.value.name == "BT_E_LOCATE_DIRECTION"
+    assert e.value.name == "BT_E_DIRECTION"
     with pytest.raises(boomtab.Error) as e:
         boomtab.locate([table], [0, 0, 1], [0, 0, 1], sigma_rad=0)
     assert e.value.name == "BT_E_SIGMA"
     with pytest.raises(boomtab.Error) as e:
         boomtab.locate([], [0, 0, 1], [0, 0, 1], sigma_rad=1e-5)
-    assert e.value.name == "BT_E_LOCATE_TABLES"
+    assert e.value.name == "BT_E_SET_COUNT"
     with pytest.raises(ValueError):
         boomtab.locate([table], [0, 1], [0, 0, 1], sigma_rad=1e-5)
     r = table.locate([0, 0, 1], [0, 0, 1], sigma_rad=1e-5)  # no shift: no break
