@@ -156,4 +156,4 @@ def test_eval_fuel_on_a_table_is_that_table_and_between_is_lagrange(fuel_tables)
     assert e.value.name == "BT_E_FUEL_RANGE" and e.value.index == 0
     with pytest.raises(boomtab.Error) as e:
         boomtab.eval_fuel([t3, t3], 0.3, f[0])
-    assert e.value.name == "BT_E_FUEL_DUPLICATE" and e.value.index is None
+    assert e.value.name == "BT_E_SET_FUEL_DUPLICATE" and e.value.index is None
