@@ -10,6 +10,9 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
+#include "model/spacecraft.hpp"
+#include "tables/budget.hpp"
+#include "tables/table_file.hpp"
 
 namespace boomtab::cli {
 namespace {
@@ -17,7 +20,7 @@ namespace {
 const char* kModeName[2] = {"severed", "undeployed"};
 const char* kQName[BT_Q_COUNT] = {"TAU1", "TAU2", "PHI", "CMX", "CMY", "CMZ",
                                   "JXX",  "JYY",  "JZZ", "JXY", "JXZ", "JYZ"};
-constexpr std::size_t kSingleBreakGoal = 16384;
+constexpr std::size_t kSingleBreakGoal = 16384;  // the shipped spacecraft's single-break section
 
 std::string where(const bt_table& t) {
   std::string s = "at byte " + std::to_string(t.fail_offset);
@@ -30,10 +33,26 @@ std::string where(const bt_table& t) {
   return s;
 }
 
+// Each budget the table carries against the project's goal for it.
+nlohmann::json budget_json(const bt_table& t) {
+  const BudgetGoals g;
+  const double got[BC_COUNT] = {t.budget.tilt_deg, t.budget.cm_m, t.budget.inertia_rel,
+                                t.budget.pair_tilt_deg};
+  nlohmann::json b = nlohmann::json::array();
+  for (int c = 0; c < BC_COUNT; ++c) {
+    if (c == BC_PAIR_TILT && t.pair_count == 0) continue;
+    b.push_back({{"quantity", budget_class_name(c)},
+                 {"unit", budget_class_unit(c)},
+                 {"achieved", got[c]},
+                 {"goal", budget_goal(g, c)},
+                 {"met", got[c] <= budget_goal(g, c)}});
+  }
+  return b;
+}
+
 nlohmann::json describe(const bt_table& t, const std::string& path) {
   nlohmann::json j;
-  char hash[24];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(t.spacecraft_hash));
+  const std::string hash = hash_text(t.spacecraft_hash);
   j["file"] = path;
   j["format_version"] = std::to_string(t.version_major) + "." + std::to_string(t.version_minor);
   j["total_bytes"] = t.size;
@@ -49,6 +68,7 @@ nlohmann::json describe(const bt_table& t, const std::string& path) {
                  {"inertia_rel", t.budget.inertia_rel},
                  {"pair_tilt_deg", t.budget.pair_tilt_deg},
                  {"samples", t.budget.samples}};
+  j["budget_goals"] = budget_json(t);
   std::size_t single = 0;
   for (uint32_t b = 0; b < t.boom_count; b++) {
     const bt_boom_view& v = t.boom[b];
@@ -74,13 +94,17 @@ nlohmann::json describe(const bt_table& t, const std::string& path) {
                           {"bytes", v.section_bytes}});
   }
   j["single_break_bytes"] = single;
+  // The size goal is the shipped spacecraft's; other spacecraft have none.
+  const bool shipped = t.spacecraft_hash == spacecraft_hash(default_spacecraft());
+  j["single_break_goal_bytes"] =
+      shipped ? nlohmann::json(kSingleBreakGoal) : nlohmann::json(nullptr);
   j["pair_bytes"] = pairs;
   return j;
 }
 
 void print_text(const nlohmann::json& j) {
   std::printf("table              %s\n", j["file"].get<std::string>().c_str());
-  std::printf("format             %s, %zu bytes (header %u), crc32 %08x\n",
+  std::printf("format             %s, %zu bytes (header %u), crc32 0x%08x\n",
               j["format_version"].get<std::string>().c_str(), j["total_bytes"].get<std::size_t>(),
               j["header_bytes"].get<unsigned>(), j["crc32"].get<unsigned>());
   std::printf("spacecraft         %s (hash %s)\n", j["spacecraft_name"].get<std::string>().c_str(),
@@ -88,14 +112,21 @@ void print_text(const nlohmann::json& j) {
   std::printf("generator          %s\n", j["generator_version"].get<std::string>().c_str());
   std::printf("fuel fraction      %.6g\ntotal mass         %.9g kg\n",
               j["fuel_fraction"].get<double>(), j["total_mass_kg"].get<double>());
-  const auto& b = j["budget"];
   std::printf(
-      "error budget       tilt %.3g deg, cm %.3g m, inertia %.3g rel, pair tilt %.3g deg (%u "
-      "samples)\n",
-      b["tilt_deg"].get<double>(), b["cm_m"].get<double>(), b["inertia_rel"].get<double>(),
-      b["pair_tilt_deg"].get<double>(), b["samples"].get<unsigned>());
-  std::printf("single-break       %zu bytes (goal %zu for four booms)\n",
-              j["single_break_bytes"].get<std::size_t>(), kSingleBreakGoal);
+      "error budget       measured by the generator on %u check points, against the goals\n",
+      j["budget"]["samples"].get<unsigned>());
+  for (const auto& b : j["budget_goals"])
+    std::printf("  %-16s %9.2e %-3s  goal %-7.0e %s\n", b["quantity"].get<std::string>().c_str(),
+                b["achieved"].get<double>(), b["unit"].get<std::string>().c_str(),
+                b["goal"].get<double>(), b["met"].get<bool>() ? "ok" : "MISSED");
+  const auto& sg = j["single_break_goal_bytes"];
+  if (sg.is_null())
+    std::printf("single-break       %zu bytes\n", j["single_break_bytes"].get<std::size_t>());
+  else
+    std::printf(
+        "single-break       %zu bytes (goal <= %zu for the shipped spacecraft: %s)\n",
+        j["single_break_bytes"].get<std::size_t>(), sg.get<std::size_t>(),
+        j["single_break_bytes"].get<std::size_t>() <= sg.get<std::size_t>() ? "ok" : "MISSED");
   for (const auto& s : j["booms"])
     std::printf("  boom %u           %6u bytes at %6u: %u knots, %u parts, L = %.6g m\n",
                 s["boom"].get<unsigned>(), s["bytes"].get<unsigned>(), s["offset"].get<unsigned>(),

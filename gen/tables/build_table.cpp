@@ -1,13 +1,19 @@
 #include "tables/build_table.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <map>
 #include <random>
+#include <stdexcept>
+#include <thread>
 
+#include "boomtab.h"
 #include "tables/hermite_fit.hpp"
+#include "tables/table_write.hpp"
 
 namespace boomtab {
 
@@ -84,13 +90,19 @@ std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt,
   std::vector<double> k;
   const std::vector<double> b = bp.boundaries();
   int rods = 0;
-  const double eps = 1e-5;
+  double rod_spacing = 0;  // the first rod's knot spacing
   for (size_t i = 0; i < bp.parts.size(); ++i) {
     const Part& p = bp.parts[i];
+    const double len = b[i + 1] - b[i];
     int n = 0;
     switch (p.kind) {
       case PartKind::Rod:
-        n = (rods++ == 0) ? opt.knots_main_wire : opt.knots_thin_wire;
+        if (rods++ == 0) {
+          n = opt.knots_main_wire;
+          rod_spacing = len / (n + 1);
+        } else {  // later rods: at least the first rod's density (a long second wire)
+          n = std::max(opt.knots_thin_wire, static_cast<int>(std::ceil(len / rod_spacing)) - 1);
+        }
         break;
       case PartKind::Cylinder:
         n = opt.knots_cylinder;
@@ -99,14 +111,18 @@ std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt,
         n = opt.knots_sphere;
         break;
     }
+    // The second knot at a boundary, inside a part at most a quarter of it.
+    auto gap = [&](size_t part) {
+      return std::min(opt.boundary_gap_m, 0.25 * (b[part + 1] - b[part]));
+    };
     double a = b[i], e = b[i + 1];
     if (i > 0 && steep_right[i]) {
       k.push_back(a);
-      a += eps;
+      a += gap(i);
     }
     k.push_back(a);
     const bool dbl_end = i + 1 < bp.parts.size() && !steep_right[i + 1];
-    const double e_in = dbl_end ? e - eps : e;
+    const double e_in = dbl_end ? e - gap(i) : e;
     for (int j = 1; j <= n; ++j) k.push_back(a + (e_in - a) * j / (n + 1));
     if (dbl_end) k.push_back(e_in);
   }
@@ -254,132 +270,294 @@ PairGrid build_pair(const Spacecraft& sc, double fuel, int i, int j, const GenOp
 
 }  // namespace
 
-TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
-                       GenReport* report) {
-  const auto t0 = std::chrono::steady_clock::now();
-  TableImage img;
-  img.spacecraft_name = sc.name;
-  img.spacecraft_hash = spacecraft_hash(sc);
-  img.fuel_fraction = fuel;
-  img.generator_version = kGeneratorVersion;
-  int solves = 0;
+namespace {
 
-  const MassProps intact = solve(sc, intact_state(sc, fuel), table_solve());
-  ++solves;
+using Quantities = std::array<double, TQ_COUNT>;
+
+// Model values of one boom, both modes, cached by X, so that every
+// refinement round solves only its new fit and check points.
+class BoomSampler {
+ public:
+  BoomSampler(const Spacecraft& sc, double fuel, int boom, const Vector3d& intact_mpa)
+      : sc_(&sc), fuel_(fuel), boom_(boom), mpa_(intact_mpa) {}
+  const Quantities& at(int mode, double x) {
+    const auto it = cache_[mode].find(x);
+    if (it != cache_[mode].end()) return it->second;
+    ++solves_;
+    return cache_[mode]
+        .emplace(x, model_quantities(*sc_, fuel_, boom_, mode, x, mpa_))
+        .first->second;
+  }
+  int solves() const { return solves_; }
+
+ private:
+  const Spacecraft* sc_;
+  double fuel_;
+  int boom_;
+  Vector3d mpa_;
+  std::map<double, Quantities> cache_[TM_COUNT];
+  int solves_ = 0;
+};
+
+// The twelve curves of one mode, fitted on the knots to the model at the
+// knots and `per_interval` evenly spaced points inside each interval.
+ModeCurves fit_mode(const std::vector<double>& kn, BoomSampler& model, int m, int per_interval) {
+  std::vector<double> xs;
+  for (size_t i = 0; i + 1 < kn.size(); ++i)
+    for (int j = 0; j < per_interval; ++j)
+      xs.push_back(kn[i] + (kn[i + 1] - kn[i]) * j / per_interval);
+  xs.push_back(kn.back());
+  std::vector<Quantities> ys;
+  for (double x : xs) ys.push_back(model.at(m, x));
+  ModeCurves mc;
+  for (int q = 0; q < TQ_COUNT; ++q) {
+    FitSamples s;
+    s.x = xs;
+    for (const auto& y : ys) s.y.push_back(y[q]);
+    // Monotone where the model is: decide from the samples themselves.
+    int mono = 0;
+    if (q <= TQ_PHI) {
+      bool up = true, down = true;
+      for (size_t j = 1; j < s.y.size(); ++j) {
+        up = up && s.y[j] >= s.y[j - 1];
+        down = down && s.y[j] <= s.y[j - 1];
+      }
+      mono = down ? -1 : (up ? +1 : 0);
+    }
+    // Start a monotone fit from the free least-squares fit (linear, so
+    // its optimum is found exactly), which is monotone almost everywhere.
+    HermiteCurve start = hermite_start(kn, s);
+    if (mono != 0) start = fit_hermite(kn, s, 0, quantity_scale(q), start);
+    // PHI is exactly 0 at X = L (the intact state) and nowhere negative.
+    if (q == TQ_PHI) start.y.back() = 0.0;
+    mc.q[q] = fit_hermite(kn, s, mono, quantity_scale(q), start, q == TQ_PHI);
+  }
+  return mc;
+}
+
+// A table as the C library sees it (float32 data, monotone rounding, the
+// library's own Hermite code): the image serialised and loaded.
+class LibraryView {
+ public:
+  explicit LibraryView(const TableImage& img) : bytes_(table_bytes(img)) {
+    if (bt_table_load(&t_, bytes_.data(), bytes_.size()) != BT_OK)
+      throw std::logic_error("build_table: the library refuses the table just written");
+  }
+  LibraryView(const LibraryView&) = delete;
+  LibraryView& operator=(const LibraryView&) = delete;
+  double at(int boom, int mode, int q, double x) const {
+    double y = 0, dy = 0;
+    bt_curve_eval(&t_, static_cast<unsigned>(boom), mode, q, x, &y, &dy);
+    return y;
+  }
+
+ private:
+  std::vector<uint8_t> bytes_;
+  bt_table t_;
+};
+
+// The worst check point of each knot interval, as a fraction of its goal.
+struct IntervalWorst {
+  double fraction = 0, x = 0;
+};
+
+// Checks both modes of a boom section at every check point; updates the
+// peaks and returns the worst point of each interval.
+// `head`: the table's header fields (no booms); the section is checked as
+// a one-boom table through the library.
+std::vector<IntervalWorst> check_boom(const TableImage& head, const BoomSection& sec, int k,
+                                      BoomSampler& model, const GenOptions& opt, double jscale,
+                                      BudgetPeaks& peaks) {
+  TableImage probe = head;
+  probe.booms = {sec};
+  const LibraryView lib(probe);
+  const std::vector<double>& kn = sec.knots_m;
+  std::vector<IntervalWorst> worst(kn.size() - 1);
+  for (int m = 0; m < TM_COUNT; ++m) {
+    for (double x : check_points(kn, opt.check_per_interval)) {
+      const auto e =
+          point_errors([&](int q) { return lib.at(0, m, q, x); }, model.at(m, x), jscale);
+      for (int cl = 0; cl < BC_PAIR_TILT; ++cl) peaks.peak[cl].take(e[cl], k, m, x);
+      const double f = goal_fraction(e, opt.goals);
+      // A knot belongs to the intervals on both sides.
+      const size_t hi = std::upper_bound(kn.begin(), kn.end(), x) - kn.begin();
+      for (size_t i : {hi - 1, hi >= 2 && kn[hi - 1] == x ? hi - 2 : hi - 1})
+        if (i < worst.size() && !(f <= worst[i].fraction)) worst[i] = {f, x};
+    }
+  }
+  return worst;
+}
+
+// One knot in every interval whose worst point misses a goal, at that
+// point but a tenth of the interval clear of either end (repeated rounds
+// close in on a peak beside a knot).  Worst intervals first, up to
+// max_knots in all; returns how many were added.
+int refine_knots(std::vector<double>& kn, const std::vector<IntervalWorst>& worst, int max_knots) {
+  std::vector<size_t> bad;
+  for (size_t i = 0; i < worst.size(); ++i)
+    if (!(worst[i].fraction <= 1.0)) bad.push_back(i);
+  std::sort(bad.begin(), bad.end(),
+            [&](size_t a, size_t b) { return !(worst[a].fraction <= worst[b].fraction); });
+  std::vector<double> add;
+  for (size_t i : bad) {
+    const double a = kn[i], b = kn[i + 1], h = b - a;
+    if (h < 20 * BT_MIN_SPACING_M) continue;  // the doubled knots at a boundary: leave them
+    if (static_cast<int>(kn.size() + add.size()) >= max_knots) break;
+    add.push_back(std::clamp(worst[i].x, a + 0.1 * h, b - 0.1 * h));
+  }
+  kn.insert(kn.end(), add.begin(), add.end());
+  std::sort(kn.begin(), kn.end());
+  return static_cast<int>(add.size());
+}
+
+// Section of boom k: fit, check, refine until the goals hold (or no knot
+// can be added); the peaks of the final fit are merged into `peaks`.
+BoomSection build_boom(const Spacecraft& sc, const TableImage& head, int k, const GenOptions& opt,
+                       double jscale, const std::vector<int>& steep, BoomSampler& model,
+                       int& knots_added) {
+  const BoomParts& bp = sc.booms[k].parts;
+  BoomSection sec;
+  sec.length_m = bp.length();
+  for (int c = 0; c < 3; ++c) sec.attachment_m[c] = sc.booms[k].attachment_m[c];
+  const std::vector<double> bounds = bp.boundaries();
+  sec.part_ends_m.assign(bounds.begin() + 1, bounds.end());
+  sec.knots_m = boom_knots(bp, opt, steep);
+  const size_t first_knots = sec.knots_m.size();
+  for (int round = 0;; ++round) {
+    for (int m = 0; m < TM_COUNT; ++m)
+      sec.mode[m] = fit_mode(sec.knots_m, model, m, opt.fit_per_interval);
+    BudgetPeaks peaks;
+    const auto worst = check_boom(head, sec, k, model, opt, jscale, peaks);
+    if (!opt.refine || round >= opt.max_rounds || peaks.misses(opt.goals).empty()) break;
+    if (refine_knots(sec.knots_m, worst, opt.max_knots) == 0) break;
+  }
+  knots_added = static_cast<int>(sec.knots_m.size() - first_knots);
+  return sec;
+}
+
+// Two booms shortened at once (severed, severed): interaction grids,
+// checked at random points inside the grid cells.
+void build_pairs(const Spacecraft& sc, double fuel, const GenOptions& opt, const MassProps& intact,
+                 const std::vector<std::vector<int>>& steep, TableImage& img, BudgetPeaks& peaks,
+                 int& solves) {
+  const PairVec v0 = pair_vec(intact);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  for (int i = 0; i < (int)sc.booms.size(); ++i)
+    for (int j = i + 1; j < (int)sc.booms.size(); ++j) {
+      PairGrid pg = build_pair(sc, fuel, i, j, opt, v0, steep[i], steep[j], solves);
+      for (size_t a = 0; a + 1 < pg.xi_m.size(); ++a)
+        for (size_t b = 0; b + 1 < pg.xj_m.size(); ++b) {
+          const double xi = pg.xi_m[a] + (pg.xi_m[a + 1] - pg.xi_m[a]) * u(rng);
+          const double xj = pg.xj_m[b] + (pg.xj_m[b + 1] - pg.xj_m[b]) * u(rng);
+          const PairVec m = pair_model(sc, fuel, i, j, xi, xj);
+          const PairVec vi = single_from_table(img.booms[i], xi),
+                        vj = single_from_table(img.booms[j], xj);
+          const double tx = vi[PQ_TX] + vj[PQ_TX] - v0[PQ_TX] + bicubic(pg, PQ_TX, xi, xj);
+          const double ty = vi[PQ_TY] + vj[PQ_TY] - v0[PQ_TY] + bicubic(pg, PQ_TY, xi, xj);
+          const double err =
+              angle_between(Vector3d(tx, ty, 1), Vector3d(m[PQ_TX], m[PQ_TY], 1)) * kRad2Deg;
+          BudgetPeak& p = peaks.peak[BC_PAIR_TILT];
+          if (!(err <= p.error)) p = {err, i, j, -1, xi, xj};
+          ++solves;
+        }
+      img.pairs.push_back(std::move(pg));
+    }
+}
+
+// The single-break budget as the C library evaluates the finished table
+// (float32 data, the library's own Hermite code), at every check point.
+void library_budget(const TableImage& img, std::vector<BoomSampler>& models, const GenOptions& opt,
+                    double jscale, BudgetPeaks& peaks, uint32_t& samples) {
+  const LibraryView lib(img);
+  for (size_t k = 0; k < img.booms.size(); ++k) {
+    const std::vector<double> xs = check_points(img.booms[k].knots_m, opt.check_per_interval);
+    for (int m = 0; m < TM_COUNT; ++m)
+      for (double x : xs) {
+        const auto e = point_errors([&](int q) { return lib.at(int(k), m, q, x); },
+                                    models[k].at(m, x), jscale);
+        ++samples;
+        for (int c = 0; c < BC_PAIR_TILT; ++c) peaks.peak[c].take(e[c], int(k), m, x);
+      }
+  }
+}
+
+void fill_intact(TableImage& img, const MassProps& intact) {
   img.total_mass_kg = intact.total_mass;
   for (int c = 0; c < 3; ++c) img.intact_cm_m[c] = intact.cm[c];
   const Matrix3d& J0 = intact.inertia;
   img.intact_inertia = {J0(0, 0), J0(1, 1), J0(2, 2), J0(0, 1), J0(0, 2), J0(1, 2)};
   img.intact_tilt = {intact.mpa.x() / intact.mpa.z(), intact.mpa.y() / intact.mpa.z()};
-  const double jscale = J0.cwiseAbs().maxCoeff();
+}
 
-  ErrorBudget& bud = img.budget;
+}  // namespace
+
+TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
+                       GenReport* report) {
+  for (int n : {opt.knots_main_wire, opt.knots_thin_wire, opt.knots_cylinder, opt.knots_sphere})
+    if (n < 0 || n > 200) throw InputError("gen: knots per part must be in [0, 200]");
+  if (opt.max_knots < 2 || opt.max_knots > int(BT_MAX_KNOTS))
+    throw InputError("gen: --max-knots must be in [2, " + std::to_string(BT_MAX_KNOTS) + "]");
+  if (opt.check_per_interval < 10 || opt.fit_per_interval < 2 || opt.max_rounds < 0 ||
+      !(opt.boundary_gap_m >= BT_MIN_SPACING_M && opt.boundary_gap_m <= 1e-2))
+    throw InputError(
+        "gen: check points per interval must be >= 10, fit points >= 2, the "
+        "boundary gap in [1 um, 1 cm]");
+  const auto t0 = std::chrono::steady_clock::now();
+  GenReport rep;
+  TableImage img;
+  img.spacecraft_name = sc.name;
+  img.spacecraft_hash = spacecraft_hash(sc);
+  img.fuel_fraction = fuel;
+  img.generator_version = kGeneratorVersion;
+  const MassProps intact = solve(sc, intact_state(sc, fuel), table_solve());
+  ++rep.solves;
+  fill_intact(img, intact);
+  const double jscale = intact.inertia.cwiseAbs().maxCoeff();
+  const TableImage head = img;
+
+  const size_t n = sc.booms.size();
   std::vector<std::vector<int>> steep_all;
-  for (size_t k = 0; k < sc.booms.size(); ++k) {
+  std::vector<BoomSampler> models;
+  for (size_t k = 0; k < n; ++k) {
     const BoomParts& bp = sc.booms[k].parts;
-    BoomSection sec;
-    sec.length_m = bp.length();
-    for (int c = 0; c < 3; ++c) sec.attachment_m[c] = sc.booms[k].attachment_m[c];
-    const std::vector<double> bounds = bp.boundaries();
-    sec.part_ends_m.assign(bounds.begin() + 1, bounds.end());
     std::vector<int> steep_right(bp.parts.size(), 0);
     for (size_t i = 1; i < bp.parts.size(); ++i)
       steep_right[i] = edge_density(bp.parts[i], true) > edge_density(bp.parts[i - 1], false);
-    sec.knots_m = boom_knots(bp, opt, steep_right);
     steep_all.push_back(steep_right);
-    const std::vector<double>& kn = sec.knots_m;
-
-    for (int m = 0; m < TM_COUNT; ++m) {
-      // Fit samples: the knots and evenly spaced points inside each interval.
-      std::vector<double> xs;
-      for (size_t i = 0; i + 1 < kn.size(); ++i)
-        for (int j = 0; j < opt.fit_per_interval; ++j)
-          xs.push_back(kn[i] + (kn[i + 1] - kn[i]) * j / opt.fit_per_interval);
-      xs.push_back(kn.back());
-      std::vector<std::array<double, TQ_COUNT>> ys;
-      for (double x : xs) ys.push_back(model_quantities(sc, fuel, int(k), m, x, intact.mpa));
-      solves += int(xs.size());
-
-      for (int q = 0; q < TQ_COUNT; ++q) {
-        FitSamples s;
-        s.x = xs;
-        for (const auto& y : ys) s.y.push_back(y[q]);
-        // Monotone where the model is: decide from the samples themselves.
-        int mono = 0;
-        if (q <= TQ_PHI) {
-          bool up = true, down = true;
-          for (size_t j = 1; j < s.y.size(); ++j) {
-            up = up && s.y[j] >= s.y[j - 1];
-            down = down && s.y[j] <= s.y[j - 1];
-          }
-          mono = down ? -1 : (up ? +1 : 0);
-        }
-        // Start a monotone fit from the free least-squares fit (linear, so
-        // its optimum is found exactly), which is monotone almost everywhere.
-        HermiteCurve start = hermite_start(kn, s);
-        if (mono != 0) start = fit_hermite(kn, s, 0, quantity_scale(q), start);
-        // PHI is exactly 0 at X = L (the intact state) and nowhere negative.
-        if (q == TQ_PHI) start.y.back() = 0.0;
-        sec.mode[m].q[q] = fit_hermite(kn, s, mono, quantity_scale(q), start, q == TQ_PHI);
-      }
-      // Budget on samples between the fit samples, ten or more per knot interval.
-      for (size_t i = 0; i + 1 < kn.size(); ++i) {
-        for (int j = 0; j < opt.check_per_interval; ++j) {
-          const double x = kn[i] + (kn[i + 1] - kn[i]) * (j + 0.5) / opt.check_per_interval;
-          const auto y = model_quantities(sc, fuel, int(k), m, x, intact.mpa);
-          ++solves;
-          ++bud.samples;
-          auto H = [&](int q) { return hermite_eval(kn, sec.mode[m].q[q], x); };
-          for (int q : {TQ_TAU1, TQ_TAU2}) {
-            const double e = std::fabs(std::atan(H(q)) - std::atan(y[q])) * kRad2Deg;
-            if (std::getenv("BT_FITDEBUG") && e > 3e-4)
-              std::fprintf(stderr, "boom %zu mode %d q %d x %.6f err %.2e mono %d\n", k, m, q, x, e,
-                           sec.mode[m].q[q].monotone);
-            bud.tilt_deg = std::max(bud.tilt_deg, e);
-          }
-          bud.tilt_deg = std::max(bud.tilt_deg, std::fabs(H(TQ_PHI) - y[TQ_PHI]) * kRad2Deg);
-          const double dcm =
-              std::sqrt(std::pow(H(TQ_CMX) - y[TQ_CMX], 2) + std::pow(H(TQ_CMY) - y[TQ_CMY], 2) +
-                        std::pow(H(TQ_CMZ) - y[TQ_CMZ], 2));
-          bud.cm_m = std::max(bud.cm_m, dcm);
-          for (int q = TQ_JXX; q <= TQ_JYZ; ++q)
-            bud.inertia_rel = std::max(bud.inertia_rel, std::fabs(H(q) - y[q]) / jscale);
-        }
-      }
-    }
-    img.booms.push_back(std::move(sec));
+    models.emplace_back(sc, fuel, int(k), intact.mpa);
   }
-  if (opt.pairs) {
-    // Two booms shortened at once (severed, severed): interaction grids,
-    // checked at random points inside the grid cells.
-    const PairVec v0 = pair_vec(intact);
-    std::mt19937_64 rng(17);
-    std::uniform_real_distribution<double> u(0.05, 0.95);
-    for (int i = 0; i < (int)sc.booms.size(); ++i)
-      for (int j = i + 1; j < (int)sc.booms.size(); ++j) {
-        PairGrid pg = build_pair(sc, fuel, i, j, opt, v0, steep_all[i], steep_all[j], solves);
-        for (size_t a = 0; a + 1 < pg.xi_m.size(); ++a)
-          for (size_t b = 0; b + 1 < pg.xj_m.size(); ++b) {
-            const double xi = pg.xi_m[a] + (pg.xi_m[a + 1] - pg.xi_m[a]) * u(rng);
-            const double xj = pg.xj_m[b] + (pg.xj_m[b + 1] - pg.xj_m[b]) * u(rng);
-            const PairVec m = pair_model(sc, fuel, i, j, xi, xj);
-            const PairVec vi = single_from_table(img.booms[i], xi),
-                          vj = single_from_table(img.booms[j], xj);
-            const double tx = vi[PQ_TX] + vj[PQ_TX] - v0[PQ_TX] + bicubic(pg, PQ_TX, xi, xj);
-            const double ty = vi[PQ_TY] + vj[PQ_TY] - v0[PQ_TY] + bicubic(pg, PQ_TY, xi, xj);
-            const double err =
-                angle_between(Vector3d(tx, ty, 1), Vector3d(m[PQ_TX], m[PQ_TY], 1)) * kRad2Deg;
-            bud.pair_tilt_deg = std::max(bud.pair_tilt_deg, err);
-            ++solves;
-          }
-        img.pairs.push_back(std::move(pg));
+  // Booms are independent (each section depends on its own boom only), so
+  // they are built on several threads with the same result as on one.
+  img.booms.resize(n);
+  rep.knots_added.assign(n, 0);
+  std::vector<std::exception_ptr> failed(n);
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t k; (k = next++) < n;) try {
+        img.booms[k] =
+            build_boom(sc, head, int(k), opt, jscale, steep_all[k], models[k], rep.knots_added[k]);
+      } catch (...) {  // handed on below, in boom order
+        failed[k] = std::current_exception();
       }
-  }
-  if (report) {
-    report->budget = bud;
-    report->solves = solves;
-    report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (size_t t = 0; t < std::min<size_t>(n, opt.threads > 0 ? opt.threads : hw); ++t)
+    pool.emplace_back(work);
+  for (auto& th : pool) th.join();
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  // The budget the table carries: the library's evaluation of its bytes.
+  uint32_t samples = 0;
+  library_budget(img, models, opt, jscale, rep.peaks, samples);
+  for (const BoomSampler& m : models) rep.solves += m.solves();
+  if (opt.pairs) build_pairs(sc, fuel, opt, intact, steep_all, img, rep.peaks, rep.solves);
+  img.budget = rep.peaks.budget(samples);
+  rep.budget = img.budget;
+  rep.misses = rep.peaks.misses(opt.goals);
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report) *report = rep;
   return img;
 }
 

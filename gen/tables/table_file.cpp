@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -52,6 +53,12 @@ std::vector<std::string> fuel_table_paths(const std::string& dir, const std::str
   std::vector<std::string> v;
   for (const auto& p : found) v.push_back(p.second);
   return v;
+}
+
+std::string hash_text(uint64_t hash) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(hash));
+  return b;
 }
 
 }  // namespace boomtab

@@ -1,6 +1,7 @@
 // Reading table files through the C library (bt_table_load), for every
 // command and study that evaluates tables, so they report errors the same way.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,8 @@ void load_table_file(const std::string& cmd, const std::string& path,
 // sorted by fuel.  Only regular files (or links to them); none (or no
 // directory) gives an empty list.  The contents are not read (load_table_file checks them).
 std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name);
+
+// A spacecraft hash as printed everywhere: "0x" and 16 hex digits.
+std::string hash_text(uint64_t hash);
 
 }  // namespace boomtab

@@ -1,15 +1,22 @@
 // Tables against the generator: the shipped tables regenerate byte for
 // byte, and the C library's evaluation of them agrees with the full model
-// within the error budget at break locations between the knots.
+// within the error budget at break locations between the knots and on both
+// sides of every knot and part boundary -- for the shipped spacecraft, the
+// four test spacecraft and two extreme ones made here (8 booms of 250 m on
+// 5000 kg, 2 booms of 5 m on 20 kg), where `gen` refines its knots until
+// the goals hold.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <vector>
 
 #include "boomtab.h"
+#include "tables/budget.hpp"
 #include "tables/build_table.hpp"
 #include "tables/table_file.hpp"
 #include "tables/table_write.hpp"
@@ -23,8 +30,10 @@ static std::vector<uint8_t> read_file(const std::string& path) {
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(f), {});
 }
 
+static GenReport g_report;
+
 static const TableImage& image() {
-  static const TableImage img = build_table(default_spacecraft(), 0.3, GenOptions{});
+  static const TableImage img = build_table(default_spacecraft(), 0.3, GenOptions{}, &g_report);
   return img;
 }
 
@@ -40,16 +49,193 @@ static void test_shipped_table_regenerates_identically(void**) {
 
 static void test_budget_within_goals(void**) {
   const ErrorBudget& b = image().budget;
-  print_message("budget: tilt %.2e deg, cm %.2e m, inertia %.2e rel over %u samples\n", b.tilt_deg,
-                b.cm_m, b.inertia_rel, b.samples);
+  print_message("budget: tilt %.2e deg, cm %.2e m, inertia %.2e rel over %u samples, %.2f s\n",
+                b.tilt_deg, b.cm_m, b.inertia_rel, b.samples, g_report.seconds);
+  assert_true(g_report.met());
   assert_true(b.tilt_deg <= 3e-4);
   assert_true(b.cm_m <= 1e-6);
   assert_true(b.inertia_rel <= 1e-6);
-  assert_true(b.samples >= 10 * 4 * 2 * (image().booms[0].knots_m.size() - 1));
+  // >= 10 points per interval plus 1 um and 1 mm inside each end, both modes.
+  assert_true(b.samples >= (10 + 2) * 4 * 2 * (image().booms[0].knots_m.size() - 1));
+  for (int k : g_report.knots_added) assert_int_equal(k, 0);  // the default needs no refinement
   size_t single = 0;
   for (const BoomSection& s : image().booms)
     single += boom_section_bytes(s.knots_m.size(), s.part_ends_m.size());
+  print_message("single-break sections %zu bytes (goal 16384)\n", single);
   assert_true(single <= 16384);
+}
+
+// Every interval is checked inside and 1 um and 1 mm from either end (where
+// those lie inside it), so that each knot is checked on both sides.
+static void test_check_points(void**) {
+  const std::vector<double> x = interval_check_points(10.0, 20.0, 10);
+  assert_int_equal(x.size(), 14);
+  for (double want : {10.0 + 1e-6, 10.001, 20.0 - 1e-6, 19.999})
+    assert_true(std::find_if(x.begin(), x.end(),
+                             [&](double v) { return std::fabs(v - want) < 1e-12; }) != x.end());
+  for (double v : x) assert_true(v > 10.0 && v < 20.0);
+  // A doubled knot 10 um apart: the 1 um points only.
+  const std::vector<double> y = interval_check_points(0.0, 1e-5, 10);
+  assert_int_equal(y.size(), 12);
+  const std::vector<double> all = check_points({0.0, 1.0, 1.00001, 3.0}, 10);
+  assert_true(std::is_sorted(all.begin(), all.end()));
+  assert_true(std::count(all.begin(), all.end(), 1.0) == 1);
+}
+
+// The library (bt_eval, the flight path) against the full model at a random
+// point inside every knot interval and 1 um and 1 mm on both sides of every
+// knot (part boundaries are knots), both modes, every boom.
+struct Worst {
+  double tilt = 0, cm = 0, inertia = 0;
+  double x_tilt = 0, x_cm = 0, x_inertia = 0;
+  int points = 0;
+};
+
+static Worst library_vs_model(const Spacecraft& sc, double fuel, const TableImage& img) {
+  const std::vector<uint8_t> bytes = table_bytes(img);
+  bt_table t;
+  assert_int_equal(bt_table_load(&t, bytes.data(), bytes.size()), BT_OK);
+  SolveOptions o;
+  o.tol_rad = 1e-12;
+  const double jscale = solve(sc, intact_state(sc, fuel), o).inertia.cwiseAbs().maxCoeff();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  Worst w;
+  for (size_t k = 0; k < sc.booms.size(); ++k) {
+    const std::vector<double>& kn = img.booms[k].knots_m;
+    const double L = sc.booms[k].parts.length();
+    std::vector<double> xs;
+    for (size_t i = 0; i + 1 < kn.size(); ++i) xs.push_back(kn[i] + (kn[i + 1] - kn[i]) * u(rng));
+    for (double x0 : kn)
+      for (double d : {-1e-3, -1e-6, 1e-6, 1e-3})
+        if (x0 + d > 0 && x0 + d < L) xs.push_back(x0 + d);
+    for (int m = 0; m < 2; ++m)
+      for (double x : xs) {
+        State st = intact_state(sc, fuel);
+        st.booms[k] = {x / L, m ? BoomMode::Undeployed : BoomMode::Severed};
+        const MassProps mp = solve(sc, st, o);
+        const Tilt tl = tilt_angles(sc, mp.mpa, int(k));
+        bt_state s;
+        bt_state_init(&s, uint32_t(sc.booms.size()));
+        s.ref_boom = uint32_t(k);
+        s.boom[k].fraction = x / L;
+        s.boom[k].mode = m ? BT_MODE_UNDEPLOYED : BT_MODE_SEVERED;
+        bt_eval_result r;
+        assert_int_equal(bt_eval(&t, &s, &r), BT_OK);
+        const double et =
+            std::max(std::fabs(r.phi1_deg - tl.phi1_deg), std::fabs(r.phi2_deg - tl.phi2_deg));
+        double ec = 0, ej = 0;
+        for (int c = 0; c < 3; ++c) ec += std::pow(r.cm_m[c] - mp.cm[c], 2);
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            ej = std::max(ej, std::fabs(r.inertia[a][b] - mp.inertia(a, b)) / jscale);
+        if (et > w.tilt) w.tilt = et, w.x_tilt = x;
+        if (std::sqrt(ec) > w.cm) w.cm = std::sqrt(ec), w.x_cm = x;
+        if (ej > w.inertia) w.inertia = ej, w.x_inertia = x;
+        w.points++;
+      }
+  }
+  return w;
+}
+
+static Spacecraft test_spacecraft(const std::string& name) {
+  return load_spacecraft("tests/data/spacecraft/" + name + ".json");
+}
+
+// Two extremes of the "reasonable" range, made here.
+static Spacecraft extreme_big() {
+  std::string booms;
+  for (int k = 0; k < 8; ++k) {
+    const double a = k * M_PI / 4, c = std::cos(a), s = std::sin(a);
+    char b[900];
+    std::snprintf(
+        b, sizeof b,
+        "%s{\"attachment_m\": [%.6f, %.6f, 2.0], \"spool_m\": [%.6f, %.6f, 2.0], \"parts\": ["
+        "{\"kind\": \"rod\", \"length_m\": 247.7, \"linear_density_kg_per_m\": 0.008},"
+        "{\"kind\": \"cylinder\", \"length_m\": 0.15, \"radius_m\": 0.03, \"mass_kg\": 0.5},"
+        "{\"kind\": \"rod\", \"length_m\": 2.0, \"linear_density_kg_per_m\": 0.0003},"
+        "{\"kind\": \"sphere\", \"diameter_m\": 0.15, \"mass_kg\": 0.6}]}",
+        k ? ", " : "", 2.5 * c, 2.5 * s, 2.0 * c, 2.0 * s);
+    booms += b;
+  }
+  return spacecraft_from_json_text(
+      "{\"format\": \"boomtab.spacecraft/1\", \"name\": \"big-eight\", \"body\": "
+      "{\"dry_mass_kg\": 5000.0, \"dry_cm_m\": [0.004, -0.003, 1.2], \"dry_inertia_kgm2\": "
+      "[[9000, 30, 5], [30, 9500, -4], [5, -4, 12000]]}, \"tanks\": [{\"position_m\": [1.0, 0, "
+      "1.0], "
+      "\"capacity_kg\": 600, \"radius_m\": 0.5}, {\"position_m\": [-1.0, 0, 1.0], \"capacity_kg\": "
+      "600, \"radius_m\": 0.5}], \"booms\": [" +
+          booms + "]}",
+      "extreme_big");
+}
+
+static Spacecraft extreme_tiny() {
+  return spacecraft_from_json_text(
+      "{\"format\": \"boomtab.spacecraft/1\", \"name\": \"tiny-two\", \"body\": "
+      "{\"dry_mass_kg\": 20.0, \"dry_cm_m\": [0.002, 0.001, 0.15], \"dry_inertia_kgm2\": "
+      "[[0.9, 0.01, 0], [0.01, 1.0, 0], [0, 0, 1.4]]}, \"tanks\": [{\"position_m\": [0.05, 0.02, "
+      "0.1], \"capacity_kg\": 1.5, \"radius_m\": 0.06}], \"booms\": ["
+      "{\"attachment_m\": [0.15, 0, 0.2], \"spool_m\": [0.1, 0, 0.2], \"parts\": [{\"kind\": "
+      "\"rod\", \"length_m\": 4.9, \"linear_density_kg_per_m\": 0.002}, {\"kind\": \"sphere\", "
+      "\"diameter_m\": 0.1, \"mass_kg\": 0.1}]}, {\"attachment_m\": [-0.15, 0.01, 0.2], "
+      "\"spool_m\": [-0.1, 0.01, 0.2], \"parts\": [{\"kind\": \"rod\", \"length_m\": 4.9, "
+      "\"linear_density_kg_per_m\": 0.002}, {\"kind\": \"sphere\", \"diameter_m\": 0.1, "
+      "\"mass_kg\": 0.1}]}]}",
+      "extreme_tiny");
+}
+
+// `gen` meets every goal on any reasonable spacecraft, refining where
+// needed, and the library agrees with the model within the goals at the
+// points the generator's check does not choose itself.
+static void test_budgets_on_other_spacecraft(void**) {
+  std::vector<Spacecraft> all;
+  for (const char* n : {"themis-like", "cluster-like", "hexa-long", "duo-short"})
+    all.push_back(test_spacecraft(n));
+  all.push_back(extreme_big());
+  all.push_back(extreme_tiny());
+  for (const Spacecraft& sc : all) {
+    GenReport rep;
+    const TableImage img = build_table(sc, 0.3, GenOptions{}, &rep);
+    int added = 0;
+    for (int k : rep.knots_added) added += k;
+    const Worst w = library_vs_model(sc, 0.3, img);
+    print_message(
+        "%-12s gen: tilt %.2e deg, cm %.2e m, inertia %.2e rel, %d knots added, %.2f s; "
+        "library vs model on %d points: tilt %.2e deg (X %.6f), cm %.2e m (X %.6f), inertia "
+        "%.2e (X %.6f)\n",
+        sc.name.c_str(), rep.budget.tilt_deg, rep.budget.cm_m, rep.budget.inertia_rel, added,
+        rep.seconds, w.points, w.tilt, w.x_tilt, w.cm, w.x_cm, w.inertia, w.x_inertia);
+    for (const auto& m : rep.misses) print_message("  missed: %s\n", m.c_str());
+    assert_true(rep.met());
+    assert_true(w.tilt <= 3e-4);
+    assert_true(w.cm <= 1e-6);
+    assert_true(w.inertia <= 1e-6);
+  }
+}
+
+// Where the goals cannot be met within the size cap, the report names the
+// quantity, the boom, the mode and X.
+static void test_missed_budget_is_named(void**) {
+  GenOptions o;
+  o.max_knots = 14;  // the first knot vector of THEMIS-like's 25 m booms has 13 knots
+  GenReport rep;
+  build_table(test_spacecraft("themis-like"), 0.3, o, &rep);
+  assert_false(rep.met());
+  for (const auto& m : rep.misses) print_message("missed: %s\n", m.c_str());
+  const std::string& m = rep.misses.front();
+  assert_true(m.find("goal") != std::string::npos);
+  assert_true(m.find("boom ") != std::string::npos);
+  assert_true(m.find("severed") != std::string::npos || m.find("undeployed") != std::string::npos);
+  assert_true(m.find("X = ") != std::string::npos);
+  GenOptions bad;
+  bad.knots_sphere = -1;
+  bool threw = false;
+  try {
+    build_table(default_spacecraft(), 0.3, bad);
+  } catch (const InputError&) {
+    threw = true;
+  }
+  assert_true(threw);
 }
 
 static void test_library_matches_model_between_knots(void**) {
@@ -186,6 +372,9 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_shipped_table_regenerates_identically),
       cmocka_unit_test(test_budget_within_goals),
+      cmocka_unit_test(test_check_points),
+      cmocka_unit_test(test_budgets_on_other_spacecraft),
+      cmocka_unit_test(test_missed_budget_is_named),
       cmocka_unit_test(test_library_matches_model_between_knots),
       cmocka_unit_test(test_inverse_reproduces_paper_uncertainties),
       cmocka_unit_test(test_pair_section),
