@@ -118,8 +118,9 @@ void add_eval(CLI::App& app) {
   sub->add_option("--table", a->table, "table file (.btab)")->required();
   sub->add_option("--booms", a->booms, "fractions remaining f1,f2,... (default: all 1)");
   sub->add_option("--undeployed", a->undeployed,
-                  "1-based booms that failed to deploy (K or K1,K2)");
-  sub->add_option("--ref-boom", a->ref_boom, "reference boom for phi1/phi2 (1-based, default 1)");
+                  "1-based booms that failed to deploy (K or K1,K2; default: none)");
+  sub->add_option("--ref-boom", a->ref_boom, "reference boom for phi1/phi2 (1-based)")
+      ->capture_default_str();
   sub->add_flag("--json", a->json, "print JSON");
   sub->callback([a] { run(*a); });
 }

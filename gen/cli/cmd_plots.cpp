@@ -1,65 +1,121 @@
 // boomtab plots: the paper's Figure 3 (boom mass and CM vs break location)
-// and Figure 7 (PHI and dPHI/dX vs break location) as PNG via gnuplot.
+// and Figure 7 (PHI and dPHI/dX vs break location) as PNG via gnuplot, for
+// one boom of any spacecraft (default: the shipped one, boom 1, fill 0.3).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
+#include <filesystem>
+#include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "io/files.hpp"
 #include "io/gnuplot.hpp"
 #include "model/sweep.hpp"
 
 namespace boomtab::cli {
+namespace {
+
+struct PlotArgs {
+  std::string dir = "docs/plots", spacecraft;
+  int boom = 1;
+  double fuel = 0.3, sigma_deg = 0.001;
+};
+
+// Returns the steepest dPHI/dX on the boom's first part (the main wire),
+// deg/m, for the slope plot's range: the hardware's spikes are far steeper.
+double write_data(const Spacecraft& sc, const PlotArgs& a) {
+  const BoomParts& bp = sc.booms[a.boom - 1].parts;
+  const double L = bp.length();
+  std::ostringstream f3, f7;
+  f3.precision(10);
+  f7.precision(10);
+  f3 << "# x_m mass_kg cm_m (" << sc.name << " boom " << a.boom << " severed, continuous model)\n";
+  for (int i = 0; i <= 4000; ++i) {
+    const double x = L * i / 4000.0;
+    const BoomMass m = bp.kept(x);
+    f3 << x << " " << m.mass << " " << m.cm << "\n";
+  }
+  f7 << "# x_m Phi_deg dPhi_dx_deg_per_m dx_3sigma_m (" << sc.name << " boom " << a.boom
+     << " severed, fill " << a.fuel << ", MPA 1-sigma " << a.sigma_deg << " deg)\n";
+  double steepest = 0;
+  for (const SweepRow& r : sweep_boom(sc, a.boom - 1, a.fuel, 600, 3 * a.sigma_deg)) {
+    f7 << r.x_m << " " << r.Phi_deg << " " << r.dPhi_dx_deg_per_m << " " << r.dx_3sigma_m << "\n";
+    if (r.x_m < bp.part_start(1)) steepest = std::min(steepest, r.dPhi_dx_deg_per_m);
+  }
+  io::write_file_atomic(a.dir + "/fig3.csv", f3.str());
+  io::write_file_atomic(a.dir + "/fig7.csv", f7.str());
+  return steepest;
+}
+
+// File names relative to the plot directory (gnuplot runs there); titles
+// quoted for gnuplot, since the spacecraft name is the user's.
+std::string script(const Spacecraft& sc, const PlotArgs& a, double steepest) {
+  char what[256];
+  std::snprintf(what, sizeof what, "%s boom %d", sc.name.c_str(), a.boom);
+  char fill[160];
+  std::snprintf(fill, sizeof fill, ", fill %.2f", a.fuel);
+  char sig[160];
+  std::snprintf(sig, sizeof sig, ", MPA 1-sigma %g deg per axis", a.sigma_deg);
+  using io::gnuplot_quote;
+  std::ostringstream g;
+  g << "set terminal pngcairo size 1000,420 font 'Sans,10'\n"
+    << "set datafile commentschars '#'\nset grid\nset key off\n"
+    << "set output 'fig3_boom_mass_cm.png'\nset multiplot layout 1,2 title "
+    << gnuplot_quote("Figure 3: kept boom mass and boom CM vs break location (" +
+                     std::string(what) + ")")
+    << "\nset xlabel 'break location X from attachment (m)'\nset ylabel 'boom mass (kg)'\n"
+    << "plot 'fig3.csv' using 1:2 with lines lw 2\n"
+    << "set ylabel 'boom CM from attachment (m)'\n"
+    << "plot 'fig3.csv' using 1:3 with lines lw 2\nunset multiplot\n"
+    << "set output 'fig7_mpa_change.png'\nset multiplot layout 1,2 title "
+    << gnuplot_quote("Figure 7: net MPA change and its slope vs break location (" +
+                     std::string(what) + fill + ")")
+    << "\nset ylabel 'MPA change {/Symbol F} (deg)'\n"
+    << "plot 'fig7.csv' using 1:2 with lines lw 2\n"
+    << "set ylabel 'd{/Symbol F}/dX (deg/m)'\n"
+    << "set yrange [" << 3 * steepest << ":0]\n"
+    << "set label 1 'scale of the main wire: the hardware beyond runs off it' at graph 0.03, "
+       "graph 0.06\n"
+    << "plot 'fig7.csv' using 1:3 with lines lw 2\nunset multiplot\nunset yrange\nunset label 1\n"
+    << "set terminal pngcairo size 700,420 font 'Sans,10'\n"
+    << "set output 'fig7_dx_3sigma.png'\nset logscale y\n"
+    << "set title "
+    << gnuplot_quote("Eq. 35 break-location 3-sigma (" + std::string(what) + fill + sig + ")")
+    << "\nset ylabel '3-sigma {/Symbol D}X (m)'\n"
+    << "plot 'fig7.csv' using 1:4 with lines lw 2\n";
+  return g.str();
+}
+
+}  // namespace
 
 void add_plots(CLI::App& app) {
-  auto* sub = app.add_subcommand("plots", "Draw Figures 3 and 7 of the paper as PNG (gnuplot)");
-  auto dir = std::make_shared<std::string>("docs/plots");
-  sub->add_option("--dir", *dir, "Output directory");
-  sub->callback([dir] {
-    const Spacecraft sc = default_spacecraft();
-    const BoomParts& bp = sc.booms[0].parts;
-    const double L = bp.length();
-    {
-      std::ofstream f(*dir + "/fig3.csv");
-      f << "# x_m mass_kg cm_m (severed boom, continuous model)\n";
-      for (int i = 0; i <= 4000; ++i) {
-        const double x = L * i / 4000.0;
-        const BoomMass m = bp.kept(x);
-        f << x << " " << m.mass << " " << m.cm << "\n";
-      }
-    }
-    {
-      std::ofstream f(*dir + "/fig7.csv");
-      f << "# x_m Phi_deg dPhi_dx_deg_per_m dx_3sigma_m (boom 1 severed, fill 0.3)\n";
-      for (const SweepRow& r : sweep_boom(sc, 0, 0.3, 600, 0.003))
-        f << r.x_m << " " << r.Phi_deg << " " << r.dPhi_dx_deg_per_m << " " << r.dx_3sigma_m
-          << "\n";
-    }
-    const std::string d = *dir;
-    std::ofstream g(d + "/figs.gp");
-    g << "set terminal pngcairo size 1000,420 font 'Sans,10'\n"
-      << "set datafile commentschars '#'\nset grid\nset key off\n"
-      << "set output '" << d << "/fig3_boom_mass_cm.png'\nset multiplot layout 1,2 title "
-      << "'Figure 3: kept boom mass and boom CM vs break location (MMS SDP boom)'\n"
-      << "set xlabel 'break location X from attachment (m)'\nset ylabel 'boom mass (kg)'\n"
-      << "plot '" << d << "/fig3.csv' using 1:2 with lines lw 2\n"
-      << "set ylabel 'boom CM from attachment (m)'\n"
-      << "plot '" << d << "/fig3.csv' using 1:3 with lines lw 2\nunset multiplot\n"
-      << "set output '" << d << "/fig7_mpa_change.png'\nset multiplot layout 1,2 title "
-      << "'Figure 7: net MPA change and its slope vs break location (boom 1, fill 0.3)'\n"
-      << "set ylabel 'MPA change {/Symbol F} (deg)'\n"
-      << "plot '" << d << "/fig7.csv' using 1:2 with lines lw 2\n"
-      << "set ylabel 'd{/Symbol F}/dX (deg/m)'\nset yrange [-0.06:0]\n"
-      << "plot '" << d << "/fig7.csv' using 1:3 with lines lw 2\nunset multiplot\nunset yrange\n"
-      << "set terminal pngcairo size 700,420 font 'Sans,10'\n"
-      << "set output '" << d << "/fig7_dx_3sigma.png'\nset logscale y\n"
-      << "set title 'Eq. 35 break-location 3-sigma (MPA 3-sigma 0.003 deg)'\n"
-      << "set ylabel '3-sigma {/Symbol D}X (m)'\n"
-      << "plot '" << d << "/fig7.csv' using 1:4 with lines lw 2\n";
-    g.close();
-    io::run_gnuplot("plots", d + "/figs.gp");
+  auto* sub = app.add_subcommand(
+      "plots", "Draw Figures 3 and 7 of the paper as PNG (gnuplot), for one boom of a spacecraft");
+  auto a = std::make_shared<PlotArgs>();
+  sub->add_option("--dir", a->dir, "Output directory")->capture_default_str();
+  sub->add_option("--spacecraft", a->spacecraft,
+                  "Spacecraft description (default: the shipped one)");
+  sub->add_option("--boom", a->boom, "Boom (1-based)")->capture_default_str();
+  sub->add_option("--fuel", a->fuel, "Fuel fill fraction (Figure 7)")->capture_default_str();
+  sub->add_option("--sigma-deg", a->sigma_deg,
+                  "MPA 1-sigma per transverse axis per observation, deg (Eq. 35)")
+      ->capture_default_str();
+  sub->callback([a] {
+    const Spacecraft sc =
+        a->spacecraft.empty() ? default_spacecraft() : load_spacecraft(a->spacecraft);
+    if (a->boom < 1 || a->boom > static_cast<int>(sc.booms.size()))
+      throw InputError("--boom: " + std::to_string(a->boom) + " is not a boom 1.." +
+                       std::to_string(sc.booms.size()));
+    if (!(a->fuel >= 0 && a->fuel <= 1)) throw InputError("--fuel: must be in [0, 1]");
+    if (std::filesystem::create_directories(a->dir))
+      std::printf("created directory %s\n", a->dir.c_str());
+    const double steepest = write_data(sc, *a);
+    io::write_file_atomic(a->dir + "/figs.gp", script(sc, *a, steepest));
+    io::run_gnuplot_in("plots", a->dir, "figs.gp");
+    const char* d = a->dir.c_str();
     std::printf("wrote %s/fig3_boom_mass_cm.png, %s/fig7_mpa_change.png, %s/fig7_dx_3sigma.png\n",
-                d.c_str(), d.c_str(), d.c_str());
+                d, d, d);
   });
 }
 

@@ -2,7 +2,9 @@
 // body against the paper's Table 1 and its other published constraints,
 // the three outer solvers, the paper's
 // break-location uncertainties, and the tables in tables/ as the C library
-// sees them.
+// sees them.  For another spacecraft (--spacecraft) the same report without
+// the paper's numbers: the solvers on its boom 1, the Eq. 35 widths at
+// positions taken from boom 1's own parts, its tables.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -39,8 +41,9 @@ void table1_section(const Spacecraft& sc) {
   std::printf("\n");
 }
 
-void solver_section(const Spacecraft& sc) {
-  std::printf("Outer solvers on the Table-1 states (mean per solve, stop at 1 mas)\n");
+void solver_section(const Spacecraft& sc, bool paper) {
+  std::printf("Outer solvers on the Table-1 states%s (mean per solve, stop at 1 mas)\n",
+              paper ? "" : " (boom 1 severed at the paper's fractions, fill 0.3)");
   std::printf("  solver   outer   inner   true error (mas)\n");
   for (Solver s : {Solver::Plain, Solver::Aitken, Solver::Fast}) {
     double outer = 0, inner = 0, err = 0;
@@ -67,10 +70,14 @@ void solver_section(const Spacecraft& sc) {
       std::printf("  %-7s %6.1f %7.1f   max %.4f%s\n", solver_name(s), outer / n, inner / n, err,
                   failed ? " (some states failed)" : "");
   }
-  std::printf("  Eq. 16 factor at fill 0.3: %.4f (paper: about 0.03)\n\n", eq16_factor(sc, 0.3));
+  std::printf("  Eq. 16 factor at fill 0.3: %.4f%s\n\n", eq16_factor(sc, 0.3),
+              paper ? " (paper: about 0.03)" : "");
 }
 
-void sweep_section(const Spacecraft& sc) {
+// The paper's three positions (1 m, the midpoint, 56 m on the MMS boom) as
+// shares of boom 1's own parts: near the attachment (1.75 % of the first
+// part), the middle of the boom, 1.75 % before the end of the first part.
+void sweep_section(const Spacecraft& sc, bool paper) {
   const auto rows = sweep_boom(sc, 0, 0.3, 121, 0.003);
   auto at = [&](double x) {
     const SweepRow* best = &rows[0];
@@ -78,21 +85,30 @@ void sweep_section(const Spacecraft& sc) {
       if (std::fabs(r.x_m - x) < std::fabs(best->x_m - x)) best = &r;
     return *best;
   };
-  std::printf("Break-location 3-sigma (Eq. 35, MPA 3-sigma 0.003 deg), boom 1, fill 0.3\n");
+  std::printf(
+      "Break-location 3-sigma (Eq. 35, MPA 1-sigma 0.001 deg per axis), boom 1, fill 0.3\n");
+  const BoomParts& bp = sc.booms[0].parts;
+  const double l1 = bp.part_start(1), share = 0.0175;
   const struct {
     double x;
-    const char* paper;
-  } pts[] = {{1.0, "about 6 m"}, {29.45, "about 50 cm"}, {56.0, "20-30 cm"}};
+    const char *where, *paper;
+  } pts[] = {{share * l1, "near the attachment", "about 6 m"},
+             {0.5 * bp.length(), "midpoint", "about 50 cm"},
+             {(1 - share) * l1, "near the main wire's end", "20-30 cm"}};
   for (const auto& p : pts) {
     const SweepRow r = at(p.x);
-    std::printf("  X = %5.2f m: dX = %.2f m   (paper: %s)\n", r.x_m, r.dx_3sigma_m, p.paper);
+    std::printf("  %-24s X = %7.3f m: dX = %.3f m", p.where, r.x_m, r.dx_3sigma_m);
+    if (paper) std::printf("   (paper: %s)", p.paper);
+    std::printf("\n");
   }
   std::printf("\n");
 }
 
-void tables_section(const std::string& dir, const Spacecraft& sc) {
+// Lists the spacecraft's tables; false if one is of another spacecraft.
+bool tables_section(const std::string& dir, const Spacecraft& sc) {
   std::printf("Tables in %s (loaded and checked by the C library)\n", dir.c_str());
   int n = 0;
+  bool ok = true;
   for (const std::string& path : fuel_table_paths(dir, sc.name)) {
     if (!std::ifstream(path)) continue;  // not generated: listed as none below
     const char* name = path.c_str();
@@ -105,12 +121,18 @@ void tables_section(const std::string& dir, const Spacecraft& sc) {
       continue;
     }
     ++n;
-    std::printf(
-        "  %s  %6zu bytes  fuel %.2f  tilt %.1e deg  cm %.1e m  inertia %.1e rel%s\n", name,
-        b.size(), t.fuel_fraction, t.budget.tilt_deg, t.budget.cm_m, t.budget.inertia_rel,
-        t.spacecraft_hash == spacecraft_hash(sc) ? "" : "  (STALE: spacecraft hash differs)");
+    if (t.spacecraft_hash != spacecraft_hash(sc)) {
+      std::printf("  %s  REFUSED: made for spacecraft '%s' (hash %s), not for '%s' (hash %s)\n",
+                  name, t.spacecraft_name, hash_text(t.spacecraft_hash).c_str(), sc.name.c_str(),
+                  hash_text(spacecraft_hash(sc)).c_str());
+      ok = false;
+      continue;
+    }
+    std::printf("  %s  %6zu bytes  fuel %.2f  tilt %.1e deg  cm %.1e m  inertia %.1e rel\n", name,
+                b.size(), t.fuel_fraction, t.budget.tilt_deg, t.budget.cm_m, t.budget.inertia_rel);
   }
   if (!n) std::printf("  none (run `make tables`)\n");
+  return ok;
 }
 
 }  // namespace
@@ -118,19 +140,27 @@ void tables_section(const std::string& dir, const Spacecraft& sc) {
 void add_report(CLI::App& app) {
   auto* sub = app.add_subcommand("report", "The short report of `make demo`");
   auto dir = std::make_shared<std::string>();
+  auto sc_path = std::make_shared<std::string>();
   sub->add_option("--tables", *dir,
-                  "Directory of the default tables (default: the data directory, BOOMTAB_DATA)");
-  sub->callback([dir] {
+                  "Directory of the spacecraft's tables, <name>-f*.btab (default: the data "
+                  "directory, BOOMTAB_DATA)");
+  sub->add_option("--spacecraft", *sc_path, "Spacecraft description (default: the shipped one)");
+  sub->callback([dir, sc_path] {
     const std::string tables = dir->empty() ? data_dir("report") : *dir;
-    const Spacecraft sc = default_spacecraft();
+    const Spacecraft sc = sc_path->empty() ? default_spacecraft() : load_spacecraft(*sc_path);
+    // The paper's numbers belong to the shipped (MMS-like) spacecraft only.
+    const bool paper = spacecraft_hash(sc) == spacecraft_hash(default_spacecraft());
     const Assembly a = assemble(sc, intact_state(sc, 1.0));
     std::printf(
-        "boomtab report: spacecraft %s, %zu booms, %.1f kg at full fuel (%.1f kg of fuel)\n\n",
-        sc.name.c_str(), sc.booms.size(), a.total_mass, sc.fuel_capacity_kg());
-    table1_section(sc);
-    solver_section(sc);
-    sweep_section(sc);
-    tables_section(tables, sc);
+        "boomtab report: spacecraft %s (hash %s), %zu booms, %.1f kg at full fuel (%.1f kg of "
+        "fuel)\n\n",
+        sc.name.c_str(), hash_text(spacecraft_hash(sc)).c_str(), sc.booms.size(), a.total_mass,
+        sc.fuel_capacity_kg());
+    if (paper) table1_section(sc);
+    solver_section(sc, paper);
+    sweep_section(sc, paper);
+    if (!tables_section(tables, sc))
+      throw InputError("report: tables of another spacecraft in " + tables + " (listed above)");
   });
 }
 

@@ -15,7 +15,8 @@ void add_solve(CLI::App& app) {
   auto json_out = std::make_shared<bool>(false);
   o->add_to(sub, /*require_fuel=*/true);
   sub->add_option("--solver", *solver, "Outer solver: plain | aitken | fast")
-      ->check(CLI::IsMember({"plain", "aitken", "fast"}));
+      ->check(CLI::IsMember({"plain", "aitken", "fast"}))
+      ->capture_default_str();
   sub->add_flag("--json", *json_out, "Print one JSON object");
   sub->callback([o, solver, json_out] {
     const Spacecraft sc = o->spacecraft();

@@ -1,4 +1,7 @@
-// boomtab sweep: the paper's Figure 7 as CSV.
+// boomtab sweep: the paper's Figure 7 as CSV.  --sigma-deg S is, as
+// everywhere in boomtab, the MPA 1-sigma per transverse axis per
+// observation; the Eq. 35 width uses Delta PHI = 2 x 3 S (the paper's 0.006
+// deg for S = 0.001 deg).
 #include <cstdio>
 
 #include "cli/common.hpp"
@@ -14,18 +17,21 @@ void add_sweep(CLI::App& app) {
   auto boom = std::make_shared<int>(1);
   auto fuel = std::make_shared<double>(0.3);
   auto n = std::make_shared<int>(200);
-  auto sigma = std::make_shared<double>(0.003);
+  auto sigma = std::make_shared<double>(0.001);
   auto undeployed = std::make_shared<bool>(false);
-  sub->add_option("--spacecraft", *sc_path, "Spacecraft description (default: built-in MMS-like)");
+  sub->add_option("--spacecraft", *sc_path, "Spacecraft description (default: the shipped one)");
   sub->add_option("--boom", *boom, "Boom (1-based)")->required();
   sub->add_option("--fuel", *fuel, "Fuel fill fraction")->required();
-  sub->add_option("--n", *n, "Number of break locations (evenly over the boom)");
-  sub->add_option("--sigma-deg", *sigma, "MPA 3-sigma per observation, deg (Delta PHI = 2x this)");
+  sub->add_option("--n", *n, "Number of break locations (evenly over the boom)")
+      ->capture_default_str();
+  sub->add_option("--sigma-deg", *sigma,
+                  "MPA 1-sigma per transverse axis per observation, deg (Delta PHI = 2 x 3 S)")
+      ->capture_default_str();
   sub->add_flag("--undeployed", *undeployed, "The boom failed to deploy instead of being severed");
   sub->callback([=] {
     const Spacecraft sc = sc_path->empty() ? default_spacecraft() : load_spacecraft(*sc_path);
     if (!(*fuel >= 0 && *fuel <= 1)) throw InputError("--fuel: must be in [0, 1]");
-    const auto rows = sweep_boom(sc, *boom - 1, *fuel, *n, *sigma,
+    const auto rows = sweep_boom(sc, *boom - 1, *fuel, *n, 3 * *sigma,
                                  *undeployed ? BoomMode::Undeployed : BoomMode::Severed);
     std::printf("x_m,f_b,phi1_deg,phi2_deg,Phi_deg,dPhi_dx_deg_per_m,dx_3sigma_m\n");
     for (const auto& r : rows)

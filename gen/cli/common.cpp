@@ -50,12 +50,14 @@ std::vector<int> parse_int_list(const std::vector<std::string>& items, const std
 
 void StateArgs::add_to(CLI::App* sub, bool require_fuel) {
   sub->add_option("--spacecraft", spacecraft_path,
-                  "Spacecraft description (boomtab.spacecraft/1); default: built-in MMS-like");
+                  "Spacecraft description (boomtab.spacecraft/1); default: the shipped one");
   auto* f = sub->add_option("--fuel", fuel, "Fuel fill fraction in [0, 1]");
   if (require_fuel) f->required();
   sub->add_option("--booms", booms, "Boom fractions remaining, f1,f2,... (default: all 1)");
-  sub->add_option("--undeployed", undeployed, "1-based indices of booms that failed to deploy");
-  sub->add_option("--ref-boom", ref_boom, "Reference boom for phi1/phi2 (1-based)");
+  sub->add_option("--undeployed", undeployed,
+                  "1-based indices of booms that failed to deploy (default: none)");
+  sub->add_option("--ref-boom", ref_boom, "Reference boom for phi1/phi2 (1-based)")
+      ->capture_default_str();
 }
 
 Spacecraft StateArgs::spacecraft() const {

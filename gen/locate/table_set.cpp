@@ -1,20 +1,96 @@
-// Table sets for the locate subcommands (locate_tables.hpp).
+// Table sets for the locate subcommands (table_set.hpp).
 #include "locate/table_set.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "tables/table_file.hpp"
 
 namespace boomtab {
+namespace {
 
-void load(Loaded& L, const std::vector<std::string>& files) {
+[[noreturn]] void fail(const std::string& cmd, const std::string& what) {
+  throw InputError(cmd + ": " + what);
+}
+
+std::string fuel_text(double f) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", f);
+  return b;
+}
+
+// Tilt shift of boom k's curves in one table at X.
+void table_shift(const bt_table& t, int k, int m, double x, double d[2]) {
+  double t1, t2, dy;
+  bt_curve_eval(&t, static_cast<unsigned>(k), m, BT_Q_TAU1, x, &t1, &dy);
+  bt_curve_eval(&t, static_cast<unsigned>(k), m, BT_Q_TAU2, x, &t2, &dy);
+  const auto& b = t.boom[k];
+  d[0] = t1 * b.u[0] + t2 * b.v[0] - t.intact_tilt[0];
+  d[1] = t1 * b.u[1] + t2 * b.v[1] - t.intact_tilt[1];
+}
+
+}  // namespace
+
+double Loaded::fuel_min() const {
+  double f = INFINITY;
+  for (const auto& x : t) f = std::min(f, x.fuel_fraction);
+  return f;
+}
+
+double Loaded::fuel_max() const {
+  double f = -INFINITY;
+  for (const auto& x : t) f = std::max(f, x.fuel_fraction);
+  return f;
+}
+
+void load(Loaded& L, const std::vector<std::string>& files, const std::string& cmd) {
+  if (files.empty()) fail(cmd, "--table: no table given");
+  L.files = files;
   L.bytes.resize(files.size());
   L.t.resize(files.size());
-  for (size_t i = 0; i < files.size(); i++)
-    load_table_file("locate", files[i], L.bytes[i], &L.t[i]);
+  for (size_t i = 0; i < files.size(); i++) load_table_file(cmd, files[i], L.bytes[i], &L.t[i]);
+  L.ptr.clear();
   for (auto& t : L.t) L.ptr.push_back(&t);
+  const bt_table& a = L.t[0];
+  for (size_t i = 1; i < L.t.size(); i++) {
+    const bt_table& b = L.t[i];
+    const std::string pair = files[i] + " and " + files[0];
+    if (b.spacecraft_hash != a.spacecraft_hash)
+      fail(cmd, pair + " are tables of different spacecraft ('" + b.spacecraft_name + "' " +
+                    hash_text(b.spacecraft_hash) + ", '" + a.spacecraft_name + "' " +
+                    hash_text(a.spacecraft_hash) + ")");
+    bool same = b.boom_count == a.boom_count;
+    for (uint32_t k = 0; same && k < a.boom_count; k++)
+      for (int c = 0; c < 3; c++)
+        same = same && b.boom[k].length_m == a.boom[k].length_m &&
+               b.boom[k].attachment_m[c] == a.boom[k].attachment_m[c];
+    if (!same) fail(cmd, pair + " have different boom geometry");
+    for (size_t j = 0; j < i; j++)
+      if (L.t[j].fuel_fraction == b.fuel_fraction)
+        fail(cmd, files[i] + " and " + files[j] + " are both at fuel " +
+                      fuel_text(b.fuel_fraction) + " (each fuel state once)");
+  }
+}
+
+void require_spacecraft(const Loaded& L, const Spacecraft& sc, const std::string& source,
+                        const std::string& cmd) {
+  const uint64_t h = spacecraft_hash(sc);
+  for (size_t i = 0; i < L.t.size(); i++)
+    if (L.t[i].spacecraft_hash != h)
+      fail(cmd, L.files[i] + " was made for spacecraft '" + L.t[i].spacecraft_name + "' (hash " +
+                    hash_text(L.t[i].spacecraft_hash) + "), not for '" + sc.name + "' (hash " +
+                    hash_text(h) + ") of " + source +
+                    " (hash differs: pass --spacecraft with the file the tables were made from)");
+}
+
+void require_fuel_inside(const Loaded& L, double fuel, const std::string& option,
+                         const std::string& cmd) {
+  if (!(fuel >= L.fuel_min() && fuel <= L.fuel_max()))
+    fail(cmd, option + " " + fuel_text(fuel) + " is outside the tables' fuel fractions " +
+                  fuel_text(L.fuel_min()) + " .. " + fuel_text(L.fuel_max()) +
+                  " (no extrapolation: give tables that bracket it)");
 }
 
 double budget_sigma(const Loaded& L) {
@@ -33,6 +109,33 @@ void fuel_neighbours(const Loaded& L, double fuel, size_t& on, size_t& lo, size_
     if (f < L.t[on].fuel_fraction && (lo == on || f > L.t[lo].fuel_fraction)) lo = i;
     if (f > L.t[on].fuel_fraction && (hi == on || f < L.t[hi].fuel_fraction)) hi = i;
   }
+}
+
+void predicted_shift(const Loaded& L, double fuel, int k, int m, double x, double d[2],
+                     double g[2]) {
+  // The tables just below and just above the fuel (on a table: that one,
+  // its neighbours for the slope only).
+  size_t on, lo, hi;
+  fuel_neighbours(L, fuel, on, lo, hi);
+  size_t a = on, b = on;
+  if (L.t[on].fuel_fraction != fuel) {
+    if (L.t[on].fuel_fraction < fuel)
+      b = hi;
+    else
+      a = lo;
+  }
+  double da[2], db[2];
+  table_shift(L.t[a], k, m, x, da);
+  table_shift(L.t[b], k, m, x, db);
+  const double fa = L.t[a].fuel_fraction, fb = L.t[b].fuel_fraction;
+  const double w = b != a ? (fuel - fa) / (fb - fa) : 0.0;
+  for (int c = 0; c < 2; c++) d[c] = (1 - w) * da[c] + w * db[c];
+  double ga[2], gb[2];
+  const size_t sa = a == b ? lo : a, sb = a == b ? hi : b;
+  table_shift(L.t[sa], k, m, x, ga);
+  table_shift(L.t[sb], k, m, x, gb);
+  const double df = L.t[sb].fuel_fraction - L.t[sa].fuel_fraction;
+  for (int c = 0; c < 2; c++) g[c] = df > 0 ? (gb[c] - ga[c]) / df : 0.0;
 }
 
 void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2,

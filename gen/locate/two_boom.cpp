@@ -37,14 +37,6 @@ std::vector<double> nodes(const BoomParts& bp, int main_cells, int part_cells) {
   return x;
 }
 
-std::vector<double> refine(const std::vector<double>& x, int per_cell) {
-  std::vector<double> r;
-  for (size_t k = 0; k + 1 < x.size(); ++k)
-    for (int m = 0; m < per_cell; ++m) r.push_back(x[k] + (x[k + 1] - x[k]) * m / per_cell);
-  r.push_back(x.back());
-  return r;
-}
-
 // Whitened residual for Ceres at a fixed covariance (set from the fuel
 // slope at the start point; the fit is repeated once with it updated).
 struct PairCost {
@@ -283,96 +275,105 @@ Eigen::Matrix2d PairLikelihood::fisher(double xi, double xj) const {
   return J.transpose() * llt.solve(J);
 }
 
-PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
-                       const TwoBoomOptions& opt, const PairHypothesis& h) {
-  require(
-      opt.main_cells >= 2 && opt.part_cells >= 1 && opt.curve_refine >= 1 && opt.max_starts >= 1,
-      "grid sizes must be positive");
-  require(std::isfinite(opt.dchi2) && opt.dchi2 > 0, "dchi2 must be > 0");
-  const PairLikelihood like(sc, obs, opt, h);
-  PairResult r;
-  r.h = h;
+namespace {
+
+// The search state of one hypothesis: the likelihood, its coarse grid and
+// the count of likelihood evaluations.
+struct Search {
+  const PairLikelihood& like;
+  const TwoBoomOptions& opt;
+  std::vector<double> gi, gj;  // coarse nodes along each boom
+  Eigen::MatrixXd grid;        // -2 ln L at the nodes
   int evals = 0;
-  auto f = [&](double xi, double xj) {
+  double f(double xi, double xj) {
     ++evals;
     return like.neg2ll(xi, xj);
-  };
-  const std::vector<double> gi = nodes(sc.booms[h.first].parts, opt.main_cells, opt.part_cells);
-  const std::vector<double> gj = nodes(sc.booms[h.second].parts, opt.main_cells, opt.part_cells);
-  const int ni = static_cast<int>(gi.size()), nj = static_cast<int>(gj.size());
-  Eigen::MatrixXd grid(ni, nj);
-  for (int a = 0; a < ni; ++a)
-    for (int b = 0; b < nj; ++b) grid(a, b) = f(gi[a], gj[b]);
+  }
+};
 
-  // Starts: the grid's local minima (8-neighbourhood), best first.
+// Starts: the grid's local minima (8-neighbourhood), best first, at most
+// max_starts.
+std::vector<std::pair<double, Vector2d>> grid_starts(const Search& s) {
+  const Eigen::MatrixXd& g = s.grid;
+  const int ni = static_cast<int>(g.rows()), nj = static_cast<int>(g.cols());
   std::vector<std::pair<double, Vector2d>> starts;
   for (int a = 0; a < ni; ++a)
     for (int b = 0; b < nj; ++b) {
-      bool low = std::isfinite(grid(a, b));
+      bool low = std::isfinite(g(a, b));
       for (int da = -1; da <= 1 && low; ++da)
         for (int db = -1; db <= 1 && low; ++db) {
           const int aa = a + da, bb = b + db;
-          if ((da || db) && aa >= 0 && aa < ni && bb >= 0 && bb < nj && grid(aa, bb) < grid(a, b))
+          if ((da || db) && aa >= 0 && aa < ni && bb >= 0 && bb < nj && g(aa, bb) < g(a, b))
             low = false;
         }
-      if (low) starts.push_back({grid(a, b), Vector2d(gi[a], gj[b])});
+      if (low) starts.push_back({g(a, b), Vector2d(s.gi[a], s.gj[b])});
     }
   require(!starts.empty(), "the model did not converge anywhere on the grid");
   std::sort(starts.begin(), starts.end(),
             [](const auto& p, const auto& q) { return p.first < q.first; });
-  if (static_cast<int>(starts.size()) > opt.max_starts) starts.resize(opt.max_starts);
+  if (static_cast<int>(starts.size()) > s.opt.max_starts) starts.resize(s.opt.max_starts);
+  return starts;
+}
 
-  for (const auto& s : starts) {
-    const Vector2d x = fit(like, s.second);
+// Each start refined by Ceres (kept if the fit does not improve on it);
+// distinct minima, best first.
+std::vector<PairSolution> refine_starts(Search& s) {
+  std::vector<PairSolution> sols;
+  for (const auto& st : grid_starts(s)) {
+    const Vector2d x = fit(s.like, st.second);
     PairSolution sol;
     sol.x_m = x;
-    sol.neg2ll = like.neg2ll(x(0), x(1), &sol.chi2);
-    ++evals;
-    if (!(sol.neg2ll <= s.first)) {  // the fit did not improve on its start: keep the start
-      sol.x_m = s.second;
-      sol.neg2ll = like.neg2ll(s.second(0), s.second(1), &sol.chi2);
+    sol.neg2ll = s.like.neg2ll(x(0), x(1), &sol.chi2);
+    ++s.evals;
+    if (!(sol.neg2ll <= st.first)) {  // the fit did not improve on its start: keep the start
+      sol.x_m = st.second;
+      sol.neg2ll = s.like.neg2ll(st.second(0), st.second(1), &sol.chi2);
     }
     bool dup = false;
-    for (const auto& o : r.solutions)
+    for (const auto& o : sols)
       if ((o.x_m - sol.x_m).cwiseAbs().maxCoeff() < 1e-3) dup = true;
-    if (!dup) r.solutions.push_back(sol);
+    if (!dup) sols.push_back(sol);
   }
-  std::sort(r.solutions.begin(), r.solutions.end(),
+  std::sort(sols.begin(), sols.end(),
             [](const auto& p, const auto& q) { return p.neg2ll < q.neg2ll; });
+  return sols;
+}
 
-  auto set_best = [&](const PairSolution& s) {
-    r.x_m = s.x_m;
-    r.neg2ll_min = s.neg2ll;
-    r.chi2_min = s.chi2;
-    r.f_b = Vector2d(s.x_m(0) / like.length(0), s.x_m(1) / like.length(1));
-    r.fisher = like.fisher(s.x_m(0), s.x_m(1));
-    fisher_summary(r, opt.dchi2, like.length(0), like.length(1));
-  };
-  set_best(r.solutions.front());
-  const double shorter = std::min(like.length(0), like.length(1));
-  const double reach = opt.identifiable_extent * shorter;
+void set_best(PairResult& r, const PairSolution& s, const PairLikelihood& like, double dchi2) {
+  r.x_m = s.x_m;
+  r.neg2ll_min = s.neg2ll;
+  r.chi2_min = s.chi2;
+  r.f_b = Vector2d(s.x_m(0) / like.length(0), s.x_m(1) / like.length(1));
+  r.fisher = like.fisher(s.x_m(0), s.x_m(1));
+  fisher_summary(r, dchi2, like.length(0), like.length(1));
+}
 
-  // The consistent set, traced as the profile along the weak axis: on the
-  // grid nodes first (the grid row gives each slice's start), then, if the
-  // set is long, between them too.  Local Fisher information alone misses
-  // valleys that bend at the hardware boundaries.
-  const Eigen::Vector2d v = r.eigenvectors.col(0);
-  r.curve_along_first = std::fabs(v(0)) >= std::fabs(v(1));
-  const int ua = r.curve_along_first ? 0 : 1;
-  const std::vector<double>& ug = ua == 0 ? gi : gj;
-  const std::vector<double>& ws = ua == 0 ? gj : gi;
+// The consistent set traced as the profile along the weak axis u: for each
+// u, the best w (golden section around the best grid node of the slice).
+struct Profile {
   struct Slice {
     CurvePoint p;
     double fisher_w;  // Fisher information across the valley (the w axis)
   };
+  Search& s;
+  int ua;                         // 0: u is X_i, 1: u is X_j
+  const std::vector<double>& ug;  // grid nodes along u
+  const std::vector<double>& ws;  // grid nodes along w
   std::vector<Slice> prof;
-  auto ucoord = [&](const CurvePoint& p) { return ua == 0 ? p.xi : p.xj; };
-  auto slice = [&](double u, int node) {
-    auto fw = [&](double w) { return ua == 0 ? f(u, w) : f(w, u); };
+
+  Profile(Search& search, int u_axis)
+      : s(search),
+        ua(u_axis),
+        ug(u_axis == 0 ? search.gi : search.gj),
+        ws(u_axis == 0 ? search.gj : search.gi) {}
+  double u_of(const CurvePoint& p) const { return ua == 0 ? p.xi : p.xj; }
+  // The slice at u; `node` >= 0: u is that grid node (its row is known).
+  void slice(double u, int node) {
+    auto fw = [&](double w) { return ua == 0 ? s.f(u, w) : s.f(w, u); };
     size_t kb = 0;
     double fb = kInf;
     for (size_t k = 0; k < ws.size(); ++k) {
-      const double fk = node >= 0 ? (ua == 0 ? grid(node, k) : grid(k, node)) : fw(ws[k]);
+      const double fk = node >= 0 ? (ua == 0 ? s.grid(node, k) : s.grid(k, node)) : fw(ws[k]);
       if (fk < fb) {
         fb = fk;
         kb = k;
@@ -385,72 +386,115 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
     const double wb = fm < fb ? w : ws[kb];
     p.xi = ua == 0 ? u : wb;
     p.xj = ua == 0 ? wb : u;
-    prof.push_back({p, like.fisher(p.xi, p.xj)(1 - ua, 1 - ua)});
-  };
-  auto lowest = [&]() {
-    double fmin = r.neg2ll_min;
-    for (const auto& s : prof) fmin = std::min(fmin, s.p.neg2ll);
+    prof.push_back({p, s.like.fisher(p.xi, p.xj)(1 - ua, 1 - ua)});
+  }
+  double lowest(double fmin) const {
+    for (const auto& q : prof) fmin = std::min(fmin, q.p.neg2ll);
     return fmin;
-  };
-  auto span = [&]() {
+  }
+  // Largest extent along either axis of the slices inside the set.
+  double span(double fmin_start, double dchi2) const {
     double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};
-    const double fmin = lowest();
-    for (const auto& s : prof)
-      if (s.p.neg2ll <= fmin + opt.dchi2) {
-        lo[0] = std::min(lo[0], s.p.xi);
-        hi[0] = std::max(hi[0], s.p.xi);
-        lo[1] = std::min(lo[1], s.p.xj);
-        hi[1] = std::max(hi[1], s.p.xj);
+    const double fmin = lowest(fmin_start);
+    for (const auto& q : prof)
+      if (q.p.neg2ll <= fmin + dchi2) {
+        lo[0] = std::min(lo[0], q.p.xi);
+        hi[0] = std::max(hi[0], q.p.xi);
+        lo[1] = std::min(lo[1], q.p.xj);
+        hi[1] = std::max(hi[1], q.p.xj);
       }
     return std::max(hi[0] - lo[0], hi[1] - lo[1]);
-  };
-  for (size_t k = 0; k < ug.size(); ++k) slice(ug[k], static_cast<int>(k));
-  if (span() > 2 * reach || !(r.rank == 2 && r.weak_extent_m <= reach))
-    for (size_t k = 0; k + 1 < ug.size(); ++k)
-      for (int m = 1; m < opt.curve_refine; ++m)
-        slice(ug[k] + (ug[k + 1] - ug[k]) * m / opt.curve_refine, -1);
-  std::sort(prof.begin(), prof.end(),
-            [&](const Slice& a2, const Slice& b2) { return ucoord(a2.p) < ucoord(b2.p); });
-
-  if (lowest() < r.neg2ll_min) {  // the profile found a lower point than the starts
-    const auto it = std::min_element(prof.begin(), prof.end(), [](const Slice& p, const Slice& q) {
-      return p.p.neg2ll < q.p.neg2ll;
-    });
-    PairSolution s{Vector2d(it->p.xi, it->p.xj), it->p.neg2ll, 0};
-    like.neg2ll(it->p.xi, it->p.xj, &s.chi2);
-    r.solutions.insert(r.solutions.begin(), s);
-    set_best(s);
   }
-  r.identifiable = r.rank == 2 && r.weak_extent_m <= reach && span() <= 2 * reach;
+  // On the grid nodes first, then -- if the set is long or not resolved --
+  // between them too; sorted by u.
+  void trace(const PairResult& r, double reach) {
+    for (size_t k = 0; k < ug.size(); ++k) slice(ug[k], static_cast<int>(k));
+    if (span(r.neg2ll_min, s.opt.dchi2) > 2 * reach || !(r.rank == 2 && r.weak_extent_m <= reach))
+      for (size_t k = 0; k + 1 < ug.size(); ++k)
+        for (int m = 1; m < s.opt.curve_refine; ++m)
+          slice(ug[k] + (ug[k + 1] - ug[k]) * m / s.opt.curve_refine, -1);
+    std::sort(prof.begin(), prof.end(),
+              [&](const Slice& a, const Slice& b) { return u_of(a.p) < u_of(b.p); });
+  }
+};
 
-  if (r.identifiable) {  // Laplace over the distinct minima inside the set
-    std::vector<double> terms;
+// ln (1/(L_i L_j)) int int L: Laplace over the distinct minima inside the
+// set when identifiable, else the slices' Laplace terms integrated along u.
+double log_evidence(const PairResult& r, const Profile& pr, const PairLikelihood& like,
+                    double dchi2) {
+  std::vector<double> terms;
+  if (r.identifiable) {
     for (const auto& s : r.solutions) {
-      if (s.neg2ll > r.neg2ll_min + opt.dchi2) continue;
+      if (s.neg2ll > r.neg2ll_min + dchi2) continue;
       const double det = like.fisher(s.x_m(0), s.x_m(1)).determinant();
       if (det > 0) terms.push_back(-0.5 * s.neg2ll + std::log(kTwoPi) - 0.5 * std::log(det));
     }
-    r.log_evidence = log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
-  } else {  // integrate the slices' Laplace terms along u (trapezoid)
-    std::vector<double> terms;
+  } else {  // trapezoid along u
+    const auto& prof = pr.prof;
     for (size_t k = 0; k < prof.size(); ++k) {
-      const double du_l = k > 0 ? ucoord(prof[k].p) - ucoord(prof[k - 1].p) : 0.0;
-      const double du_r = k + 1 < prof.size() ? ucoord(prof[k + 1].p) - ucoord(prof[k].p) : 0.0;
+      const double du_l = k > 0 ? pr.u_of(prof[k].p) - pr.u_of(prof[k - 1].p) : 0.0;
+      const double du_r = k + 1 < prof.size() ? pr.u_of(prof[k + 1].p) - pr.u_of(prof[k].p) : 0.0;
       const double width = 0.5 * (du_l + du_r);
       const double fw = prof[k].fisher_w;
-      const double sl = fw > 0 ? 0.5 * std::log(kTwoPi / fw) : std::log(ws.back() - ws.front());
+      const double sl =
+          fw > 0 ? 0.5 * std::log(kTwoPi / fw) : std::log(pr.ws.back() - pr.ws.front());
       if (width > 0) terms.push_back(-0.5 * prof[k].p.neg2ll + sl + std::log(width));
     }
-    r.log_evidence = log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
   }
-  for (const auto& sl : prof)
+  return log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
+}
+
+}  // namespace
+
+PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
+                       const TwoBoomOptions& opt, const PairHypothesis& h) {
+  require(
+      opt.main_cells >= 2 && opt.part_cells >= 1 && opt.curve_refine >= 1 && opt.max_starts >= 1,
+      "grid sizes must be positive");
+  require(std::isfinite(opt.dchi2) && opt.dchi2 > 0, "dchi2 must be > 0");
+  const PairLikelihood like(sc, obs, opt, h);
+  Search s{like,
+           opt,
+           nodes(sc.booms[h.first].parts, opt.main_cells, opt.part_cells),
+           nodes(sc.booms[h.second].parts, opt.main_cells, opt.part_cells),
+           {},
+           0};
+  s.grid.resize(static_cast<Eigen::Index>(s.gi.size()), static_cast<Eigen::Index>(s.gj.size()));
+  for (size_t a = 0; a < s.gi.size(); ++a)
+    for (size_t b = 0; b < s.gj.size(); ++b) s.grid(a, b) = s.f(s.gi[a], s.gj[b]);
+  PairResult r;
+  r.h = h;
+  r.solutions = refine_starts(s);
+  set_best(r, r.solutions.front(), like, opt.dchi2);
+  const double reach = opt.identifiable_extent * std::min(like.length(0), like.length(1));
+
+  // The consistent set, traced as the profile along the weak axis.  Local
+  // Fisher information alone misses valleys that bend at the hardware
+  // boundaries.
+  const Eigen::Vector2d v = r.eigenvectors.col(0);
+  r.curve_along_first = std::fabs(v(0)) >= std::fabs(v(1));
+  Profile pr(s, r.curve_along_first ? 0 : 1);
+  pr.trace(r, reach);
+  if (pr.lowest(r.neg2ll_min) < r.neg2ll_min) {  // the profile found a lower point than the starts
+    const auto it =
+        std::min_element(pr.prof.begin(), pr.prof.end(),
+                         [](const auto& p, const auto& q) { return p.p.neg2ll < q.p.neg2ll; });
+    PairSolution best{Vector2d(it->p.xi, it->p.xj), it->p.neg2ll, 0};
+    like.neg2ll(it->p.xi, it->p.xj, &best.chi2);
+    r.solutions.insert(r.solutions.begin(), best);
+    set_best(r, best, like, opt.dchi2);
+  }
+  r.identifiable =
+      r.rank == 2 && r.weak_extent_m <= reach && pr.span(r.neg2ll_min, opt.dchi2) <= 2 * reach;
+  r.log_evidence = log_evidence(r, pr, like, opt.dchi2);
+  for (const auto& sl : pr.prof)
     if (sl.p.neg2ll <= r.neg2ll_min + opt.dchi2) r.curve.push_back(sl.p);
   // keep the minima inside the 3-sigma set only
   r.solutions.erase(
       std::remove_if(r.solutions.begin(), r.solutions.end(),
-                     [&](const PairSolution& s) { return s.neg2ll > r.neg2ll_min + opt.dchi2; }),
+                     [&](const PairSolution& q) { return q.neg2ll > r.neg2ll_min + opt.dchi2; }),
       r.solutions.end());
-  r.evaluations = evals;
+  r.evaluations = s.evals;
   return r;
 }
 

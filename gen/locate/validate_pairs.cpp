@@ -1,36 +1,73 @@
 // Two-boom Monte-Carlo (validate_pairs.hpp).
 #include "locate/validate_pairs.hpp"
 
-#include "locate/monte_carlo.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
+#include "locate/monte_carlo.hpp"
+
 namespace boomtab {
 namespace {
-
-struct PairTrial {
-  int cls = 0;
-  bool ok = false, identifiable = false, covered = false, flat = false;
-  double error = 0, sigma = 0, curve_distance = 0, seconds = 0;
-};
 
 const char* kClass[4] = {"adjacent, one obs", "opposite, one obs", "adjacent, sequence",
                          "opposite, sequence"};
 
+enum class Outcome { Skipped, Failed, Done };
+
+struct PairTrial {
+  int cls = 0;
+  Outcome outcome = Outcome::Skipped;
+  bool identifiable = false, covered = false, flat = false;
+  double error = 0, sigma = 0, curve_distance = 0, seconds = 0;
+};
+
 // One random two-boom trial t: class t % 4, pair, modes, X, noisy MPAs.
 struct Draw {
   int cls = 0;
-  bool sequence = false, flat = false;
+  bool sequence = false;
   PairHypothesis h;
   double xi = 0, xj = 0;
   TwoBoomObservation obs;
   TwoBoomOptions to;
 };
 
+Eigen::Vector2d tilt(const MassProps& p) {
+  return {p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z()};
+}
+
+// Tilt shift of boom b broken at x in mode m, at fuel f.
+Eigen::Vector2d one_boom_shift(const Spacecraft& sc, double f, int b, BoomMode m, double x) {
+  State st = intact_state(sc, f);
+  const Eigen::Vector2d t0 = tilt(solve(sc, st));
+  const double L = sc.booms[b].parts.length();
+  st.booms[b] = {std::clamp(x / L, 0.0, 1.0), m};
+  return tilt(solve(sc, st)) - t0;
+}
+
+// True where one boom alone, broken at x, would not be located within the
+// identifiability reach: its Cramer-Rao 3-sigma half-width from the model
+// (MPA noise of the two observations and the fuel uncertainty) exceeds it.
+// That is where dPHI/dX is flat (on an MMS-like boom: the inner main wire,
+// the thin wire).
+bool flat_at(const Spacecraft& sc, const PairValidationOptions& opt, double reach, int b,
+             BoomMode m, double x) {
+  const double L = sc.booms[b].parts.length(), h = 1e-3;
+  const double x0 = std::max(0.0, x - h), x1 = std::min(L, x + h);
+  const Eigen::Vector2d dd =
+      (one_boom_shift(sc, opt.fuel, b, m, x1) - one_boom_shift(sc, opt.fuel, b, m, x0)) / (x1 - x0);
+  const double f0 = std::max(0.0, opt.fuel - 0.01), f1 = std::min(1.0, opt.fuel + 0.01);
+  const Eigen::Vector2d g =
+      (one_boom_shift(sc, f1, b, m, x) - one_boom_shift(sc, f0, b, m, x)) / (f1 - f0);
+  const double s2 = 2 * opt.sigma_rad * opt.sigma_rad + opt.model_sigma_rad * opt.model_sigma_rad;
+  const double vf = opt.fuel_sigma * opt.fuel_sigma, gd = g.dot(dd);
+  const double info = dd.squaredNorm() / s2 - vf * gd * gd / (s2 * (s2 + vf * g.squaredNorm()));
+  return !(info > 0) || 3.0 / std::sqrt(info) > reach;
+}
+
+// False if the spacecraft has no pair of the class (e.g. no opposite boom).
 bool draw_trial(const Spacecraft& sc, const MassProps& p_nom, const PairValidationOptions& opt,
                 int t, Draw& d) {
   const int nb = static_cast<int>(sc.booms.size());
@@ -52,11 +89,6 @@ bool draw_trial(const Spacecraft& sc, const MassProps& p_nom, const PairValidati
   h.mode_second = u(rng) < 0.5 ? BoomMode::Severed : BoomMode::Undeployed;
   d.xi = u(rng) * sc.booms[h.first].parts.length();
   d.xj = u(rng) * sc.booms[h.second].parts.length();
-  auto flat = [&](int b, double x) {
-    const BoomParts& bp = sc.booms[b].parts;
-    return x < 12.0 || (bp.parts.size() > 3 && x >= bp.part_start(2) && x <= bp.part_start(3));
-  };
-  d.flat = flat(h.first, d.xi) || flat(h.second, d.xj);
   const double ftrue = std::clamp(opt.fuel + nf(rng), 0.0, 1.0);
   auto noisy = [&](const Vector3d& m) { return noisy_mpa(m, rng, opt.sigma_rad); };
   State st = intact_state(sc, ftrue);
@@ -72,75 +104,96 @@ bool draw_trial(const Spacecraft& sc, const MassProps& p_nom, const PairValidati
   return true;
 }
 
+// Runs one drawn trial (throws if the estimate fails).
+void run_trial(const Spacecraft& sc, const PairValidationOptions& opt, const Draw& d,
+               PairTrial& tr) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const PairResult r = locate_pair(sc, d.obs, d.to, d.h);
+  tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double f_true = PairLikelihood(sc, d.obs, d.to, d.h).neg2ll(d.xi, d.xj);
+  tr.identifiable = r.identifiable;
+  tr.covered = f_true <= r.neg2ll_min + d.to.dchi2;
+  tr.error = std::max(std::fabs(r.x_m(0) - d.xi), std::fabs(r.x_m(1) - d.xj));
+  tr.sigma = r.sigma_m.maxCoeff();
+  tr.curve_distance = INFINITY;
+  for (const auto& c : r.curve)
+    tr.curve_distance = std::min(tr.curve_distance, std::hypot(c.xi - d.xi, c.xj - d.xj));
+  if (!r.identifiable) {
+    const double reach = d.to.identifiable_extent * std::min(sc.booms[d.h.first].parts.length(),
+                                                             sc.booms[d.h.second].parts.length());
+    tr.flat = flat_at(sc, opt, reach, d.h.first, d.h.mode_first, d.xi) ||
+              flat_at(sc, opt, reach, d.h.second, d.h.mode_second, d.xj);
+  }
+}
+
+PairClassStats class_stats(const std::vector<PairTrial>& trials, int c) {
+  PairClassStats s;
+  s.name = kClass[c];
+  std::vector<double> err, sig, dist, sec;
+  int skipped = 0;
+  for (const auto& t : trials) {
+    if (t.cls != c) continue;
+    if (t.outcome == Outcome::Skipped) {
+      skipped++;
+      continue;
+    }
+    s.n++;
+    if (t.outcome == Outcome::Failed) {
+      s.failed++;
+      continue;
+    }
+    s.covered += t.covered;
+    sec.push_back(t.seconds);
+    if (t.identifiable) {
+      s.identifiable++;
+      s.covered_identifiable += t.covered;
+      err.push_back(t.error);
+      sig.push_back(t.sigma);
+    } else {
+      dist.push_back(t.curve_distance);
+      s.flat_unidentified += t.flat;
+    }
+  }
+  s.possible = s.n > 0 || skipped == 0;
+  s.median_error_m = median(err);
+  s.median_sigma_m = median(sig);
+  s.median_curve_distance_m = median(dist);
+  s.median_seconds = median(sec);
+  return s;
+}
+
 }  // namespace
 
-std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValidationOptions& opt) {
+std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValidationOptions& opt,
+                                           io::Progress* progress) {
   const MassProps p_nom = solve(sc, intact_state(sc, opt.fuel));
   std::vector<PairTrial> trials(std::max(opt.trials, 0));
   parallel_for(opt.trials, opt.threads, [&](int t) {
     PairTrial& tr = trials[t];
     Draw d;
+    tr.cls = t % 4;
     try {
-      if (!draw_trial(sc, p_nom, opt, t, d)) return;
-      tr.cls = d.cls;
-      tr.flat = d.flat;
-      const PairHypothesis& h = d.h;
-      const TwoBoomObservation& obs = d.obs;
-      const TwoBoomOptions& to = d.to;
-      const double xi = d.xi, xj = d.xj;
-      const auto t0 = std::chrono::steady_clock::now();
-      const PairResult r = locate_pair(sc, obs, to, h);
-      tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double f_true = PairLikelihood(sc, obs, to, h).neg2ll(xi, xj);
-      tr.identifiable = r.identifiable;
-      tr.covered = f_true <= r.neg2ll_min + to.dchi2;
-      tr.error = std::max(std::fabs(r.x_m(0) - xi), std::fabs(r.x_m(1) - xj));
-      tr.sigma = r.sigma_m.maxCoeff();
-      tr.curve_distance = INFINITY;
-      for (const auto& c : r.curve)
-        tr.curve_distance = std::min(tr.curve_distance, std::hypot(c.xi - xi, c.xj - xj));
-      tr.ok = true;
-    } catch (const std::exception&) {
+      if (draw_trial(sc, p_nom, opt, t, d)) {
+        tr.outcome = Outcome::Failed;  // until it has run
+        run_trial(sc, opt, d, tr);
+        tr.outcome = Outcome::Done;
+      }
+    } catch (const std::exception&) {  // counted as a failure in its class
+      tr.outcome = Outcome::Failed;
     }
+    if (progress) progress->step();
   });
-
-  std::vector<PairClassStats> out(4);
-  for (int c = 0; c < 4; ++c) {
-    PairClassStats& s = out[c];
-    s.name = kClass[c];
-    std::vector<double> err, sig, dist, sec;
-    for (const auto& t : trials) {
-      if (t.cls != c) continue;
-      if (!t.ok) {
-        s.failed++;
-        continue;
-      }
-      s.n++;
-      s.covered += t.covered;
-      sec.push_back(t.seconds);
-      if (t.identifiable) {
-        s.identifiable++;
-        s.covered_identifiable += t.covered;
-        err.push_back(t.error);
-        sig.push_back(t.sigma);
-      } else {
-        dist.push_back(t.curve_distance);
-        s.flat_unidentified += t.flat;
-      }
-    }
-    s.median_error_m = median(err);
-    s.median_sigma_m = median(sig);
-    s.median_curve_distance_m = median(dist);
-    s.median_seconds = median(sec);
-  }
+  std::vector<PairClassStats> out;
+  for (int c = 0; c < 4; ++c) out.push_back(class_stats(trials, c));
   return out;
 }
 
 std::vector<PairSearchStats> validate_pair_search(const Spacecraft& sc,
-                                                  const PairValidationOptions& opt) {
+                                                  const PairValidationOptions& opt,
+                                                  io::Progress* progress) {
   const MassProps p_nom = solve(sc, intact_state(sc, opt.fuel));
   struct R {
-    int cls = -1;
+    Outcome outcome = Outcome::Skipped;
     bool right = false;
     double p_true = 0;
   };
@@ -148,68 +201,135 @@ std::vector<PairSearchStats> validate_pair_search(const Spacecraft& sc,
   parallel_for(opt.search_trials, opt.threads, [&](int t) {
     Draw d;
     try {
-      if (!draw_trial(sc, p_nom, opt, t, d)) return;
-      d.to.threads = 1;
-      const int nb = static_cast<int>(sc.booms.size());
-      const auto rs = locate_pairs(sc, d.obs, d.to, pair_hypotheses(nb, d.sequence));
-      std::vector<double> p(nb * nb, 0.0);  // summed over modes; unordered for one observation
-      auto key = [&](int i, int j) {
-        return d.sequence ? i * nb + j : std::min(i, j) * nb + std::max(i, j);
-      };
-      for (const auto& r : rs) p[key(r.h.first, r.h.second)] += r.probability;
-      const int best = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
-      res[t].cls = d.cls;
-      res[t].right = best == key(d.h.first, d.h.second);
-      res[t].p_true = p[key(d.h.first, d.h.second)];
-    } catch (const std::exception&) {
+      if (draw_trial(sc, p_nom, opt, t, d)) {
+        res[t].outcome = Outcome::Failed;
+        d.to.threads = 1;
+        const int nb = static_cast<int>(sc.booms.size());
+        const auto rs = locate_pairs(sc, d.obs, d.to, pair_hypotheses(nb, d.sequence));
+        std::vector<double> p(nb * nb, 0.0);  // summed over modes; unordered for one observation
+        auto key = [&](int i, int j) {
+          return d.sequence ? i * nb + j : std::min(i, j) * nb + std::max(i, j);
+        };
+        for (const auto& r : rs) p[key(r.h.first, r.h.second)] += r.probability;
+        const int best = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+        res[t].right = best == key(d.h.first, d.h.second);
+        res[t].p_true = p[key(d.h.first, d.h.second)];
+        res[t].outcome = Outcome::Done;
+      }
+    } catch (const std::exception&) {  // counted as a failure in its class
+      res[t].outcome = Outcome::Failed;
     }
+    if (progress) progress->step();
   });
   std::vector<PairSearchStats> out(4);
   for (int c = 0; c < 4; ++c) {
     out[c].name = kClass[c];
     std::vector<double> pt;
-    for (const auto& r : res)
-      if (r.cls == c) {
-        out[c].n++;
-        out[c].right += r.right;
-        pt.push_back(r.p_true);
+    int skipped = 0;
+    for (size_t t = c; t < res.size(); t += 4) {
+      const R& r = res[t];
+      if (r.outcome == Outcome::Skipped) {
+        skipped++;
+        continue;
       }
+      out[c].n++;
+      out[c].failed += r.outcome == Outcome::Failed;
+      out[c].right += r.outcome == Outcome::Done && r.right;
+      if (r.outcome == Outcome::Done) pt.push_back(r.p_true);
+    }
+    out[c].possible = out[c].n > 0 || skipped == 0;
     out[c].median_p_true = median(pt);
   }
   return out;
 }
 
-void print_pair_validation(const std::vector<PairClassStats>& s, const PairValidationOptions& opt) {
-  std::printf(
-      "\ntwo booms at once: %d trials (pair and modes given; X uniform on each boom; fuel ~ "
-      "N(%.2f, %.3f))\n",
-      opt.trials, opt.fuel, opt.fuel_sigma);
-  std::printf("%-20s %5s %7s %8s %9s %9s %10s %11s %7s %8s\n", "class", "n", "ident%", "cover%",
-              "cov_id%", "med_err_m", "med_sig_m", "curve_d_m", "flat%", "med_s");
-  for (const auto& c : s)
-    std::printf("%-20s %5d %7.1f %8.2f %9.2f %9.4g %10.4g %11.4g %7.1f %8.3f\n", c.name.c_str(),
-                c.n, 100.0 * c.identifiable / std::max(c.n, 1),
-                100.0 * c.covered / std::max(c.n, 1),
-                100.0 * c.covered_identifiable / std::max(c.identifiable, 1), c.median_error_m,
-                c.median_sigma_m, c.median_curve_distance_m,
-                100.0 * c.flat_unidentified / std::max(c.n - c.identifiable, 1), c.median_seconds);
-  std::printf(
-      "(cover: truth inside the 99.73 %% likelihood-ratio set, 2 dof; curve_d: truth to the "
-      "nearest sample of\n"
-      " the consistent curve, for the non-identifiable ones; flat: share of the non-identifiable "
-      "with a break where\n"
-      " dPhi/dX is flat, X < 12 m or on the thin wire; failed trials are not counted)\n");
+std::string pair_validation_text(const std::vector<PairClassStats>& s,
+                                 const PairValidationOptions& opt) {
+  std::string o;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "\ntwo booms at once: %d trials (pair and modes given; X uniform on each boom; "
+                "fuel ~ N(%.2f, %.3f))\n%-20s %5s %6s %7s %8s %9s %9s %10s %11s %7s %8s\n",
+                opt.trials, opt.fuel, opt.fuel_sigma, "class", "n", "failed", "ident%", "cover%",
+                "cov_id%", "med_err_m", "med_sig_m", "curve_d_m", "flat%", "med_s");
+  o += b;
+  for (const auto& c : s) {
+    if (!c.possible) {
+      std::snprintf(b, sizeof b, "%-20s   n/a (the spacecraft has no such pair)\n", c.name.c_str());
+    } else {
+      const int n = std::max(c.n, 1);
+      std::snprintf(
+          b, sizeof b, "%-20s %5d %6d %7.1f %8.2f %9.2f %9.4g %10.4g %11.4g %7.1f %8.3f\n",
+          c.name.c_str(), c.n, c.failed, 100.0 * c.identifiable / n, 100.0 * c.covered / n,
+          100.0 * c.covered_identifiable / std::max(c.identifiable, 1), c.median_error_m,
+          c.median_sigma_m, c.median_curve_distance_m,
+          100.0 * c.flat_unidentified / std::max(c.n - c.failed - c.identifiable, 1),
+          c.median_seconds);
+    }
+    o += b;
+  }
+  o += "(cover: truth inside the 99.73 % likelihood-ratio set, 2 dof, failed trials counted as "
+       "not covered;\n curve_d: truth to the nearest sample of the consistent curve, for the "
+       "non-identifiable ones;\n flat: share of the non-identifiable with a break where one boom "
+       "alone would not be located within\n the identifiability reach, i.e. where dPhi/dX is "
+       "flat)\n";
+  return o;
 }
 
-void print_pair_search(const std::vector<PairSearchStats>& s, const PairValidationOptions& opt) {
-  std::printf(
-      "\nwhich pair: %d trials, every pair and mode searched (24 hypotheses for one observation, "
-      "48 for a "
-      "sequence)\n%-20s %5s %12s %14s\n",
-      opt.search_trials, "class", "n", "pair_right%", "median_P_true");
+nlohmann::json pair_validation_json(const std::vector<PairClassStats>& s) {
+  auto fin = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j = nlohmann::json::array();
   for (const auto& c : s)
-    std::printf("%-20s %5d %12.1f %14.4f\n", c.name.c_str(), c.n,
-                100.0 * c.right / std::max(c.n, 1), c.median_p_true);
+    j.push_back({{"class", c.name},
+                 {"possible", c.possible},
+                 {"n", c.n},
+                 {"failed", c.failed},
+                 {"identifiable", c.identifiable},
+                 {"covered", c.covered},
+                 {"covered_identifiable", c.covered_identifiable},
+                 {"flat_unidentified", c.flat_unidentified},
+                 {"median_error_m", fin(c.median_error_m)},
+                 {"median_sigma_m", fin(c.median_sigma_m)},
+                 {"median_curve_distance_m", fin(c.median_curve_distance_m)},
+                 {"median_seconds", fin(c.median_seconds)}});
+  return j;
+}
+
+nlohmann::json pair_search_json(const std::vector<PairSearchStats>& s) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& c : s)
+    j.push_back({{"class", c.name},
+                 {"possible", c.possible},
+                 {"n", c.n},
+                 {"failed", c.failed},
+                 {"right", c.right},
+                 {"median_p_true", std::isfinite(c.median_p_true) ? nlohmann::json(c.median_p_true)
+                                                                  : nlohmann::json(nullptr)}});
+  return j;
+}
+
+std::string pair_search_text(const std::vector<PairSearchStats>& s,
+                             const PairValidationOptions& opt, int n_booms) {
+  const int pairs = n_booms * (n_booms - 1) / 2;
+  std::string o;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "\nwhich pair: %d trials, every pair and mode searched (%d hypotheses for one "
+                "observation, %d for a sequence)\n%-20s %5s %6s %12s %14s\n",
+                opt.search_trials, 4 * pairs, 8 * pairs, "class", "n", "failed", "pair_right%",
+                "median_P_true");
+  o += b;
+  for (const auto& c : s) {
+    if (!c.possible)
+      std::snprintf(b, sizeof b, "%-20s   n/a\n", c.name.c_str());
+    else
+      std::snprintf(b, sizeof b, "%-20s %5d %6d %12.1f %14.4f\n", c.name.c_str(), c.n, c.failed,
+                    100.0 * c.right / std::max(c.n, 1), c.median_p_true);
+    o += b;
+  }
+  return o;
 }
 
 }  // namespace boomtab

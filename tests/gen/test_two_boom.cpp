@@ -12,6 +12,7 @@
 
 #include "boomtab.h"
 #include "locate/two_boom.hpp"
+#include "locate/validate_pairs.hpp"
 
 #include "bt_test.h"
 
@@ -220,6 +221,50 @@ static void input_rules(void** state) {
   assert_near(a.neg2ll(31.0, 39.0), b.neg2ll(31.0, 39.0), 1e-6);
 }
 
+// Another spacecraft (THEMIS-like: booms of 20 and 25 m, 80 kg): an
+// adjacent pair is found from one observation, as on the default one.
+static void other_spacecraft_known_answer(void** state) {
+  (void)state;
+  const Spacecraft th = load_spacecraft("tests/data/spacecraft/themis-like.json");
+  State st = intact_state(th, 0.3);
+  TwoBoomObservation obs;
+  obs.before = solve(th, st).mpa;
+  st.booms[0].fraction = 12.0 / th.booms[0].parts.length();
+  st.booms[2].fraction = 15.0 / th.booms[2].parts.length();
+  obs.after.push_back(solve(th, st).mpa);
+  const PairResult r =
+      locate_pair(th, obs, options(), {0, 2, BoomMode::Severed, BoomMode::Severed});
+  assert_true(r.identifiable);
+  assert_near(r.x_m(0), 12.0, 0.02);
+  assert_near(r.x_m(1), 15.0, 0.02);
+}
+
+// The two-boom study on a spacecraft with two opposite booms only: the
+// adjacent classes do not exist there (n/a, not failures), the opposite
+// ones run and none fails.
+static void pair_validation_two_booms(void** state) {
+  (void)state;
+  const Spacecraft duo = load_spacecraft("tests/data/spacecraft/duo-short.json");
+  PairValidationOptions o;
+  o.trials = 8;
+  o.search_trials = 4;
+  o.threads = 2;
+  const auto s = validate_pairs(duo, o);
+  assert_false(s[0].possible);
+  assert_false(s[2].possible);
+  assert_int_equal(s[0].n + s[2].n, 0);
+  for (int c : {1, 3}) {
+    assert_true(s[c].possible);
+    assert_int_equal(s[c].n, 2);
+    assert_int_equal(s[c].failed, 0);
+  }
+  assert_true(pair_validation_text(s, o).find("n/a") != std::string::npos);
+  const auto q = validate_pair_search(duo, o);
+  assert_false(q[0].possible);
+  assert_int_equal(q[1].n, 1);
+  assert_int_equal(q[1].failed, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(geometry),
@@ -229,6 +274,8 @@ int main(void) {
       cmocka_unit_test(hypotheses_and_probabilities),
       cmocka_unit_test(same_constant_as_library),
       cmocka_unit_test(input_rules),
+      cmocka_unit_test(other_spacecraft_known_answer),
+      cmocka_unit_test(pair_validation_two_booms),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
