@@ -330,8 +330,9 @@ def load_tables(paths):
 
 
 def sigma_phi_from_mpa_3sigma(s_rad):
-    """The 1-sigma of PHI for two MPAs of 3-sigma s each, as `boomtab invert
-    --sigma-deg` takes it: Delta PHI = 2 s, sigma_phi = 2 s / 3."""
+    """The 1-sigma of PHI for two MPAs of 3-sigma s each (the paper's Delta PHI
+    = 2 s, sigma_phi = 2 s / 3), as `boomtab invert --phi-3sigma-deg 2s` or
+    `--sigma-deg s/3` (the MPA 1-sigma per transverse axis) takes it."""
     return 2.0 * s_rad / 3.0
 
 

@@ -10,8 +10,10 @@ RTOL = 1e-12
 
 
 def _cli(boom, phi_deg, sigma_deg, undeployed=False):
+    # sigma_deg: the MPA 3-sigma; the tool's --sigma-deg is the 1-sigma, so
+    # the Delta PHI = 2 x 3-sigma goes in as such.
     args = ["invert", "--table", table_path(0.3), "--boom", boom + 1, "--phi-deg", repr(phi_deg),
-            "--sigma-deg", repr(sigma_deg)]
+            "--phi-3sigma-deg", repr(2 * sigma_deg)]
     return tool_json(*args, *(["--undeployed"] if undeployed else []))
 
 
@@ -63,8 +65,10 @@ def test_invert_errors(table):
 
 def test_phi_from_mpa_matches_the_tools_before_after(table):
     before, after = [0.0002, -0.0001, 1.0], [0.0131, 0.0077, 0.9998]
-    j = tool_json("invert", "--table", table_path(0.3), "--boom", 1,
+    # The made-up shift is not boom 1's direction: --force (flagged in the JSON).
+    j = tool_json("invert", "--table", table_path(0.3), "--boom", 1, "--force",
                   "--before", ",".join(map(repr, before)), "--after", ",".join(map(repr, after)))
+    assert j["consistency"]["consistent"] is False
     phi = boomtab.phi_from_mpa(before, after)
     np.testing.assert_allclose(phi * DEG, j["phi_deg"], rtol=1e-14)
     r = table.invert(0, phi, boomtab.sigma_phi_from_mpa_3sigma(0.003 / DEG))
