@@ -337,13 +337,13 @@ void add_bench(CLI::App& app) {
   auto seed = std::make_shared<unsigned>(1);
   auto repeats = std::make_shared<int>(5);
   b->add_option("--spacecraft", *sc_path, "Spacecraft description (default: built-in)");
-  b->add_option("--states", *n, "Number of random boom states")->check(CLI::Range(1, 1000000));
-  b->add_option("--seed", *seed, "Seed of the random states");
+  b->add_option("--states", *n, "Number of random boom states")->check(integer_in(1, 1000000));
+  b->add_option("--seed", *seed, "Seed of the random states")->check(integer_in(0, 4294967295LL));
   auto table = std::make_shared<std::string>();
   b->add_option("--table", *table,
                 "Table for the C library timings (default: fuel 0.3 in the data directory)");
   b->add_option("--repeats", *repeats, "Timed repeats of each solve (the median is kept)")
-      ->check(CLI::Range(1, 1000));
+      ->check(integer_in(1, 1000));
   b->callback([=] {
     const Spacecraft sc = load(*sc_path);
     const std::vector<State> t1 = table1_states(sc), rnd = random_boom_states(sc, *n, *seed);
@@ -366,7 +366,8 @@ void add_bench(CLI::App& app) {
   auto list = std::make_shared<int>(10);
   r->add_option("--spacecraft", *r_path, "Spacecraft description (default: built-in)");
   r->add_option("--list", *list,
-                "List at most this many failures per solver (all are counted by reason)");
+                "List at most this many failures per solver (all are counted by reason)")
+      ->check(integer_in(0, 1000000));
   r->callback([=] { sweep_robustness(load(*r_path), *list); });
 }
 

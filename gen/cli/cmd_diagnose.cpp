@@ -2,14 +2,15 @@
 // causes it, how far it shrinks; and validate-diagnosis, the blind check of
 // the method on synthetic data sets.
 #include <chrono>
+#include <memory>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "cli/common.hpp"
 #include "cli/commands.hpp"
 #include "diagnose/diagnose.hpp"
 #include "diagnose/validate.hpp"
+#include "io/files.hpp"
 
 namespace boomtab::cli {
 
@@ -19,7 +20,7 @@ void add_diagnose(CLI::App& app) {
   struct Args {
     std::string spacecraft, obs, effects, json, plots;
     bool skip = false, bench = false;
-    int folds = 10, threads = 0, max_added = 2;
+    int folds = 10, threads = default_threads(), max_added = 2;
   };
   auto a = std::make_shared<Args>();
   sub->add_option("--spacecraft", a->spacecraft,
@@ -32,7 +33,9 @@ void add_diagnose(CLI::App& app) {
   sub->add_flag("--skip-bad-rows", a->skip, "Drop bad rows (and report them) instead of failing");
   sub->add_option("--folds", a->folds,
                   "Cross-validation folds, stratified by regime (>= rows: leave-one-out)");
-  sub->add_option("--threads", a->threads, "Parallel candidate fits (0: all cores)");
+  sub->add_option("--threads", a->threads,
+                  "Parallel candidate fits (default: the hardware threads)")
+      ->check(threads());
   sub->add_option("--max-added", a->max_added, "Forward-selection steps after the first effect");
   sub->add_flag("--bench", a->bench,
                 "Print the diagnosis time and its ratio to one full model solve");
@@ -40,6 +43,9 @@ void add_diagnose(CLI::App& app) {
     using namespace diag;
     const Spacecraft sc =
         a->spacecraft.empty() ? default_spacecraft() : load_spacecraft(a->spacecraft);
+    if (!a->json.empty()) check_output_file("--json", a->json);
+    std::unique_ptr<OutputDir> plot_dir;  // created and locked before the work
+    if (!a->plots.empty()) plot_dir = std::make_unique<OutputDir>("diagnose", a->plots);
     ReadOptions ro;
     ro.skip_bad_rows = a->skip;
     const ObsSet obs = read_obs_file(a->obs, sc.booms.size(), ro);
@@ -65,9 +71,7 @@ void add_diagnose(CLI::App& app) {
     if (!a->json.empty()) {
       nlohmann::json j = d.json;
       if (!obs.dropped.empty()) j["x-dropped_rows"] = obs.dropped;
-      std::ofstream f(a->json);
-      f << j.dump(2) << "\n";
-      if (!f) throw InputError(a->json + ": write failed");
+      io::write_file_atomic(a->json, j.dump(2) + "\n");
     }
     if (!a->plots.empty())
       for (const auto& p : write_plots(sc, obs, d, a->plots)) std::printf("plot: %s\n", p.c_str());
@@ -85,7 +89,10 @@ void add_diagnose(CLI::App& app) {
   val->add_option("--seed", v->seed,
                   "Seed of the validation stream (kept apart from development seeds)");
   val->add_flag("--quick", v->quick, "A small run (a few sets per class)");
-  val->add_option("--threads", v->threads, "Data sets diagnosed in parallel (0: all cores)");
+  v->threads = default_threads();
+  val->add_option("--threads", v->threads,
+                  "Data sets diagnosed in parallel (default: the hardware threads)")
+      ->check(threads());
   val->add_option("--plots", v->plots_dir, "Write the plots of one diagnosed set here");
   val->add_option("--json", v->json_out, "Write per-set results (JSON)");
   val->add_option("--sets", v->sets_dir,

@@ -14,6 +14,8 @@
 
 #include "boomtab.h"
 #include "cli/commands.hpp"
+#include "cli/common.hpp"
+#include "io/text.hpp"
 #include "tables/table_file.hpp"
 
 namespace boomtab::cli {
@@ -39,10 +41,11 @@ double number(const std::string& s, const std::string& field) {
   return v;
 }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
+// "a,b" or "a b"; an empty item (a trailing or doubled comma) is refused.
+std::vector<std::string> split(const std::string& s, const std::string& field) {
+  const std::vector<std::string> out = io::split_list(s);
+  for (const std::string& item : out)
+    if (item.empty()) fail(field + ": " + io::quoted(s) + ": empty item");
   return out;
 }
 
@@ -55,7 +58,7 @@ void run(const Args& a) {
   bt_state s;
   bt_state_init(&s, t.boom_count);
   if (!a.booms.empty()) {
-    const auto items = split(a.booms);
+    const auto items = split(a.booms, "--booms");
     if (items.size() != t.boom_count)
       fail("--booms: " + std::to_string(items.size()) + " fractions given, the table has " +
            std::to_string(t.boom_count) + " booms");
@@ -67,7 +70,7 @@ void run(const Args& a) {
     }
   }
   for (const auto& group : a.undeployed)
-    for (const auto& item : split(group)) {
+    for (const auto& item : split(group, "--undeployed")) {
       const double k = number(item, "--undeployed");
       if (k != std::floor(k) || k < 1 || k > t.boom_count)
         fail("--undeployed: '" + item + "' is not a boom index 1.." + std::to_string(t.boom_count));
@@ -116,11 +119,14 @@ void add_eval(CLI::App& app) {
       app.add_subcommand("eval", "Mass properties for a boom state, from a table (C library)");
   auto a = std::make_shared<Args>();
   sub->add_option("--table", a->table, "table file (.btab)")->required();
-  sub->add_option("--booms", a->booms, "fractions remaining f1,f2,... (default: all 1)");
+  sub->add_option("--booms", a->booms, "fractions remaining f1,f2,... (default: all 1)")
+      ->check(number_list());
   sub->add_option("--undeployed", a->undeployed,
-                  "1-based booms that failed to deploy (K or K1,K2; default: none)");
+                  "1-based booms that failed to deploy (K or K1,K2; default: none)")
+      ->check(index_list());
   sub->add_option("--ref-boom", a->ref_boom, "reference boom for phi1/phi2 (1-based)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(1, 1000000));
   sub->add_flag("--json", a->json, "print JSON");
   sub->callback([a] { run(*a); });
 }

@@ -1,8 +1,6 @@
 // `boomtab inspect T`: what a table holds, read through the C library so the
 // tool shows exactly what flight code would see.
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -21,17 +19,6 @@ const char* kModeName[2] = {"severed", "undeployed"};
 const char* kQName[BT_Q_COUNT] = {"TAU1", "TAU2", "PHI", "CMX", "CMY", "CMZ",
                                   "JXX",  "JYY",  "JZZ", "JXY", "JXZ", "JYZ"};
 constexpr std::size_t kSingleBreakGoal = 16384;  // the shipped spacecraft's single-break section
-
-std::string where(const bt_table& t) {
-  std::string s = "at byte " + std::to_string(t.fail_offset);
-  if (t.fail_section == BT_SECTION_PAIR)
-    s += ", pair section " + std::to_string(t.fail_index + 1);
-  else if (t.fail_section == BT_SECTION_BOOM)
-    s += ", boom " + std::to_string(t.fail_index + 1);
-  if (t.fail_mode < BT_MODE_COUNT && t.fail_quantity < BT_Q_COUNT)
-    s += std::string(", curve ") + kModeName[t.fail_mode] + "." + kQName[t.fail_quantity];
-  return s;
-}
 
 // Each budget the table carries against the project's goal for it.
 nlohmann::json budget_json(const bt_table& t) {
@@ -152,16 +139,9 @@ void add_inspect(CLI::App& app) {
   sub->add_option("table", *path, "table file (.btab)")->required();
   sub->add_flag("--json", *json, "print JSON");
   sub->callback([path, json] {
-    std::ifstream in(*path, std::ios::binary);
-    if (!in) throw std::runtime_error("inspect: " + *path + ": cannot open the file");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                     std::istreambuf_iterator<char>());
-    if (bytes.empty()) throw std::runtime_error("inspect: " + *path + ": empty file, not a table");
+    std::vector<unsigned char> bytes;
     bt_table t;
-    const int rc = bt_table_load(&t, bytes.data(), bytes.size());
-    if (rc != BT_OK)
-      throw std::runtime_error("inspect: " + *path + ": " + bt_strerror(rc) + " (" + where(t) +
-                               ")");
+    load_table_file("inspect", *path, bytes, &t);
     const nlohmann::json j = describe(t, *path);
     if (*json)
       std::printf("%s\n", j.dump(2).c_str());

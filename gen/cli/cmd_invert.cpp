@@ -144,18 +144,24 @@ void add_invert(CLI::App& app) {
                                  "Break location from the net MPA change PHI (C library, Eq. 35)");
   auto a = std::make_shared<Args>();
   sub->add_option("--table", a->table, "table file (.btab)")->required();
-  sub->add_option("--boom", a->boom, "the broken boom (1-based)")->required();
+  sub->add_option("--boom", a->boom, "the broken boom (1-based)")
+      ->required()
+      ->check(integer_in(1, 1000000));
   sub->add_flag("--undeployed", a->undeployed,
                 "the boom failed to deploy instead of being severed");
-  auto* phi = sub->add_option("--phi-deg", a->phi_deg, "net MPA change PHI, deg");
+  auto* phi = sub->add_option("--phi-deg", a->phi_deg,
+                              "net MPA change PHI, deg (default: from --before and --after)")
+                  ->check(finite());
   auto* before = sub->add_option("--before", a->before, "MPA before, x,y,z (need not be unit)");
   auto* after = sub->add_option("--after", a->after, "MPA after, x,y,z (need not be unit)");
   sub->add_option("--sigma-deg", a->sigma_deg,
                   "MPA 1-sigma per transverse axis per observation, deg (Delta PHI = 2 x 3 S)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   auto* p3 = sub->add_option("--phi-3sigma-deg", a->phi_3sigma_deg,
                              "the 3-sigma Delta PHI of the PHI measurement itself, deg (instead "
                              "of 6 x --sigma-deg)");
+  p3->check(positive());
   sub->add_flag(
       "--force", a->force,
       "print the inversion even when the shift is not consistent with the boom (flagged)");

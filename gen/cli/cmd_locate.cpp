@@ -118,25 +118,33 @@ void add_locate_command(CLI::App& app) {
       ->expected(1);
   sub->add_option("--sigma-deg", a->sigma_deg,
                   "MPA 1-sigma per transverse axis of each observation, deg")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--fuel", a->fuel,
                   "nominal fill fraction; required with tables of several fuel states (default: "
-                  "the one table's)");
+                  "the one table's)")
+      ->check(fraction());
   sub->add_option("--fuel-sigma", a->fuel_sigma, "1-sigma of the fill fraction, absolute")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--prior-no-break", a->prior, "prior probability of no break")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(open_fraction());
   sub->add_option("--model-sigma-deg", a->model_sigma_deg,
-                  "table fit 1-sigma per transverse axis, deg (default: the tables' tilt budget)");
+                  "table fit 1-sigma per transverse axis, deg (default: the tables' tilt budget)")
+      ->check(non_negative());
   sub->add_option("--min-probability", a->min_prob, "list candidates above this")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(fraction());
   sub->add_flag("--json", a->json, "print JSON");
   sub->add_flag("--two-boom", a->two_boom,
                 "also estimate two booms at once (full model, generator)");
   sub->add_option("--pair", a->pair,
-                  "two-boom search for this pair only, i,j (1-based; implies --two-boom)");
+                  "two-boom search for this pair only, i,j (1-based; implies --two-boom)")
+      ->check(index_list());
   sub->add_option("--prior-two-boom", a->prior_two, "prior probability of two booms at once")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(open_fraction());
   sub->add_option("--spacecraft", a->spacecraft,
                   "spacecraft file of the tables (checked against their hash; the two-boom model "
                   "needs it; default: the shipped one when it is the tables')");
@@ -217,26 +225,39 @@ void add_validate_command(CLI::App& app) {
                   "table files (default: <spacecraft name>-f*.btab that exist in the data "
                   "directory, BOOMTAB_DATA)");
   sub->add_option("--trials", a->single.trials, "break trials (stratified over the regions)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(1, 100000000));
   sub->add_option("--noise-trials", a->single.noise_trials, "pure-noise trials")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(0, 100000000));
   sub->add_option("--pair-trials", a->pair_trials, "two-boom trials (0: none)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(0, 100000000));
   sub->add_option("--pair-search-trials", a->pair_search_trials,
                   "two-boom trials searching every pair (0: none)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(0, 100000000));
   sub->add_option("--width-csv", a->width_csv,
                   "write the width-vs-position medians (for locate-plots)");
-  sub->add_option("--threads", a->single.threads, "worker threads (0: one per core)")
-      ->capture_default_str();
-  sub->add_option("--fuel", a->single.fuel, "nominal fill fraction")->capture_default_str();
+  sub->add_option("--threads", a->single.threads, "worker threads (default: one per core)")
+      ->check(threads());
+  sub->add_option("--fuel", a->single.fuel, "nominal fill fraction")
+      ->capture_default_str()
+      ->check(fraction());
   sub->add_option("--fuel-sigma", a->single.fuel_sigma, "fuel 1-sigma, absolute")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--sigma-deg", a->sigma_deg, "MPA 1-sigma per transverse axis, deg")
-      ->capture_default_str();
-  sub->add_option("--seed", a->single.seed, "random seed")->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
+  sub->add_option("--seed", a->single.seed, "random seed")
+      ->capture_default_str()
+      ->check(integer_in(0, 4294967295LL));
   sub->add_flag("--json", a->json, "print JSON");
-  sub->callback([a] { validate(*a); });
+  sub->callback([a] {
+    if (!a->width_csv.empty()) check_output_file("--width-csv", a->width_csv);
+    validate(*a);
+  });
 }
 
 }  // namespace

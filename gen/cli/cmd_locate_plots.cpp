@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <unistd.h>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -326,7 +327,7 @@ std::string likelihood_script(const Setup& s, const std::vector<Panel>& panels) 
   std::ostringstream g;
   const int w = std::max(1000, 460 * static_cast<int>(panels.size()));
   g << "set terminal pngcairo size " << w << ",460 font 'Sans,10'\n"
-    << "set datafile commentschars '#'\nset grid\nset output 'locate_likelihood.png'\n"
+    << "set datafile commentschars '#'\nset grid\n" << io::gnuplot_set_output("locate_likelihood.png")
     << "set multiplot layout 1," << panels.size() << " title "
     << gnuplot_quote("Likelihood of the break location, " + s.sc.name +
                      " boom 1 severed (truth: full model, one noise draw; fuel sigma " +
@@ -355,7 +356,7 @@ std::string width_script(const Setup& s, bool have_mc) {
   const double l1 = bp.part_start(1);
   std::ostringstream g;
   g << "set terminal pngcairo size 860,500 font 'Sans,10'\nset datafile commentschars '#'\n"
-    << "set grid\nset output 'locate_width.png'\n"
+    << "set grid\n" << io::gnuplot_set_output("locate_width.png")
     << "set logscale y\nset xlabel 'break location X (m)'\nset ylabel '3-sigma interval full "
        "width (m)'\n"
     << "set title "
@@ -388,7 +389,7 @@ std::string mode_script(const Setup& s) {
   const double l1 = bp.part_start(1), h0 = l1 * (1 - 0.0018);
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,400 font 'Sans,10'\nset datafile commentschars '#'\n"
-    << "set grid\nset output 'locate_mode.png'\n"
+    << "set grid\n" << io::gnuplot_set_output("locate_mode.png")
     << "set multiplot layout 1,2 title "
     << gnuplot_quote("Can the mode be told? P(true mode | boom 1) for a noise-free shift (" +
                      s.sc.name + "; 0.5: the modes predict the same shift)")
@@ -414,7 +415,7 @@ std::string pairs_script(const Setup& s, const PairFigure& f) {
   const std::string j = std::to_string(f.map_j + 1);
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,460 font 'Sans,10'\nset datafile commentschars '#'\n"
-    << "set grid\nset output 'locate_pairs.png'\n"
+    << "set grid\n" << io::gnuplot_set_output("locate_pairs.png")
     << "set multiplot layout 1,2 title "
     << gnuplot_quote("Two booms at once (" + s.sc.name + "): X_1 = " + num(f.xi) + " m, X_" + j +
                      " = " + num(f.xj) + " m")
@@ -467,29 +468,35 @@ void run_plots(const PlotArgs& a) {
   require_spacecraft(L, s.sc, a.spacecraft.empty() ? "the shipped default" : a.spacecraft,
                      "locate-plots");
   require_fuel_inside(L, s.fuel, "--fuel", "locate-plots");
-  const std::string& d = a.dir;
+  const OutputDir out("locate-plots", a.dir);
   const std::vector<Panel> panels = likelihood_panels(s.sc.booms[0].parts);
-  io::write_file_atomic(d + "/locate_likelihood.csv", likelihood_csv(s, L, panels));
-  io::write_file_atomic(d + "/locate_width.csv", width_csv(s, L));
-  io::write_file_atomic(d + "/locate_mode.csv", mode_csv(s, L));
+  io::AtomicFiles written;
+  written.add(out.file("locate_likelihood.csv"), likelihood_csv(s, L, panels));
+  written.add(out.file("locate_width.csv"), width_csv(s, L));
+  written.add(out.file("locate_mode.csv"), mode_csv(s, L));
   const Partners q = partners(s.sc, s.fuel);
   PairFigure f;
   f.map_j = q.opposite >= 0 ? q.opposite : q.adjacent;
   f.adj_j = q.adjacent;
   f.xi = 0.5093 * s.sc.booms[0].parts.length();
   const bool pairs = f.map_j >= 0;
+  std::vector<std::string> pngs = {"locate_likelihood.png", "locate_width.png", "locate_mode.png"};
   if (pairs) {
     f.xj = 0.6791 * s.sc.booms[f.map_j].parts.length();
     if (f.adj_j >= 0) f.xa = 0.6791 * s.sc.booms[f.adj_j].parts.length();
     std::string map;
-    io::write_file_atomic(d + "/locate_pairs.csv", pairs_csv(s, f, map));
-    io::write_file_atomic(d + "/locate_pairs_map.csv", map);
+    written.add(out.file("locate_pairs.csv"), pairs_csv(s, f, map));
+    written.add(out.file("locate_pairs_map.csv"), map);
+    pngs.push_back("locate_pairs.png");
   }
-  const bool mc = std::ifstream(d + "/locate_width_mc.csv").good();
-  io::write_file_atomic(d + "/locate.gp", likelihood_script(s, panels) + width_script(s, mc) +
-                                              mode_script(s) + (pairs ? pairs_script(s, f) : ""));
-  io::run_gnuplot_in("locate-plots", d, "locate.gp");
-  std::printf("wrote %s/locate_likelihood.png, locate_width.png, locate_mode.png%s%s\n", d.c_str(),
+  const bool mc = ::access(out.file("locate_width_mc.csv").c_str(), R_OK) == 0;
+  written.add(out.file("locate.gp"), std::string(io::kGnuplotPrologue) +
+                                       likelihood_script(s, panels) + width_script(s, mc) +
+                                       mode_script(s) + (pairs ? pairs_script(s, f) : ""));
+  written.commit();
+  io::run_gnuplot("locate-plots", out.path(), "locate.gp", pngs);
+  std::printf("wrote %s/locate_likelihood.png, locate_width.png, locate_mode.png%s%s\n",
+              out.path().c_str(),
               pairs ? ", locate_pairs.png" : " (no second boom for the two-boom figure)",
               mc ? "" : " (no locate_width_mc.csv: run make validate-locate first)");
 }
@@ -500,15 +507,22 @@ void add_locate_plots(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "locate-plots", "Figures of locate: likelihood over X, widths vs CRB, modes, two booms");
   auto a = std::make_shared<PlotArgs>();
-  sub->add_option("--dir", a->dir, "output directory (must exist)")->capture_default_str();
+  sub->add_option("--dir", a->dir, "output directory (created if missing)")
+      ->capture_default_str()
+      ->check(non_empty());
   sub->add_option("--spacecraft", a->spacecraft, "spacecraft file (default: the shipped one)");
   sub->add_option(
       "--table", a->tables,
       "tables of the spacecraft (default: tables/<spacecraft name>-f*.btab that exist)");
-  sub->add_option("--fuel", a->fuel, "nominal fill fraction")->capture_default_str();
-  sub->add_option("--fuel-sigma", a->fuel_sigma, "fuel 1-sigma, absolute")->capture_default_str();
+  sub->add_option("--fuel", a->fuel, "nominal fill fraction")
+      ->capture_default_str()
+      ->check(fraction());
+  sub->add_option("--fuel-sigma", a->fuel_sigma, "fuel 1-sigma, absolute")
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--sigma-deg", a->sigma_deg, "MPA 1-sigma per transverse axis, deg")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--seed", a->seed, "random seed of the noise draws")->capture_default_str();
   sub->callback([a] { run_plots(*a); });
 }

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -24,7 +23,8 @@ struct PlotArgs {
 
 // Returns the steepest dPHI/dX on the boom's first part (the main wire),
 // deg/m, for the slope plot's range: the hardware's spikes are far steeper.
-double write_data(const Spacecraft& sc, const PlotArgs& a) {
+double write_data(const Spacecraft& sc, const PlotArgs& a, io::AtomicFiles& files,
+                  const OutputDir& out) {
   const BoomParts& bp = sc.booms[a.boom - 1].parts;
   const double L = bp.length();
   std::ostringstream f3, f7;
@@ -43,8 +43,8 @@ double write_data(const Spacecraft& sc, const PlotArgs& a) {
     f7 << r.x_m << " " << r.Phi_deg << " " << r.dPhi_dx_deg_per_m << " " << r.dx_3sigma_m << "\n";
     if (r.x_m < bp.part_start(1)) steepest = std::min(steepest, r.dPhi_dx_deg_per_m);
   }
-  io::write_file_atomic(a.dir + "/fig3.csv", f3.str());
-  io::write_file_atomic(a.dir + "/fig7.csv", f7.str());
+  files.add(out.file("fig3.csv"), f3.str());
+  files.add(out.file("fig7.csv"), f7.str());
   return steepest;
 }
 
@@ -59,16 +59,16 @@ std::string script(const Spacecraft& sc, const PlotArgs& a, double steepest) {
   std::snprintf(sig, sizeof sig, ", MPA 1-sigma %g deg per axis", a.sigma_deg);
   using io::gnuplot_quote;
   std::ostringstream g;
-  g << "set terminal pngcairo size 1000,420 font 'Sans,10'\n"
+  g << io::kGnuplotPrologue << "set terminal pngcairo size 1000,420 font 'Sans,10'\n"
     << "set datafile commentschars '#'\nset grid\nset key off\n"
-    << "set output 'fig3_boom_mass_cm.png'\nset multiplot layout 1,2 title "
+    << io::gnuplot_set_output("fig3_boom_mass_cm.png") << "set multiplot layout 1,2 title "
     << gnuplot_quote("Figure 3: kept boom mass and boom CM vs break location (" +
                      std::string(what) + ")")
     << "\nset xlabel 'break location X from attachment (m)'\nset ylabel 'boom mass (kg)'\n"
     << "plot 'fig3.csv' using 1:2 with lines lw 2\n"
     << "set ylabel 'boom CM from attachment (m)'\n"
     << "plot 'fig3.csv' using 1:3 with lines lw 2\nunset multiplot\n"
-    << "set output 'fig7_mpa_change.png'\nset multiplot layout 1,2 title "
+    << io::gnuplot_set_output("fig7_mpa_change.png") << "set multiplot layout 1,2 title "
     << gnuplot_quote("Figure 7: net MPA change and its slope vs break location (" +
                      std::string(what) + fill + ")")
     << "\nset ylabel 'MPA change {/Symbol F} (deg)'\n"
@@ -79,7 +79,7 @@ std::string script(const Spacecraft& sc, const PlotArgs& a, double steepest) {
        "graph 0.06\n"
     << "plot 'fig7.csv' using 1:3 with lines lw 2\nunset multiplot\nunset yrange\nunset label 1\n"
     << "set terminal pngcairo size 700,420 font 'Sans,10'\n"
-    << "set output 'fig7_dx_3sigma.png'\nset logscale y\n"
+    << io::gnuplot_set_output("fig7_dx_3sigma.png") << "set logscale y\n"
     << "set title "
     << gnuplot_quote("Eq. 35 break-location 3-sigma (" + std::string(what) + fill + sig + ")")
     << "\nset ylabel '3-sigma {/Symbol D}X (m)'\n"
@@ -93,14 +93,22 @@ void add_plots(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "plots", "Draw Figures 3 and 7 of the paper as PNG (gnuplot), for one boom of a spacecraft");
   auto a = std::make_shared<PlotArgs>();
-  sub->add_option("--dir", a->dir, "Output directory")->capture_default_str();
+  sub->add_option("--dir", a->dir, "Output directory (created if missing)")
+      ->capture_default_str()
+      ->check(non_empty());
   sub->add_option("--spacecraft", a->spacecraft,
-                  "Spacecraft description (default: the shipped one)");
-  sub->add_option("--boom", a->boom, "Boom (1-based)")->capture_default_str();
-  sub->add_option("--fuel", a->fuel, "Fuel fill fraction (Figure 7)")->capture_default_str();
+                  "Spacecraft description (default: the shipped one)")
+      ->check(non_empty());
+  sub->add_option("--boom", a->boom, "Boom (1-based)")
+      ->capture_default_str()
+      ->check(integer_in(1, 1000000));
+  sub->add_option("--fuel", a->fuel, "Fuel fill fraction (Figure 7)")
+      ->capture_default_str()
+      ->check(fraction());
   sub->add_option("--sigma-deg", a->sigma_deg,
                   "MPA 1-sigma per transverse axis per observation, deg (Eq. 35)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->callback([a] {
     const Spacecraft sc =
         a->spacecraft.empty() ? default_spacecraft() : load_spacecraft(a->spacecraft);
@@ -108,12 +116,14 @@ void add_plots(CLI::App& app) {
       throw InputError("--boom: " + std::to_string(a->boom) + " is not a boom 1.." +
                        std::to_string(sc.booms.size()));
     if (!(a->fuel >= 0 && a->fuel <= 1)) throw InputError("--fuel: must be in [0, 1]");
-    if (std::filesystem::create_directories(a->dir))
-      std::printf("created directory %s\n", a->dir.c_str());
-    const double steepest = write_data(sc, *a);
-    io::write_file_atomic(a->dir + "/figs.gp", script(sc, *a, steepest));
-    io::run_gnuplot_in("plots", a->dir, "figs.gp");
-    const char* d = a->dir.c_str();
+    const OutputDir out("plots", a->dir);
+    io::AtomicFiles files;
+    const double steepest = write_data(sc, *a, files, out);
+    files.add(out.file("figs.gp"), script(sc, *a, steepest));
+    files.commit();
+    io::run_gnuplot("plots", out.path(), "figs.gp",
+                    {"fig3_boom_mass_cm.png", "fig7_mpa_change.png", "fig7_dx_3sigma.png"});
+    const char* d = out.path().c_str();
     std::printf("wrote %s/fig3_boom_mass_cm.png, %s/fig7_mpa_change.png, %s/fig7_dx_3sigma.png\n",
                 d, d, d);
   });

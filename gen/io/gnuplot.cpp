@@ -1,34 +1,78 @@
 #include "io/gnuplot.hpp"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
-#include <vector>
+
+#include "io/files.hpp"
 
 extern char** environ;
 
 namespace boomtab::io {
 
+const char* const kGnuplotPrologue = "part = exists(\"ARGC\") && ARGC > 0 ? ARG1 : ''\n";
+
+std::string gnuplot_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\'')
+      out += "''";  // the only escape inside gnuplot's single quotes
+    else if (u < 0x20 || u == 0x7f)
+      out += ' ';  // a newline would end the command
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+std::string gnuplot_set_output(const std::string& name) {
+  return "set output " + gnuplot_quote(name) + ".part\n";
+}
+
 namespace {
 
-// `dir` empty: the caller's working directory.
-void spawn_gnuplot(const std::string& what, const std::string& dir,
-                   const std::string& script_path) {
-  const std::string shown = dir.empty() ? script_path : dir + "/" + script_path;
+// Removes the partial outputs of a run that failed.
+void remove_parts(const std::string& dir, const std::vector<std::string>& outputs,
+                  const std::string& suffix) {
+  for (const std::string& o : outputs) ::unlink((dir + "/" + o + suffix).c_str());
+}
+
+// Flushes a finished output to disk before it is renamed into place.
+void sync_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+void run_gnuplot(const std::string& what, const std::string& dir, const std::string& script,
+                 const std::vector<std::string>& outputs) {
+  static std::atomic<int> runs{0};
+  const std::string suffix =
+      ".part-" + std::to_string(::getpid()) + "-" + std::to_string(runs.fetch_add(1));
   auto fail = [&](const std::string& why) {
-    throw std::runtime_error(what + ": gnuplot failed on " + shown + " (" + why + ")");
+    remove_parts(dir, outputs, suffix);
+    throw std::runtime_error(what + ": gnuplot failed on " + dir + "/" + script + " (" + why + ")");
   };
-  std::string prog = "gnuplot", script = script_path;
-  std::vector<char*> argv{prog.data(), script.data(), nullptr};
+  std::vector<std::unique_ptr<RemoveOnSignal>> guard;  // an interrupted run leaves no parts
+  for (const std::string& o : outputs)
+    guard.push_back(std::make_unique<RemoveOnSignal>(dir + "/" + o + suffix));
+  std::string prog = "gnuplot", c = "-c", s = script, a = suffix;
+  std::vector<char*> argv{prog.data(), c.data(), s.data(), a.data(), nullptr};
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  if (!dir.empty() && posix_spawn_file_actions_addchdir_np(&fa, dir.c_str()) != 0) {
-    posix_spawn_file_actions_destroy(&fa);
-    fail("cannot set its working directory");
-  }
+  posix_spawn_file_actions_addchdir_np(&fa, dir.c_str());
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, "gnuplot", &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
@@ -39,30 +83,14 @@ void spawn_gnuplot(const std::string& what, const std::string& dir,
   if (WIFSIGNALED(status)) fail("killed by signal " + std::to_string(WTERMSIG(status)));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     fail("exit status " + std::to_string(WEXITSTATUS(status)));
-}
-
-}  // namespace
-
-void run_gnuplot(const std::string& what, const std::string& script_path) {
-  spawn_gnuplot(what, "", script_path);
-}
-
-void run_gnuplot_in(const std::string& what, const std::string& dir,
-                    const std::string& script_name) {
-  spawn_gnuplot(what, dir, script_name);
-}
-
-std::string gnuplot_quote(const std::string& text) {
-  std::string q = "'";
-  for (char c : text) {
-    if (c == '\'')
-      q += "''";
-    else if (c == '\n' || c == '\r')
-      q += ' ';
-    else
-      q += c;
+  for (const std::string& o : outputs)
+    if (::access((dir + "/" + o + suffix).c_str(), F_OK) != 0) fail("it did not write " + o);
+  for (const std::string& o : outputs) {
+    const std::string part = dir + "/" + o + suffix, final_name = dir + "/" + o;
+    sync_file(part);
+    if (::rename(part.c_str(), final_name.c_str()) != 0)
+      fail("cannot rename " + part + " to " + final_name + ": " + std::strerror(errno));
   }
-  return q + "'";
 }
 
 }  // namespace boomtab::io

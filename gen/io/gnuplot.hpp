@@ -1,25 +1,36 @@
-// Running gnuplot on a script file: every figure of the tool goes through
-// here, so there is one way to start it and one way it fails.  No shell is
-// involved (posix_spawnp with an argument vector), so a directory or file
-// name with quotes, `$()`, spaces or newlines is only ever a file name.
+// Running gnuplot: every figure of the tool goes through here, so there is
+// one way to start it and one way it fails.  No shell is involved
+// (posix_spawnp with an argument vector), and no path is ever part of a
+// script: gnuplot runs in the plot directory and the script names its data
+// and outputs relative to it, by names the tool chose.  A directory name
+// with quotes, `$()`, backticks, spaces or newlines is only ever a
+// directory name, and the script can be rerun by hand from that directory.
+//
+// Outputs land atomically: the script writes each output as NAME.part (the
+// suffix is gnuplot's ARG1, empty when the script is run by hand), and only
+// when gnuplot succeeds is each renamed to NAME; otherwise they are removed.
 #pragma once
 #include <string>
+#include <vector>
 
 namespace boomtab::io {
 
-// Runs `gnuplot <script_path>` and waits for it.  Throws std::runtime_error
-// "<what>: gnuplot failed on <script_path> (<reason>)" when gnuplot cannot
-// be started, is killed, or exits non-zero.
-void run_gnuplot(const std::string& what, const std::string& script_path);
+// The first line of every script: `part`, the suffix of each output name.
+extern const char* const kGnuplotPrologue;
 
-// Runs `gnuplot <script_name>` with `dir` as its working directory: the
-// script names its data and output files relative to `dir`, so the
-// directory's name -- whatever it holds -- never appears inside the script.
-void run_gnuplot_in(const std::string& what, const std::string& dir,
-                    const std::string& script_name);
+// `set output '<name>'.part`, for a name without quotes or control characters.
+std::string gnuplot_set_output(const std::string& name);
 
-// `text` as a gnuplot single-quoted string literal (quotes doubled, line
-// breaks as spaces), for titles built from user data (spacecraft names).
-std::string gnuplot_quote(const std::string& text);
+// `s` as a gnuplot single-quoted string literal (quotes doubled, control
+// characters replaced by spaces), for text that is not the tool's own.
+std::string gnuplot_quote(const std::string& s);
+
+// Runs `gnuplot -c <script> <suffix>` in directory `dir`, with standard
+// input from /dev/null, waits for it, then renames each of `outputs` (names
+// relative to `dir`) into place.  Throws std::runtime_error "<what>: gnuplot
+// failed on <dir>/<script> (<reason>)" when gnuplot cannot be started, is
+// killed, exits non-zero or leaves an output unwritten.
+void run_gnuplot(const std::string& what, const std::string& dir, const std::string& script,
+                 const std::vector<std::string>& outputs);
 
 }  // namespace boomtab::io

@@ -1,10 +1,13 @@
 #include "model/spacecraft.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
+
+#include "io/files.hpp"
+#include "io/text.hpp"
 
 namespace boomtab {
 
@@ -124,22 +127,137 @@ Part read_part(const Reader& rd, const json& j, const std::string& path) {
   return p;
 }
 
+// The JSON path of a key below `parent`: $.a.b for plain keys, $["a b"]
+// (JSON-escaped) for any other.
+std::string child_path(const std::string& parent, const std::string& key) {
+  bool plain = !key.empty() && !std::isdigit(static_cast<unsigned char>(key[0]));
+  for (char c : key)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) plain = false;
+  return plain ? parent + "." + key : parent + "[" + json(key).dump() + "]";
+}
+
+// Follows the parser's events (nlohmann-json's parser callback) to know the
+// JSON path of the value being read, so that what the plain parser accepts
+// silently or reports without a place is refused here with its path: a
+// duplicate key (the last would win), a number that overflows a double,
+// nesting deeper than any description needs.
+class StrictJson {
+ public:
+  explicit StrictJson(const std::string& source) : source_(source) {}
+
+  // The path of the value the parser is reading now.
+  std::string current() const {
+    if (st_.empty()) return "$";
+    const Frame& f = st_.back();
+    return f.object ? child_path(f.path, f.key) : f.path + "[" + std::to_string(f.index) + "]";
+  }
+
+  bool event(json::parse_event_t e, const json& parsed) {
+    using E = json::parse_event_t;
+    switch (e) {
+      case E::object_start:
+      case E::array_start:
+        if (st_.size() >= kMaxDepth)
+          fail(current(), "nested deeper than " + std::to_string(kMaxDepth) + " levels");
+        st_.push_back({e == E::object_start, current(), {}, {}, 0});
+        break;
+      case E::key: {
+        Frame& f = st_.back();
+        const std::string k = parsed.get<std::string>();
+        if (!f.keys.insert(k).second)
+          fail(child_path(f.path, k), "duplicate key (each key may appear once in an object)");
+        f.key = k;
+        break;
+      }
+      case E::value:
+        if (!st_.empty() && !st_.back().object) ++st_.back().index;
+        break;
+      case E::object_end:
+      case E::array_end:
+        st_.pop_back();
+        if (!st_.empty() && !st_.back().object) ++st_.back().index;
+        break;
+    }
+    return true;
+  }
+
+  [[noreturn]] void fail(const std::string& path, const std::string& rule) const {
+    throw InputError(source_ + ": " + path + ": " + rule);
+  }
+
+ private:
+  static constexpr size_t kMaxDepth = 64;
+  struct Frame {
+    bool object;
+    std::string path;
+    std::set<std::string> keys;
+    std::string key;
+    size_t index;
+  };
+  const std::string& source_;
+  std::vector<Frame> st_;
+};
+
+// "<source>:<line>:<column>: not valid JSON: <what>" from the parser's error
+// (its text names the line and column but not the file).
+[[noreturn]] void syntax_error(const std::string& source, const std::string& text,
+                               const json::parse_error& e) {
+  const size_t at = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  std::string what = e.what();
+  const size_t c = what.find("column ");
+  const size_t colon = c == std::string::npos ? std::string::npos : what.find(": ", c);
+  if (colon != std::string::npos) what = what.substr(colon + 2);
+  throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                   ": not valid JSON: " + io::escaped(what));
+}
+
+json parse_strict(const std::string& text, const std::string& source) {
+  StrictJson strict(source);
+  try {
+    return json::parse(
+        text, [&](int, json::parse_event_t e, json& parsed) { return strict.event(e, parsed); });
+  } catch (const json::parse_error& e) {
+    syntax_error(source, text, e);
+  } catch (const json::out_of_range&) {
+    // The only range error of the parser: a number beyond a double's range.
+    strict.fail(strict.current(), "number out of range (overflows a double)");
+  }
+}
+
+// The name becomes part of file names (`gen`) and of the tables' name field.
+void check_name(const Reader& rd, const std::string& name) {
+  bool ok = !name.empty() && name.size() <= kMaxNameBytes && name[0] != '.';
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) && static_cast<unsigned char>(c) < 0x80) &&
+        c != '.' && c != '_' && c != '-')
+      ok = false;
+  if (!ok)
+    rd.fail("$.name", "must be 1 to " + std::to_string(kMaxNameBytes) +
+                          " characters from A-Z a-z 0-9 . _ - not beginning with a dot (it "
+                          "becomes part of file names); got " +
+                          io::quoted(name));
+}
+
 }  // namespace
 
 Spacecraft spacecraft_from_json_text(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": not valid JSON: " + e.what());
-  }
+  const json j = parse_strict(text, source);
   const Reader rd{source};
   rd.keys(j, "$", {"format", "name", "body", "tanks", "booms"},
           {"format", "name", "body", "booms"});
   if (!j["format"].is_string() || j["format"].get<std::string>() != "boomtab.spacecraft/1")
     rd.fail("$.format", "must be \"boomtab.spacecraft/1\"");
-  if (!j["name"].is_string() || j["name"].get<std::string>().empty())
-    rd.fail("$.name", "must be a non-empty string");
+  if (!j["name"].is_string()) rd.fail("$.name", "must be a string");
+  check_name(rd, j["name"].get<std::string>());
 
   Spacecraft sc;
   sc.name = j["name"].get<std::string>();
@@ -191,11 +309,13 @@ Spacecraft spacecraft_from_json_text(const std::string& text, const std::string&
 }
 
 Spacecraft load_spacecraft(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open spacecraft description");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return spacecraft_from_json_text(ss.str(), path);
+  std::string text;
+  try {
+    text = io::read_file(path, kMaxSpacecraftBytes, "spacecraft description");
+  } catch (const io::FileError& e) {
+    throw InputError(e.what());
+  }
+  return spacecraft_from_json_text(text, path);
 }
 
 std::string spacecraft_to_json_text(const Spacecraft& sc) {

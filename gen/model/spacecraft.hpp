@@ -4,6 +4,7 @@
 // and the JSON path.
 #pragma once
 #include <Eigen/Dense>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -45,7 +46,17 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Parse and validate. `source` names the file in messages.
+// Bounds of a description: the file (8 booms of 16 parts take about 12 KB;
+// the rest leaves room for extension keys) and the name, which becomes part
+// of file names and must fit the tables' 64-byte name field with its NUL.
+constexpr std::uint64_t kMaxSpacecraftBytes = 1u << 20;
+constexpr std::size_t kMaxNameBytes = 63;
+
+// Parse and validate, strictly: a duplicate key, a number that overflows a
+// double or nesting deeper than 64 levels is an error naming the JSON path;
+// a syntax error names the line and column.  `source` names the file in
+// messages.  load_spacecraft reads a regular file of at most
+// kMaxSpacecraftBytes.
 Spacecraft spacecraft_from_json_text(const std::string& text, const std::string& source);
 Spacecraft load_spacecraft(const std::string& path);
 std::string spacecraft_to_json_text(const Spacecraft& sc);

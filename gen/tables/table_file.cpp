@@ -1,31 +1,63 @@
 #include "tables/table_file.hpp"
 
-#include "tables/build_table.hpp"
-
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <sstream>
 #include <stdexcept>
 
+#include "bt_format.h"
+#include "io/files.hpp"
+#include "io/text.hpp"
+#include "tables/build_table.hpp"
+
 namespace boomtab {
+
+std::string table_failure_place(const bt_table& t) {
+  static const char* const kMode[BT_MODE_COUNT] = {"severed", "undeployed"};
+  static const char* const kQ[BT_Q_COUNT] = {"TAU1", "TAU2", "PHI", "CMX", "CMY", "CMZ",
+                                             "JXX",  "JYY",  "JZZ", "JXY", "JXZ", "JYZ"};
+  std::string s = "at byte " + std::to_string(t.fail_offset);
+  if (t.fail_section == BT_SECTION_PAIR)
+    s += ", pair section " + std::to_string(t.fail_index + 1);
+  else if (t.fail_section == BT_SECTION_BOOM)
+    s += ", boom " + std::to_string(t.fail_index + 1);
+  if (t.fail_mode < BT_MODE_COUNT && t.fail_quantity < BT_Q_COUNT)
+    s += std::string(", curve ") + kMode[t.fail_mode] + "." + kQ[t.fail_quantity];
+  return s;
+}
 
 void load_table_file(const std::string& cmd, const std::string& path,
                      std::vector<unsigned char>& bytes, bt_table* t) {
   auto fail = [&](const std::string& what) {
     throw std::runtime_error(cmd + ": " + path + ": " + what);
   };
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("cannot open the file");
-  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  try {
+    bytes = io::read_file_bytes(path, kMaxTableBytes, "table");
+  } catch (const io::FileError& e) {
+    throw std::runtime_error(cmd + ": " + e.what());
+  }
   if (bytes.empty()) fail("empty file, not a table");
   const int rc = bt_table_load(t, bytes.data(), bytes.size());
-  if (rc != BT_OK)
-    fail(std::string(bt_strerror(rc)) + " (at byte " + std::to_string(t->fail_offset) + ")");
+  if (rc != BT_OK) fail(std::string(bt_strerror(rc)) + " (" + table_failure_place(*t) + ")");
+  // FORMAT.md: text fields are UTF-8; a control character in a name would
+  // reach terminals and logs through every command that prints it.
+  const struct {
+    const char* field;
+    const char* text;
+    size_t offset;
+  } texts[] = {{"spacecraft_name", t->spacecraft_name, BT_HDR_SPACECRAFT_NAME},
+               {"generator_version", t->generator_version, BT_HDR_GENERATOR_VERSION}};
+  for (const auto& f : texts) {
+    const std::string v = f.text;
+    size_t at = 0;
+    if (!io::valid_utf8(v, &at))
+      fail(std::string(f.field) + " is not valid UTF-8 (at byte " + std::to_string(f.offset + at) +
+           ")");
+    if (io::has_control_char(v, &at))
+      fail(std::string(f.field) + " holds a control character (at byte " +
+           std::to_string(f.offset + at) + ")");
+  }
 }
 
 std::vector<std::string> fuel_table_paths(const std::string& dir, const std::string& name) {
