@@ -45,12 +45,22 @@ void remove_parts(const std::string& dir, const std::vector<std::string>& output
   for (const std::string& o : outputs) ::unlink((dir + "/" + o + suffix).c_str());
 }
 
-// Flushes a finished output to disk before it is renamed into place.
-void sync_file(const std::string& path) {
+// Flushes a finished output to disk before it is renamed into place; false
+// if it cannot be flushed or, for a PNG, lacks its final IEND chunk (gnuplot
+// can exit 0 after a failed write, on a full disk for one).
+bool finish_file(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return;
-  ::fsync(fd);
+  if (fd < 0) return false;
+  bool ok = ::fsync(fd) == 0;
+  const size_t n = path.size();
+  if (ok && n > 9 && path.find(".png.part-") != std::string::npos) {
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    unsigned char tail[12] = {0};
+    const off_t end = ::lseek(fd, 0, SEEK_END);
+    ok = end >= 12 && ::pread(fd, tail, 12, end - 12) == 12 && std::memcmp(tail, iend, 12) == 0;
+  }
   ::close(fd);
+  return ok;
 }
 
 }  // namespace
@@ -85,9 +95,11 @@ void run_gnuplot(const std::string& what, const std::string& dir, const std::str
     fail("exit status " + std::to_string(WEXITSTATUS(status)));
   for (const std::string& o : outputs)
     if (::access((dir + "/" + o + suffix).c_str(), F_OK) != 0) fail("it did not write " + o);
+  for (const std::string& o : outputs)
+    if (!finish_file(dir + "/" + o + suffix))
+      fail("it wrote " + o + " only in part (is the disk full?)");
   for (const std::string& o : outputs) {
     const std::string part = dir + "/" + o + suffix, final_name = dir + "/" + o;
-    sync_file(part);
     if (::rename(part.c_str(), final_name.c_str()) != 0)
       fail("cannot rename " + part + " to " + final_name + ": " + std::strerror(errno));
   }

@@ -203,6 +203,14 @@ if [ "$(id -u)" = 0 ] && mount -t tmpfs -o size=48k tmpfs "$tmp/full" 2>/dev/nul
     ok "writes-enospc: $(tail -n 1 "$tmp/log/writes-enospc.err" | head -c 140)"
   else bad "writes-enospc: rc $rc: $(err writes-enospc) [$(ls -A "$tmp/full" | tr '\n' ' ')]"; fi
   umount "$tmp/full" && mounted=""
+  # plots on a disk with room for the data but not the PNGs: gnuplot's
+  # failed write is caught (no PNG without its end), no partial file stays.
+  mount -t tmpfs -o size=160k tmpfs "$tmp/full" && mounted="$tmp/full"
+  run writes-plots-full "$B" plots --dir "$tmp/full/p"
+  if [ "$rc" != 0 ] && [ "$rc" -lt 124 ] && ! ls -A "$tmp/full/p" | grep -qE "\.png|\.part|boomtab-"; then
+    ok "writes-plots-full: $(tail -n 1 "$tmp/log/writes-plots-full.err" | head -c 140)"
+  else bad "writes-plots-full: rc $rc: $(err writes-plots-full) [$(ls -A "$tmp/full/p" | tr '\n' ' ')]"; fi
+  umount "$tmp/full" && mounted=""
 else
   echo "hostile: note writes-enospc not run (mounting a tmpfs needs root); writes-fsize covers the path"
 fi
@@ -235,6 +243,14 @@ for sig in INT TERM; do
     ok "writes-sig$sig: interrupted run (exit $rc) left the old table and nothing else"
   else bad "writes-sig$sig: rc $rc, directory: $(ls -A "$tmp/sig$sig" | tr '\n' ' ')"; fi
 done
+# A symbolic link where a table goes is replaced by the table; what it
+# pointed to is not written through.
+mkdir -p "$tmp/w7"
+echo "victim" > "$tmp/victim"
+ln -s "$tmp/victim" "$tmp/w7/mms-like-f0.30.btab"
+accept writes-symlink "$B" gen --fuel 0.3 --out "$tmp/w7/" --no-c-source
+[ "$(cat "$tmp/victim")" = victim ] && [ -f "$tmp/w7/mms-like-f0.30.btab" ] && [ ! -L "$tmp/w7/mms-like-f0.30.btab" ] \
+  && ok "writes-symlink: the link was replaced, its target untouched" || bad "writes-symlink: the target was written through"
 mkdir -p "$tmp/w6/z.btab"
 refuse writes-into-dir "$tmp/w6/z.btab is a directory, not a file to write" "$B" gen --fuel 0.3 --out "$tmp/w6/z"
 refuse opt-empty-path "--spacecraft: empty value" "$B" gen --fuel 0.3 --spacecraft '' --out "$tmp/o/"
