@@ -84,7 +84,6 @@ void print_budget(const std::string& stem, const TableImage& img, size_t bytes,
                    ": " + what);
 }
 
-
 std::string fuel_text(double f) {
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", f);

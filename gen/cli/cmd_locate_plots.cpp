@@ -327,8 +327,9 @@ std::string likelihood_script(const Setup& s, const std::vector<Panel>& panels) 
   std::ostringstream g;
   const int w = std::max(1000, 460 * static_cast<int>(panels.size()));
   g << "set terminal pngcairo size " << w << ",460 font 'Sans,10'\n"
-    << "set datafile commentschars '#'\nset grid\n" << io::gnuplot_set_output("locate_likelihood.png")
-    << "set multiplot layout 1," << panels.size() << " title "
+    << "set datafile commentschars '#'\nset grid\n"
+    << io::gnuplot_set_output("locate_likelihood.png") << "set multiplot layout 1," << panels.size()
+    << " title "
     << gnuplot_quote("Likelihood of the break location, " + s.sc.name +
                      " boom 1 severed (truth: full model, one noise draw; fuel sigma " +
                      num(s.fuel_sigma) + "; solid: severed, dashed: undeployed hypothesis)")
@@ -356,7 +357,8 @@ std::string width_script(const Setup& s, bool have_mc) {
   const double l1 = bp.part_start(1);
   std::ostringstream g;
   g << "set terminal pngcairo size 860,500 font 'Sans,10'\nset datafile commentschars '#'\n"
-    << "set grid\n" << io::gnuplot_set_output("locate_width.png")
+    << "set grid\n"
+    << io::gnuplot_set_output("locate_width.png")
     << "set logscale y\nset xlabel 'break location X (m)'\nset ylabel '3-sigma interval full "
        "width (m)'\n"
     << "set title "
@@ -389,8 +391,8 @@ std::string mode_script(const Setup& s) {
   const double l1 = bp.part_start(1), h0 = l1 * (1 - 0.0018);
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,400 font 'Sans,10'\nset datafile commentschars '#'\n"
-    << "set grid\n" << io::gnuplot_set_output("locate_mode.png")
-    << "set multiplot layout 1,2 title "
+    << "set grid\n"
+    << io::gnuplot_set_output("locate_mode.png") << "set multiplot layout 1,2 title "
     << gnuplot_quote("Can the mode be told? P(true mode | boom 1) for a noise-free shift (" +
                      s.sc.name + "; 0.5: the modes predict the same shift)")
     << "\nset yrange [0:1.05]\nset ylabel 'P(true mode | boom)'\nset key bottom right\n"
@@ -415,8 +417,8 @@ std::string pairs_script(const Setup& s, const PairFigure& f) {
   const std::string j = std::to_string(f.map_j + 1);
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,460 font 'Sans,10'\nset datafile commentschars '#'\n"
-    << "set grid\n" << io::gnuplot_set_output("locate_pairs.png")
-    << "set multiplot layout 1,2 title "
+    << "set grid\n"
+    << io::gnuplot_set_output("locate_pairs.png") << "set multiplot layout 1,2 title "
     << gnuplot_quote("Two booms at once (" + s.sc.name + "): X_1 = " + num(f.xi) + " m, X_" + j +
                      " = " + num(f.xj) + " m")
     << "\nset title " << gnuplot_quote("booms 1+" + j + ", one observation: {/Symbol D}(-2 ln L)")
@@ -491,8 +493,8 @@ void run_plots(const PlotArgs& a) {
   }
   const bool mc = ::access(out.file("locate_width_mc.csv").c_str(), R_OK) == 0;
   written.add(out.file("locate.gp"), std::string(io::kGnuplotPrologue) +
-                                       likelihood_script(s, panels) + width_script(s, mc) +
-                                       mode_script(s) + (pairs ? pairs_script(s, f) : ""));
+                                         likelihood_script(s, panels) + width_script(s, mc) +
+                                         mode_script(s) + (pairs ? pairs_script(s, f) : ""));
   written.commit();
   io::run_gnuplot("locate-plots", out.path(), "locate.gp", pngs);
   std::printf("wrote %s/locate_likelihood.png, locate_width.png, locate_mode.png%s%s\n",

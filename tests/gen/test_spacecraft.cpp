@@ -267,12 +267,9 @@ static void test_round_trip(void**) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_default_parses),
-      cmocka_unit_test(test_every_rule),
-      cmocka_unit_test(test_strict_json),
-      cmocka_unit_test(test_names),
-      cmocka_unit_test(test_load_bounded),
-      cmocka_unit_test(test_round_trip),
+      cmocka_unit_test(test_default_parses), cmocka_unit_test(test_every_rule),
+      cmocka_unit_test(test_strict_json),    cmocka_unit_test(test_names),
+      cmocka_unit_test(test_load_bounded),   cmocka_unit_test(test_round_trip),
   };
   return cmocka_run_group_tests_name("spacecraft", tests, NULL, NULL);
 }

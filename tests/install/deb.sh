@@ -36,7 +36,9 @@ outside=$(grep -vE '^/(usr(/.*)?)?/?$' <<<"$files" || true)
 owners=$(awk '{ print $2 }' "$tmp/contents" | sort -u)
 [ "$owners" = "root/root" ] || fail "files not owned by root: $owners"
 for field in Package Version Architecture Maintainer Depends Description Installed-Size; do
-  dpkg-deb --field "$deb" "$field" | grep -q . || fail "control field $field is empty"
+  # not `| grep -q`: grep stops at the first line, dpkg-deb gets SIGPIPE and
+  # pipefail turns a multi-line field into a failure (at random)
+  [ -n "$(dpkg-deb --field "$deb" "$field")" ] || fail "control field $field is empty"
 done
 depends=$(dpkg-deb --field "$deb" Depends)
 for d in libc6 python3-cffi python3-numpy; do
