@@ -22,7 +22,7 @@ LIB_STRICT := -std=c99 -pedantic -Wall -Wextra -Werror -Wshadow -Wconversion -Wn
 LIB_CFLAGS := $(CFLAGS) $(LIB_STRICT) -Iinclude
 SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 GEN_CXXFLAGS := -std=c++17 -Wall -Wextra $(shell pkg-config --cflags eigen3 2>/dev/null)
-GEN_LIBS   := -lceres -lglog -lgflags -llapacke -llapack -lblas -lpthread -lm
+GEN_LIBS   := -lceres -lglog -lgflags -llapacke -llapack -lblas -lpthread -lm -lgsl -lgslcblas
 CMOCKA     := $(shell pkg-config --cflags --libs cmocka 2>/dev/null || echo -lcmocka)
 # Test programs (not flight code): strict C99 too, without -Wconversion.
 TEST_CFLAGS := -std=c99 -Wall -Wextra -Werror -Iinclude -Itests
@@ -80,17 +80,18 @@ check-lib-heap: $(LIB_A)
 # Each layer, bottom first, with the layers it may use.  The data flow is
 # spacecraft.json -> model -> tables (fits, table bytes) -> C library; the
 # studies that read tables (locate) sit above the tables, and cli above all.
-GEN_LAYERS := io model calibrate tables locate diagnose cli
+GEN_LAYERS := io model calibrate tables locate diagnose attitude cli
 USES_io        :=
 USES_model     := io
 USES_calibrate := model io
 USES_tables    := model io
 USES_locate    := tables model io
 USES_diagnose  := model io
-USES_cli       := locate diagnose calibrate tables model io
+USES_attitude  := locate diagnose tables model io
+USES_cli       := attitude locate diagnose calibrate tables model io
 # Layers that may include the C library's header (they read or write table bytes),
 # and those that may include its table layout, lib/bt_format.h (they write the bytes).
-USES_LIBRARY   := tables locate cli
+USES_LIBRARY   := tables locate attitude cli
 USES_FORMAT    := tables
 # Eigen with LAPACKE only where larger dense problems are solved (fit
 # Jacobians, covariance); fixed 3x3 work stays on Eigen's own kernels.
@@ -130,7 +131,7 @@ $(BUILD)/gen/model/spacecraft.o: $(BUILD)/gen/default_spacecraft.inc
 # Archives top layer first: a reference from a lower layer to a higher one
 # cannot be resolved, so it fails to link as well as to compile.
 GEN_ARCHIVES := $(foreach L,$(GEN_LAYERS),$($(L)_A))
-GEN_LINK     := $(foreach L,cli diagnose locate tables calibrate model io,$($(L)_A))
+GEN_LINK     := $(foreach L,cli attitude diagnose locate tables calibrate model io,$($(L)_A))
 BOOMTAB      := $(BUILD)/boomtab
 
 gen: $(BOOMTAB)
@@ -150,7 +151,7 @@ TEST_LIB_SRC := $(wildcard tests/lib/test_*.c)
 TEST_LIB_BIN := $(TEST_LIB_SRC:tests/lib/%.c=$(BUILD)/tests/lib/%)
 TEST_GEN_SRC := $(wildcard tests/gen/test_*.cpp)
 TEST_GEN_BIN := $(TEST_GEN_SRC:tests/gen/%.cpp=$(BUILD)/tests/gen/%)
-USES_tests   := diagnose locate calibrate tables model io
+USES_tests   := attitude diagnose locate calibrate tables model io
 TEST_GEN_LINK := $(foreach L,$(USES_tests),$($(L)_A))
 
 tests: $(TEST_LIB_BIN) $(TEST_GEN_BIN)

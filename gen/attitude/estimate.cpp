@@ -1,0 +1,287 @@
+#include "attitude/estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "attitude/estimate_work.hpp"
+#include "model/spacecraft.hpp"
+
+namespace boomtab::att {
+
+namespace {
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// Windows, the first noise estimate and the nutating windows.
+void look(Work& w) {
+  w.ws = make_windows(w.p);
+  int usable = 0;
+  for (const auto& x : w.ws) usable += x.usable;
+  if (usable < 4)
+    throw InputError(w.d.source + ": only " + std::to_string(usable) +
+                     " window(s) of a spin period with samples spread over the spin phase; at "
+                     "least 4 are needed");
+  w.sigma = noise_from_windows(w.ws);
+  if (w.p.sigma_given) {
+    std::vector<double> s(w.p.sigma_rad);
+    w.sigma = Eigen::Vector2d::Constant(median_of(s));
+  }
+  score_windows(w.ws, w.sigma, w.opt.window_z);
+}
+
+// Block structure and nutation terms for the current onsets (one MPA per block).
+void build_spec(Work& w) {
+  ModelSpec s;
+  std::vector<size_t> cuts{0};
+  for (const auto& o : w.onsets) cuts.push_back(o.k);
+  cuts.push_back(w.p.n);
+  for (size_t b = 0; b + 1 < cuts.size(); ++b) {
+    Block blk;
+    blk.i0 = cuts[b];
+    blk.i1 = cuts[b + 1];
+    blk.mu = static_cast<int>(b);
+    const SteadyFit f = steady_fit(w.p, blk.i0, blk.i1);
+    blk.H = f.H;
+    blk.frame = TangentFrame(f.m);
+    blk.t_ref = 0.5 * (w.d.t[blk.i0] + w.d.t[blk.i1 - 1]);
+    s.blocks.push_back(blk);
+  }
+  s.n_mu = static_cast<int>(s.blocks.size());
+  const double len = w.ws.front().t1 - w.ws.front().t0;
+  if (w.initial_nut) {
+    NutationTerm n;
+    n.onset = w.d.t.front();
+    n.tau = w.initial_tau > 0 ? w.initial_tau : 10 * len;
+    n.i_end = w.onsets.empty() ? w.p.n : w.onsets.front().k;
+    n.lambda = w.initial_lambda;
+    n.kappa = w.initial_kappa;
+    s.nut.push_back(n);
+  }
+  for (size_t k = 0; k < w.onsets.size(); ++k) {
+    const Onset& o = w.onsets[k];
+    NutationTerm n;
+    n.onset = w.d.t[o.k];
+    n.i_start = o.k;
+    n.i_end = k + 1 < w.onsets.size() ? w.onsets[k + 1].k : w.p.n;
+    n.tau = o.tau > 0 ? o.tau : 10 * len;
+    n.lambda = o.lambda;
+    n.kappa = o.kappa;
+    n.enabled = o.has_nut || o.lambda > 0;
+    s.nut.push_back(n);
+  }
+  w.spec = s;
+  w.nfit.assign(s.nut.size(), NutationFit());
+  w.merge_chi2.assign(w.onsets.size(), NAN);
+}
+
+void global_fit(Work& w) {
+  w.nm.use_given = w.p.sigma_given;
+  w.nm.sigma_axis = w.sigma;
+  w.fit = fit_linear(w.p, w.spec, w.nm);
+  if (std::getenv("BT_ATT_DEBUG")) {
+    std::fprintf(stderr, "fit: n %ld P %d it %d rms %.4g %.4g arcsec chi2/dof %.4g sigma %.4g %.4g\n", w.fit.n, w.fit.n_par, w.fit.iterations, std::sqrt(w.fit.rss(0) / w.fit.n) * kArcsecPerRad, std::sqrt(w.fit.rss(1) / w.fit.n) * kArcsecPerRad, w.fit.chi2 / (2 * w.fit.n - w.fit.n_par), w.sigma(0) * kArcsecPerRad, w.sigma(1) * kArcsecPerRad);
+    for (size_t j = 0; j < w.spec.nut.size(); ++j) { const auto& n = w.spec.nut[j]; std::fprintf(stderr, "   nut %zu on %d onset %.2f tau %.5g lambda %.6g kappa %.3g\n", j, n.enabled, n.onset, n.tau, n.lambda, n.kappa); }
+  }
+}
+
+// Block holding sample i.
+size_t block_of(const ModelSpec& s, size_t i) {
+  for (size_t b = 0; b < s.blocks.size(); ++b)
+    if (i >= s.blocks[b].i0 && i < s.blocks[b].i1) return b;
+  return s.blocks.size() - 1;
+}
+
+// Each nutation's lambda, tau, kappa by Ceres with the others subtracted.
+void refine_nutations(Work& w) {
+  const Residuals res = residuals(w.p, w.spec, w.fit);
+  for (size_t j = 0; j < w.spec.nut.size(); ++j) {
+    NutationTerm& n = w.spec.nut[j];
+    if (!n.enabled && n.lambda <= 0) continue;
+    const size_t b = block_of(w.spec, n.i_start);
+    const Block& blk = w.spec.blocks[b];
+    const int k = w.fit.nut_index(w.spec, static_cast<int>(j));
+    std::vector<Eigen::Vector2d> offset(res.nut);
+    for (size_t i = blk.i0; i < blk.i1; ++i)
+      offset[i] -= nutation_value(n, i, w.d.t[i], w.fit.theta.segment<2>(k),
+                                  w.fit.theta.segment<2>(k + 2));
+    // Nothing is left of a nutation after 12 e-foldings.
+    size_t i1 = blk.i1;
+    while (i1 > n.i_start + 1 && w.d.t[i1 - 1] - n.onset > 12 * n.tau) --i1;
+    const NutationFit f = fit_nutation(w.p, blk, n.i_start, i1, n, 1.5 * w.p.spin, w.sigma,
+                                       &offset, w.opt.max_nonlinear_samples);
+    n.enabled = f.ok && f.chi2_gain > 40;
+    w.nfit.resize(w.spec.nut.size());
+    w.nfit[j] = f;
+    if (n.enabled) {
+      n.lambda = f.lambda;
+      n.tau = f.tau;
+      n.kappa = f.kappa;
+    }
+  }
+}
+
+// Per-axis noise from the residuals (or the file's sigma, scaled up when
+// the residuals say the data are noisier).
+void update_noise(Work& w) {
+  const double dof_axis = w.fit.n - 0.5 * w.fit.n_par;
+  const Eigen::Vector2d est = (w.fit.rss / dof_axis).cwiseSqrt();
+  w.out.noise.residual_arcsec[0] = est(0) * kArcsecPerRad;
+  w.out.noise.residual_arcsec[1] = est(1) * kArcsecPerRad;
+  w.out.noise.chi2_per_dof = w.fit.chi2 / (2 * dof_axis);
+  if (!w.p.sigma_given) w.sigma = est;
+}
+
+std::vector<size_t> onset_samples(const Work& w) {
+  std::vector<size_t> a;
+  for (const auto& o : w.onsets) a.push_back(o.k);
+  return a;
+}
+
+// Steps too small to excite a visible nutation; true if any was added.
+bool add_steps(Work& w) {
+  const Residuals res = residuals(w.p, w.spec, w.fit);
+  std::vector<Onset> found;
+  for (const auto& b : w.spec.blocks) {
+    const auto s = scan_steps(w.p, w.ws, res.r, res.nut, w.sigma, b.i0, b.i1, onset_samples(w),
+                              w.opt.step_chi2, w.opt.max_nonlinear_samples);
+    found.insert(found.end(), s.begin(), s.end());
+  }
+  if (found.empty()) return false;
+  w.onsets.insert(w.onsets.end(), found.begin(), found.end());
+  std::sort(w.onsets.begin(), w.onsets.end(),
+            [](const Onset& x, const Onset& y) { return x.k < y.k; });
+  return true;
+}
+
+// Wald chi2 of the MPA shift between MPA parameters a and a + 1.
+double shift_chi2(const ModelSpec& s, const LinearFit& f, int a) {
+  Eigen::Vector2d d;
+  Eigen::Matrix2d C;
+  mu_difference(s, f, a, a + 1, &d, &C);
+  return d.dot(C.ldlt().solve(d));
+}
+
+// Merges the least significant boundary below its threshold, refits;
+// repeats until every remaining boundary is an event.
+void merge_segments(Work& w) {
+  for (;;) {
+    int worst = -1;
+    size_t worst_b = 0;
+    double worst_ratio = 1, worst_chi2 = 0;
+    for (int a = 0; a + 1 < w.spec.n_mu; ++a) {
+      const double c2 = shift_chi2(w.spec, w.fit, a);
+      // Boundary a sits at the first block of MPA a + 1.
+      size_t b = 0;
+      while (w.spec.blocks[b].mu != a + 1) ++b;
+      const Onset& o = w.onsets[b - 1];
+      const double thr = o.from_scan ? w.opt.step_chi2 : w.opt.event_chi2;
+      if (c2 / thr < worst_ratio) worst_ratio = c2 / thr, worst = a, worst_chi2 = c2, worst_b = b;
+    }
+    if (worst < 0) return;
+    w.merge_chi2[worst_b - 1] = worst_chi2;
+    for (auto& b : w.spec.blocks)
+      if (b.mu > worst) --b.mu;
+    --w.spec.n_mu;
+    global_fit(w);
+  }
+}
+
+
+// Places candidate onsets between the onsets already placed and adds them.
+void place_all(Work& w, const std::vector<Onset>& cands) {
+  for (const Onset& c : cands) {
+    Onset o = c;
+    size_t prev = 0, next = w.p.n;
+    for (const auto& e : w.onsets) {
+      if (e.k <= w.ws[o.w_first].i0) prev = std::max(prev, e.k);
+      if (e.k > w.ws[o.w_first].i0) next = std::min(next, e.k);
+    }
+    for (const auto& e : cands)
+      if (e.w_first > o.w_first) next = std::min(next, w.ws[e.w_first].i0);
+    if (place_onset(w.p, w.ws, w.sigma, prev, next, w.opt.max_nonlinear_samples, &o))
+      w.onsets.push_back(o);
+  }
+  std::sort(w.onsets.begin(), w.onsets.end(),
+            [](const Onset& x, const Onset& y) { return x.k < y.k; });
+  // Two placements of one disturbance: keep the first.
+  std::vector<Onset> u;
+  for (const auto& o : w.onsets)
+    if (u.empty() || o.k > u.back().k) u.push_back(o);
+  w.onsets = u;
+}
+
+// Nutations refined with the noise estimate, twice; the fitted parameters
+// are kept on the onsets so that a rebuilt model starts from them.
+void refine(Work& w) {
+  global_fit(w);
+  for (int pass = 0; pass < 2; ++pass) {
+    refine_nutations(w);
+    global_fit(w);
+    update_noise(w);
+    global_fit(w);
+  }
+  for (size_t k = 0; k < w.onsets.size(); ++k) {
+    const NutationTerm& n = w.spec.nut[w.term_of_onset(k)];
+    w.onsets[k].has_nut = n.enabled;
+    w.onsets[k].tau = n.tau;
+    w.onsets[k].lambda = n.lambda;
+    w.onsets[k].kappa = n.kappa;
+  }
+  if (w.initial_nut) {
+    w.initial_tau = w.spec.nut[0].tau;
+    w.initial_kappa = w.spec.nut[0].kappa;
+    w.initial_lambda = w.spec.nut[0].lambda;
+  }
+}
+
+bool add_residual_onsets(Work& w) {
+  const Residuals res = residuals(w.p, w.spec, w.fit);
+  const size_t before = w.onsets.size();
+  place_all(w, residual_onsets(w.ws, res.r, w.sigma, w.opt.window_z, onset_samples(w)));
+  return w.onsets.size() > before;
+}
+
+}  // namespace
+
+static bool dbg() { static bool b = std::getenv("BT_ATT_DEBUG") != nullptr; return b; }
+#define DBG(...) do { if (dbg()) std::fprintf(stderr, __VA_ARGS__); } while (0)
+
+Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
+  Work w(d, opt, prepare(d));
+  DBG("prepare: n %zu dt %.4g spin %.6g rad/s ref (%.6f %.6f %.6f) gaps %zu\n", w.p.n,
+      w.p.median_dt, w.p.spin, w.p.tf.ref.x(), w.p.tf.ref.y(), w.p.tf.ref.z(), w.p.gap_after.size());
+  look(w);
+  DBG("windows %zu sigma0 %.4g %.4g arcsec\n", w.ws.size(), w.sigma(0) * kArcsecPerRad,
+      w.sigma(1) * kArcsecPerRad);
+  place_all(w, onset_candidates(w.ws, opt.window_z, &w.initial_nut));
+  if (w.initial_nut) {
+    size_t w_end = 0;
+    while (w_end < w.ws.size() && (!w.ws[w_end].usable || w.ws[w_end].nutating)) ++w_end;
+    const double len = w.ws.front().t1 - w.ws.front().t0;
+    w.initial_tau = tau_from_windows(w.ws, 0, w_end, d.t.front(), len, 1e3 * d.t.back() + len,
+                                     10 * len);
+  }
+  build_spec(w);
+  refine(w);
+  // What the first model leaves unexplained: onsets it missed, then steps
+  // too small to show a nutation.
+  bool more = add_residual_onsets(w);
+  more = add_steps(w) || more;
+  if (more) {
+    build_spec(w);
+    refine(w);
+  }
+  merge_segments(w);
+  update_noise(w);
+  global_fit(w);
+  summarize(w);
+  return w.out;
+}
+
+}  // namespace boomtab::att
