@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "attitude/locate_input.hpp"
 #include "boomtab.h"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
@@ -61,20 +62,60 @@ std::unique_ptr<Spacecraft> tables_spacecraft(const Loaded& L, const std::string
 
 struct Args {
   std::vector<std::string> tables, after;
-  std::string before, spacecraft, pair;
-  double sigma_deg = 0.001, fuel = NAN, fuel_sigma = 0, prior = 0.5, model_sigma_deg = NAN,
+  std::string before, spacecraft, pair, att;
+  double sigma_deg = NAN, fuel = NAN, fuel_sigma = 0, prior = 0.5, model_sigma_deg = NAN,
          min_prob = 1e-4, prior_two = 0.05;
   bool json = false, two_boom = false;
 };
 
-void run(const Args& a) {
+// --att: the before/after MPAs and their sigma estimated from a telemetry
+// file (gen/attitude/locate_input.hpp), as `boomtab attitude` gives them;
+// the fuel from its fuel_fraction column unless --fuel is given.
+Args from_telemetry(const Args& in, nlohmann::json* info) {
+  if (!in.before.empty() || !in.after.empty())
+    fail("locate", "--att: gives the MPAs before and after; do not also pass --before/--after");
+  Args a = in;
+  const att::LocateInput li = att::locate_input_from_file(in.att, att::EstimateOptions{});
+  if (li.after.size() > 2)
+    fail("locate", "--att: " + in.att + " holds " + std::to_string(li.after.size()) +
+                       " events; locate takes one or a sequence of two");
+  a.before = att::vec_text(li.before);
+  for (const auto& v : li.after) a.after.push_back(att::vec_text(v));
+  if (std::isnan(in.sigma_deg)) a.sigma_deg = li.sigma_deg;
+  // The MPA depends on the fuel: no silent default from the first table.
+  if (std::isnan(in.fuel) && !std::isfinite(li.fuel))
+    fail("locate", "--att: " + in.att + " has no fuel_fraction column; give --fuel");
+  if (std::isnan(in.fuel)) a.fuel = li.fuel;
+  auto v3 = [](const Vector3d& v) {
+    const Vector3d u = v.normalized();
+    return nlohmann::json::array({u.x(), u.y(), u.z()});
+  };
+  *info = {{"file", in.att},
+           {"before", v3(li.before)},
+           {"after", nlohmann::json::array()},
+           {"sigma_deg", a.sigma_deg},
+           {"event_time_s", li.event_time_s},
+           {"fuel_from_file", std::isnan(in.fuel)}};
+  for (const auto& v : li.after) (*info)["after"].push_back(v3(v));
+  std::fprintf(stderr,
+               "locate: %s: %zu event(s), first at %.3f s; MPA before %s; sigma %.3g deg (random "
+               "part: the alignment cancels in the shift); fuel %.4f%s\n",
+               in.att.c_str(), li.after.size(), li.event_time_s[0], a.before.c_str(), a.sigma_deg,
+               a.fuel, std::isnan(in.fuel) ? " (from the file)" : "");
+  return a;
+}
+
+void run(const Args& given) {
+  nlohmann::json att_info;
+  const Args a = given.att.empty() ? given : from_telemetry(given, &att_info);
+  if (a.before.empty() || a.after.empty()) fail("locate", "--before and --after (or --att FILE)");
   Loaded L;
   load(L, a.tables, "locate");
   const auto sc = tables_spacecraft(L, a.spacecraft, "locate");
   LocateRequest q;
   q.before = vec3(a.before, "--before");
   for (const auto& s : a.after) q.after.push_back(vec3(s, "--after"));
-  q.sigma_rad = a.sigma_deg * kRadPerDeg;
+  q.sigma_rad = (std::isnan(a.sigma_deg) ? 0.001 : a.sigma_deg) * kRadPerDeg;
   if (!std::isnan(a.model_sigma_deg)) {
     if (!(a.model_sigma_deg >= 0)) fail("locate", "--model-sigma-deg: must be >= 0");
     q.model_sigma_rad = a.model_sigma_deg * kRadPerDeg;
@@ -97,10 +138,13 @@ void run(const Args& a) {
   const LocateResult r = run_locate(L, sc.get(), q);
   if (r.status == BT_E_NO_FIT && r.two_boom_run && !q.two_boom && q.pair_i < 0)
     std::fprintf(stderr, "locate: %s; tried two booms\n", bt_strerror(r.status));
-  if (a.json)
-    std::printf("%s\n", locate_json(r).dump(2).c_str());
-  else
+  if (a.json) {
+    nlohmann::json j = locate_json(r);
+    if (!att_info.is_null()) j["attitude"] = att_info;
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
     std::printf("%s", locate_text(r).c_str());
+  }
 }
 
 void add_locate_command(CLI::App& app) {
@@ -110,15 +154,18 @@ void add_locate_command(CLI::App& app) {
   sub->add_option("--table", a->tables,
                   "table file(s) (.btab) of one spacecraft; several: interpolated by fuel")
       ->required();
-  sub->add_option("--before", a->before, "MPA before, x,y,z (need not be unit)")->required();
+  sub->add_option("--before", a->before,
+                  "MPA before, x,y,z (need not be unit); required unless --att");
   sub->add_option("--after", a->after,
                   "MPA after, x,y,z (need not be unit); twice: after each of two events")
-      ->required()
       ->take_all()
       ->expected(1);
+  sub->add_option("--att", a->att,
+                  "attitude telemetry (boomtab.att/1) instead of --before/--after: the MPAs and "
+                  "their sigma as `boomtab attitude` estimates them");
   sub->add_option("--sigma-deg", a->sigma_deg,
-                  "MPA 1-sigma per transverse axis of each observation, deg")
-      ->capture_default_str()
+                  "MPA 1-sigma per transverse axis of each observation, deg (default 0.001; with "
+                  "--att: the estimate's random part)")
       ->check(positive());
   sub->add_option("--fuel", a->fuel,
                   "nominal fill fraction; required with tables of several fuel states (default: "
