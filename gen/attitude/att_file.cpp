@@ -53,8 +53,8 @@ double number(std::string_view f, const char* col) {
   if (!to_double(f, &v))
     throw RowError{std::string("column ") + col + ": \"" + std::string(f) + "\" is not a number"};
   if (!std::isfinite(v))
-    throw RowError{std::string("column ") + col + ": value must be finite (got " +
-                   std::string(f) + ")"};
+    throw RowError{std::string("column ") + col + ": value must be finite (got " + std::string(f) +
+                   ")"};
   return v;
 }
 
@@ -64,7 +64,7 @@ double optional_number(std::string_view f, const char* col) {
 }
 
 enum Col { kTime, kQw, kQx, kQy, kQz, kSigma, kWx, kWy, kWz, kFuel, kNCols };
-const char* const kColName[kNCols] = {"time", "q_w", "q_x",  "q_y", "q_z",
+const char* const kColName[kNCols] = {"time",         "q_w", "q_x", "q_y", "q_z",
                                       "sigma_arcsec", "w_x", "w_y", "w_z", "fuel_fraction"};
 
 struct Header {

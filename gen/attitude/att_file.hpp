@@ -11,9 +11,9 @@ namespace boomtab::att {
 
 struct AttData {
   std::string source;
-  bool iso_time = false;  // time column in ISO 8601 (else seconds)
-  double epoch = 0;       // absolute time of the first sample (s; since 1970 for ISO)
-  std::vector<double> t;  // seconds since `epoch`, strictly increasing
+  bool iso_time = false;              // time column in ISO 8601 (else seconds)
+  double epoch = 0;                   // absolute time of the first sample (s; since 1970 for ISO)
+  std::vector<double> t;              // seconds since `epoch`, strictly increasing
   std::vector<Eigen::Quaterniond> q;  // unit, OCS -> inertial
   std::vector<int> line;              // 1-based source line of each sample
   // Optional columns; NaN where a row leaves the field empty.
@@ -22,8 +22,8 @@ struct AttData {
   std::vector<Eigen::Vector3d> w;  // rad/s, OCS
   std::vector<double> fuel;
   // What the reader did.
-  long sign_flips = 0;        // rows whose q is nearer minus the previous row's
-  long normalised = 0;        // rows whose |q| was off 1 by more than 1e-12 (and at most 1e-6)
+  long sign_flips = 0;  // rows whose q is nearer minus the previous row's
+  long normalised = 0;  // rows whose |q| was off 1 by more than 1e-12 (and at most 1e-6)
   std::vector<std::string> dropped;  // bad rows skipped (skip_bad_rows), one message each
 
   size_t size() const { return t.size(); }
@@ -49,8 +49,8 @@ struct AttRow {
   double sigma_arcsec = NAN, fuel = NAN;
 };
 struct AttWriteOptions {
-  bool iso_time = false;   // write ISO 8601 tags: epoch + t
-  double epoch = 0;        // s since 1970 (ISO) or added to t (seconds)
+  bool iso_time = false;  // write ISO 8601 tags: epoch + t
+  double epoch = 0;       // s since 1970 (ISO) or added to t (seconds)
   bool gyro = false, sigma = false, fuel = false;
   std::vector<std::string> comment;  // written first, each prefixed "# "
 };

@@ -11,11 +11,11 @@
 namespace boomtab::att {
 
 struct ChangePoint {
-  size_t k = 0;          // first sample after the onset
-  double t = 0;          // onset estimate: midway between samples k - 1 and k
-  double sigma_t = 0;    // half-width of the Delta chi2 <= 1 set (at least spacing / sqrt 12)
+  size_t k = 0;           // first sample after the onset
+  double t = 0;           // onset estimate: midway between samples k - 1 and k
+  double sigma_t = 0;     // half-width of the Delta chi2 <= 1 set (at least spacing / sqrt 12)
   double lo = 0, hi = 0;  // that set, s
-  double gain = 0;       // chi2 of one model over the stretch minus chi2 at the best split
+  double gain = 0;        // chi2 of one model over the stretch minus chi2 at the best split
   bool ok = false;
 };
 

@@ -34,10 +34,10 @@ struct Damper {
 // Linearised modes about the steady spin at rate `spin` (rad/s) about the
 // MPA of `I`.
 struct Modes {
-  double tau_s = 0;              // nutation decay time constant (amplitude e-folding)
-  double nutation_rad_s = 0;     // body-frame nutation frequency lambda
-  double damper_rate_1_s = 0;    // decay rate of the damper's own mode
-  double undamped_rad_s = 0;     // lambda of the rigid body without the damper
+  double tau_s = 0;            // nutation decay time constant (amplitude e-folding)
+  double nutation_rad_s = 0;   // body-frame nutation frequency lambda
+  double damper_rate_1_s = 0;  // decay rate of the damper's own mode
+  double undamped_rad_s = 0;   // lambda of the rigid body without the damper
   Eigen::Vector3d mpa = Eigen::Vector3d::UnitZ();
 };
 Modes linear_modes(const Eigen::Matrix3d& I, const Damper& d, double spin);

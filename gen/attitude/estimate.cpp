@@ -85,8 +85,16 @@ void global_fit(Work& w) {
   w.nm.sigma_axis = w.sigma;
   w.fit = fit_linear(w.p, w.spec, w.nm);
   if (std::getenv("BT_ATT_DEBUG")) {
-    std::fprintf(stderr, "fit: n %ld P %d it %d rms %.4g %.4g arcsec chi2/dof %.4g sigma %.4g %.4g\n", w.fit.n, w.fit.n_par, w.fit.iterations, std::sqrt(w.fit.rss(0) / w.fit.n) * kArcsecPerRad, std::sqrt(w.fit.rss(1) / w.fit.n) * kArcsecPerRad, w.fit.chi2 / (2 * w.fit.n - w.fit.n_par), w.sigma(0) * kArcsecPerRad, w.sigma(1) * kArcsecPerRad);
-    for (size_t j = 0; j < w.spec.nut.size(); ++j) { const auto& n = w.spec.nut[j]; std::fprintf(stderr, "   nut %zu on %d onset %.2f tau %.5g lambda %.6g kappa %.3g\n", j, n.enabled, n.onset, n.tau, n.lambda, n.kappa); }
+    std::fprintf(
+        stderr, "fit: n %ld P %d it %d rms %.4g %.4g arcsec chi2/dof %.4g sigma %.4g %.4g\n",
+        w.fit.n, w.fit.n_par, w.fit.iterations, std::sqrt(w.fit.rss(0) / w.fit.n) * kArcsecPerRad,
+        std::sqrt(w.fit.rss(1) / w.fit.n) * kArcsecPerRad, w.fit.chi2 / (2 * w.fit.n - w.fit.n_par),
+        w.sigma(0) * kArcsecPerRad, w.sigma(1) * kArcsecPerRad);
+    for (size_t j = 0; j < w.spec.nut.size(); ++j) {
+      const auto& n = w.spec.nut[j];
+      std::fprintf(stderr, "   nut %zu on %d onset %.2f tau %.5g lambda %.6g kappa %.3g\n", j,
+                   n.enabled, n.onset, n.tau, n.lambda, n.kappa);
+    }
   }
 }
 
@@ -108,13 +116,13 @@ void refine_nutations(Work& w) {
     const int k = w.fit.nut_index(w.spec, static_cast<int>(j));
     std::vector<Eigen::Vector2d> offset(res.nut);
     for (size_t i = blk.i0; i < blk.i1; ++i)
-      offset[i] -= nutation_value(n, i, w.d.t[i], w.fit.theta.segment<2>(k),
-                                  w.fit.theta.segment<2>(k + 2));
+      offset[i] -=
+          nutation_value(n, i, w.d.t[i], w.fit.theta.segment<2>(k), w.fit.theta.segment<2>(k + 2));
     // Nothing is left of a nutation after 12 e-foldings.
     size_t i1 = blk.i1;
     while (i1 > n.i_start + 1 && w.d.t[i1 - 1] - n.onset > 12 * n.tau) --i1;
-    const NutationFit f = fit_nutation(w.p, blk, n.i_start, i1, n, 1.5 * w.p.spin, w.sigma,
-                                       &offset, w.opt.max_nonlinear_samples);
+    const NutationFit f = fit_nutation(w.p, blk, n.i_start, i1, n, 1.5 * w.p.spin, w.sigma, &offset,
+                                       w.opt.max_nonlinear_samples);
     n.enabled = f.ok && f.chi2_gain > 40;
     w.nfit.resize(w.spec.nut.size());
     w.nfit[j] = f;
@@ -192,7 +200,6 @@ void merge_segments(Work& w) {
   }
 }
 
-
 // Places candidate onsets between the onsets already placed and adds them.
 void place_all(Work& w, const std::vector<Onset>& cands) {
   for (const Onset& c : cands) {
@@ -249,13 +256,20 @@ bool add_residual_onsets(Work& w) {
 
 }  // namespace
 
-static bool dbg() { static bool b = std::getenv("BT_ATT_DEBUG") != nullptr; return b; }
-#define DBG(...) do { if (dbg()) std::fprintf(stderr, __VA_ARGS__); } while (0)
+static bool dbg() {
+  static bool b = std::getenv("BT_ATT_DEBUG") != nullptr;
+  return b;
+}
+#define DBG(...)                                  \
+  do {                                            \
+    if (dbg()) std::fprintf(stderr, __VA_ARGS__); \
+  } while (0)
 
 Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
   Work w(d, opt, prepare(d));
   DBG("prepare: n %zu dt %.4g spin %.6g rad/s ref (%.6f %.6f %.6f) gaps %zu\n", w.p.n,
-      w.p.median_dt, w.p.spin, w.p.tf.ref.x(), w.p.tf.ref.y(), w.p.tf.ref.z(), w.p.gap_after.size());
+      w.p.median_dt, w.p.spin, w.p.tf.ref.x(), w.p.tf.ref.y(), w.p.tf.ref.z(),
+      w.p.gap_after.size());
   look(w);
   DBG("windows %zu sigma0 %.4g %.4g arcsec\n", w.ws.size(), w.sigma(0) * kArcsecPerRad,
       w.sigma(1) * kArcsecPerRad);
@@ -264,8 +278,8 @@ Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
     size_t w_end = 0;
     while (w_end < w.ws.size() && (!w.ws[w_end].usable || w.ws[w_end].nutating)) ++w_end;
     const double len = w.ws.front().t1 - w.ws.front().t0;
-    w.initial_tau = tau_from_windows(w.ws, 0, w_end, d.t.front(), len, 1e3 * d.t.back() + len,
-                                     10 * len);
+    w.initial_tau =
+        tau_from_windows(w.ws, 0, w_end, d.t.front(), len, 1e3 * d.t.back() + len, 10 * len);
   }
   build_spec(w);
   refine(w);

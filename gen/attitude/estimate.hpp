@@ -45,20 +45,21 @@
 namespace boomtab::att {
 
 struct EstimateOptions {
-  double alignment_sigma_deg = 0.001;  // systematic floor, 1-sigma per axis
-  double event_chi2 = 13.8;            // MPA-shift chi2 (2 dof) for a break at a visible nutation
-  double step_chi2 = 25.0;             // ... for a step found by scanning (look-elsewhere)
-  double window_z = 6.0;               // excess-scatter z of a window to call it nutating
+  double alignment_sigma_deg = 0.001;    // systematic floor, 1-sigma per axis
+  double event_chi2 = 13.8;              // MPA-shift chi2 (2 dof) for a break at a visible nutation
+  double step_chi2 = 25.0;               // ... for a step found by scanning (look-elsewhere)
+  double window_z = 6.0;                 // excess-scatter z of a window to call it nutating
   size_t max_nonlinear_samples = 20000;  // per nutation fit (every k-th sample beyond)
 };
 
 struct Nutation {
   std::string kind;  // "event", "pulse" (no MPA change) or "initial" (present at the start)
   double onset_s = 0;
-  double amplitude_deg = 0, amplitude_sigma_deg = 0;  // half-angle at the onset (ellipse semi-major)
-  double tau_s = 0, tau_sigma_s = 0;                  // amplitude e-folding time
+  double amplitude_deg = 0,
+         amplitude_sigma_deg = 0;     // half-angle at the onset (ellipse semi-major)
+  double tau_s = 0, tau_sigma_s = 0;  // amplitude e-folding time
   double frequency_rad_s = 0, frequency_sigma_rad_s = 0;  // body-frame nutation frequency
-  double kappa_rad = 0;                               // amplitude-dependent phase drift
+  double kappa_rad = 0;                                   // amplitude-dependent phase drift
   Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();  // coefficients
 };
 
@@ -71,7 +72,7 @@ struct Segment {
   Eigen::Vector3d ref = Eigen::Vector3d::UnitZ(), e1 = Eigen::Vector3d::UnitX(),
                   e2 = Eigen::Vector3d::UnitY();
   Eigen::Vector2d mu = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();  // random part, rad^2
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();   // random part, rad^2
   Eigen::Vector3d mpa = Eigen::Vector3d::UnitZ();  // unit, OCS
   double sigma_random_deg[2] = {0, 0};             // per transverse axis (e1, e2)
   double sigma_deg[2] = {0, 0};                    // with the alignment floor
@@ -84,7 +85,7 @@ struct Segment {
 struct Event {
   double time_s = 0, time_sigma_s = 0, time_lo_s = 0, time_hi_s = 0;
   double shift_deg = 0, shift_sigma_deg = 0, chi2 = 0;
-  int nutation = -1;      // index of the nutation it started (-1: none seen)
+  int nutation = -1;       // index of the nutation it started (-1: none seen)
   bool from_scan = false;  // found as a step, not by its nutation
 };
 
@@ -94,10 +95,10 @@ struct Disturbance {  // a nutation onset without an MPA change
 };
 
 struct Noise {
-  bool estimated = true;              // false: sigma_arcsec column used
-  double sigma_arcsec[2] = {0, 0};    // per tangent axis, as used
-  double residual_arcsec[2] = {0, 0}; // RMS of the residuals, per axis
-  double given_arcsec = NAN;          // median sigma_arcsec of the file
+  bool estimated = true;               // false: sigma_arcsec column used
+  double sigma_arcsec[2] = {0, 0};     // per tangent axis, as used
+  double residual_arcsec[2] = {0, 0};  // RMS of the residuals, per axis
+  double given_arcsec = NAN;           // median sigma_arcsec of the file
   double chi2_per_dof = 0;
 };
 
@@ -115,7 +116,7 @@ struct Estimate {
   long n_samples = 0, n_dropped = 0, sign_flips = 0, normalised = 0;
   double median_dt_s = 0, span_s = 0;
   std::vector<std::pair<double, double>> gaps;  // (start, length) s
-  double spin_rate_rpm = 0;                      // file median
+  double spin_rate_rpm = 0;                     // file median
   // Tangent frame of the per-window series (about the file's median spin axis).
   Eigen::Vector3d ref = Eigen::Vector3d::UnitZ(), e1 = Eigen::Vector3d::UnitX(),
                   e2 = Eigen::Vector3d::UnitY();
@@ -123,10 +124,10 @@ struct Estimate {
   Noise noise;
   GyroSummary gyro;
   std::vector<Segment> segments;
-  std::vector<Event> events;             // between segments k and k + 1
+  std::vector<Event> events;              // between segments k and k + 1
   std::vector<Disturbance> disturbances;  // nutations without an MPA change
   std::vector<Nutation> nutations;
-  std::vector<std::string> notes;        // what the tool decided and why (printed)
+  std::vector<std::string> notes;  // what the tool decided and why (printed)
 
   // Series for the plots (one entry per window of about a spin period).
   struct WindowPoint {

@@ -22,7 +22,8 @@ double semi_major(const Eigen::Vector4d& ab) {
   M.col(0) = ab.head<2>();
   M.col(1) = ab.tail<2>();
   const Eigen::Matrix2d S = M * M.transpose();
-  return std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()(1)));
+  return std::sqrt(
+      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()(1)));
 }
 
 // Covariance scale: the file's sigma_arcsec is raised when the residuals say
@@ -32,8 +33,7 @@ double cov_scale(const Work& w) {
 }
 
 // Settled spin rate over the steady samples of the second half of [i0, i1).
-void spin_rate(const Work& w, const std::vector<char>& steady, size_t i0, size_t i1,
-               Segment* s) {
+void spin_rate(const Work& w, const std::vector<char>& steady, size_t i0, size_t i1, Segment* s) {
   std::vector<size_t> idx;
   for (size_t i = i0; i < i1; ++i)
     if (steady[i]) idx.push_back(i);

@@ -21,9 +21,9 @@ struct Work {
   Eigen::Vector2d sigma = Eigen::Vector2d::Constant(NAN);  // per axis, rad
   bool initial_nut = false;
   double initial_tau = 0, initial_lambda = 0, initial_kappa = 0;
-  std::vector<Onset> onsets;  // every disturbance, in time order
+  std::vector<Onset> onsets;       // every disturbance, in time order
   std::vector<double> merge_chi2;  // per onset: MPA-shift chi2 when it was merged (NaN: an event)
-  ModelSpec spec;             // terms: [initial nutation,] one per onset
+  ModelSpec spec;                  // terms: [initial nutation,] one per onset
   std::vector<NutationFit> nfit;
   LinearFit fit;
   NoiseModel nm;

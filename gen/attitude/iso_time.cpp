@@ -29,7 +29,9 @@ void civil_from_days(long z, long* y, unsigned* m, unsigned* d) {
   *y = static_cast<long>(yoe) + era * 400 + (*m <= 2);
 }
 
-bool is_leap(long y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
+bool is_leap(long y) {
+  return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+}
 
 unsigned days_in_month(long y, unsigned m) {
   static const unsigned k[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
@@ -58,8 +60,8 @@ bool expect(const std::string& s, size_t* i, char c) {
 bool looks_like_iso8601(const std::string& s) {
   size_t i = 0;
   long v = 0;
-  return digits(s, &i, 4, &v) && expect(s, &i, '-') && digits(s, &i, 2, &v) &&
-         expect(s, &i, '-') && digits(s, &i, 2, &v);
+  return digits(s, &i, 4, &v) && expect(s, &i, '-') && digits(s, &i, 2, &v) && expect(s, &i, '-') &&
+         digits(s, &i, 2, &v);
 }
 
 bool parse_iso8601(const std::string& s, double* seconds, std::string* why) {
@@ -69,12 +71,12 @@ bool parse_iso8601(const std::string& s, double* seconds, std::string* why) {
     *why = std::string("\"") + s + "\" is not an ISO 8601 UTC time (" + rule + ")";
     return false;
   };
-  if (!(digits(s, &i, 4, &y) && expect(s, &i, '-') && digits(s, &i, 2, &mo) &&
-        expect(s, &i, '-') && digits(s, &i, 2, &d)))
+  if (!(digits(s, &i, 4, &y) && expect(s, &i, '-') && digits(s, &i, 2, &mo) && expect(s, &i, '-') &&
+        digits(s, &i, 2, &d)))
     return bad("expected YYYY-MM-DD");
   if (!(expect(s, &i, 'T') || expect(s, &i, 't'))) return bad("expected 'T' between date and time");
-  if (!(digits(s, &i, 2, &h) && expect(s, &i, ':') && digits(s, &i, 2, &mi) &&
-        expect(s, &i, ':') && digits(s, &i, 2, &se)))
+  if (!(digits(s, &i, 2, &h) && expect(s, &i, ':') && digits(s, &i, 2, &mi) && expect(s, &i, ':') &&
+        digits(s, &i, 2, &se)))
     return bad("expected hh:mm:ss after 'T'");
   if (mo < 1 || mo > 12 || d < 1 || d > static_cast<long>(days_in_month(y, mo)))
     return bad("no such date");
@@ -84,7 +86,8 @@ bool parse_iso8601(const std::string& s, double* seconds, std::string* why) {
     ++i;
     double scale = 0.1;
     const size_t start = i;
-    for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i, scale *= 0.1) frac += (s[i] - '0') * scale;
+    for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i, scale *= 0.1)
+      frac += (s[i] - '0') * scale;
     if (i == start) return bad("empty fraction of a second");
   }
   long offset_s = 0;

@@ -169,7 +169,8 @@ LinearFit fit_linear(const Prepared& p, ModelSpec& s, const NoiseModel& nm, int 
   for (int round = 0;; ++round) {
     gauss_newton(p, s, nm, max_iterations, f);
     double moved = 0;
-    for (int m = 0; m < s.n_mu; ++m) moved = std::max(moved, f.theta.segment<2>(f.mu_index(m)).norm());
+    for (int m = 0; m < s.n_mu; ++m)
+      moved = std::max(moved, f.theta.segment<2>(f.mu_index(m)).norm());
     if (moved < 1e-7 || round == 3) break;
     for (int m = 0; m < s.n_mu; ++m) {
       const TangentFrame c(mu_frame(s, m).direction(f.theta.segment<2>(f.mu_index(m))));

@@ -17,13 +17,13 @@ namespace boomtab::att {
 // after a thruster pulse, the new body's mode after an event).
 struct NutationTerm {
   double onset = 0, tau = 1, lambda = 0, kappa = 0;
-  size_t i_start = 0;                   // first sample at or after the onset
+  size_t i_start = 0;                      // first sample at or after the onset
   size_t i_end = static_cast<size_t>(-1);  // first sample of the next block
   bool enabled = true;
   bool active(size_t i) const { return enabled && i >= i_start && i < i_end; }
 };
 
-struct Block {           // samples between two disturbances, one H
+struct Block {            // samples between two disturbances, one H
   size_t i0 = 0, i1 = 0;  // [i0, i1)
   int mu = 0;             // index of the MPA parameter it uses (segments share one)
   // Tangent frame of the spin-axis track, centred on the MPA estimate
@@ -31,7 +31,7 @@ struct Block {           // samples between two disturbances, one H
   // of a nutation cone about a point u away from the centre is off-centre
   // by about u theta^2 / 2 (7 arcsec for u = 3 deg, theta = 2 deg).
   TangentFrame frame;
-  Eigen::Vector3d H = Eigen::Vector3d::UnitZ();  // inertial, current linearisation point
+  Eigen::Vector3d H = Eigen::Vector3d::UnitZ();    // inertial, current linearisation point
   Eigen::Vector2d Hdot = Eigen::Vector2d::Zero();  // drift in H's tangent basis, rad/s
   double t_ref = 0;
 };
@@ -47,12 +47,12 @@ struct LinearFit {
   // [mu (2 each) | per block dH (2), drift (2) | per nutation a (2), b (2)];
   // dH and the drift are the errors left in H at the last linearisation.
   Eigen::VectorXd theta;
-  Eigen::MatrixXd cov;    // covariance of theta at the noise used (scaled when sigma given, below)
-  Eigen::MatrixXd N;      // normal matrix and right-hand side of the last pass
+  Eigen::MatrixXd cov;  // covariance of theta at the noise used (scaled when sigma given, below)
+  Eigen::MatrixXd N;    // normal matrix and right-hand side of the last pass
   Eigen::VectorXd rhs;
-  double yWy = 0;         // y^T W y of the last pass
+  double yWy = 0;                                 // y^T W y of the last pass
   Eigen::Vector2d rss = Eigen::Vector2d::Zero();  // per axis, unweighted, rad^2
-  double chi2 = 0;        // weighted
+  double chi2 = 0;                                // weighted
   long n = 0;
   int n_par = 0;
   int iterations = 0;

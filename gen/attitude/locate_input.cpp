@@ -24,8 +24,9 @@ LocateInput locate_input(const Estimate& e) {
     in.after.push_back(e.segments[k].mpa);
     in.event_time_s.push_back(e.events[k - 1].time_s);
     for (int a = 0; a < 2; ++a)
-      s2 = std::max(s2, 0.5 * (e.segments[0].sigma_random_deg[a] * e.segments[0].sigma_random_deg[a] +
-                               e.segments[k].sigma_random_deg[a] * e.segments[k].sigma_random_deg[a]));
+      s2 = std::max(s2,
+                    0.5 * (e.segments[0].sigma_random_deg[a] * e.segments[0].sigma_random_deg[a] +
+                           e.segments[k].sigma_random_deg[a] * e.segments[k].sigma_random_deg[a]));
   }
   in.sigma_deg = std::sqrt(s2);
   return in;

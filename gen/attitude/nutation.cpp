@@ -231,9 +231,8 @@ NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1
   double nl[3] = {n.lambda, std::log(n.tau), n.kappa};
   ceres::Problem problem;
   for (const Obs& o : obs)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<NutCost, 2, 10, 3>(new NutCost{o}), nullptr, lin.data(),
-        nl);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NutCost, 2, 10, 3>(new NutCost{o}),
+                             nullptr, lin.data(), nl);
   const double tau_lo = std::max(2 * p.median_dt, 1.0), tau_hi = 1e3 * std::max(span, 1.0);
   problem.SetParameterLowerBound(nl, 0, 1e-3 * lambda_max);
   problem.SetParameterUpperBound(nl, 0, 1.2 * lambda_max);
@@ -268,9 +267,9 @@ NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1
     // Equilibrated first: the columns differ in scale by many orders.
     const Eigen::VectorXd d = F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
     const Eigen::MatrixXd Fs = d.asDiagonal() * F * d.asDiagonal();
-    const Eigen::MatrixXd C =
-        d.asDiagonal() * Fs.ldlt().solve(Eigen::MatrixXd::Identity(F.rows(), F.cols())) *
-        d.asDiagonal();
+    const Eigen::MatrixXd C = d.asDiagonal() *
+                              Fs.ldlt().solve(Eigen::MatrixXd::Identity(F.rows(), F.cols())) *
+                              d.asDiagonal();
     const double s2 = 2 * cost / std::max(1.0, 2.0 * obs.size() - 13);
     out.sigma_lambda = std::sqrt(std::max(0.0, C(10, 10) * s2));
     out.sigma_tau = out.tau * std::sqrt(std::max(0.0, C(11, 11) * s2));

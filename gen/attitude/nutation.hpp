@@ -31,8 +31,7 @@ struct NutationFit {
 // [i0, i1) of block `b`; `offset` (optional, per sample of the file) is
 // subtracted from y first (other nutations of the current model).
 NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1,
-                         const NutationTerm& start, double lambda_max,
-                         const Eigen::Vector2d& sigma,
+                         const NutationTerm& start, double lambda_max, const Eigen::Vector2d& sigma,
                          const std::vector<Eigen::Vector2d>* offset, size_t max_samples);
 
 }  // namespace boomtab::att

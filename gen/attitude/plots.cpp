@@ -58,12 +58,11 @@ std::string num(double v) {
 std::string markers(const Estimate& e, const TimeAxis& ta) {
   std::string s = "unset arrow\n";
   for (const auto& v : e.events)
-    s += "set arrow from " + num(v.time_s / ta.scale) +
-         ", graph 0 to " + num(v.time_s / ta.scale) +
+    s += "set arrow from " + num(v.time_s / ta.scale) + ", graph 0 to " + num(v.time_s / ta.scale) +
          ", graph 1 nohead lw 2 lc rgb '#d62728' front\n";
   for (const auto& v : e.disturbances)
-    s += "set arrow from " + num(v.time_s / ta.scale) + ", graph 0 to " +
-         num(v.time_s / ta.scale) + ", graph 1 nohead lw 1.5 dt 2 lc rgb '#ff7f0e' front\n";
+    s += "set arrow from " + num(v.time_s / ta.scale) + ", graph 0 to " + num(v.time_s / ta.scale) +
+         ", graph 1 nohead lw 1.5 dt 2 lc rgb '#ff7f0e' front\n";
   return s;
 }
 
@@ -97,13 +96,16 @@ void spin_axis_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
          markers(e, ta) + "set xlabel '" + ta.label + "'\n";
   for (int c = 0; c < 2; ++c) {
     const std::string col = c == 0 ? "2" : "3", ax = c == 0 ? "x" : "y";
-    *gp += "set ylabel 'OCS tilt " + ax + " (deg)'\n"
-           "plot 'attitude_track.dat' u 1:" + col +
+    *gp += "set ylabel 'OCS tilt " + ax +
+           " (deg)'\n"
+           "plot 'attitude_track.dat' u 1:" +
+           col +
            " w d lc rgb '#aaaaaa' t 'samples', "
-           "'attitude_windows.dat' u 1:" + col +
+           "'attitude_windows.dat' u 1:" +
+           col +
            " w p pt 7 ps 0.35 lc rgb '#1f77b4' t 'window mean', "
-           "'attitude_segments.dat' u 1:" + col +
-           " w l lw 3 lc rgb '#2ca02c' t 'segment MPA'\n";
+           "'attitude_segments.dat' u 1:" +
+           col + " w l lw 3 lc rgb '#2ca02c' t 'segment MPA'\n";
   }
   *gp += "unset multiplot\n";
 }
@@ -119,8 +121,7 @@ void nutation_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
   *gp += markers(e, ta) +
          "set output 'attitude_nutation.png'\nset logscale y\nset format y '%g'\n"
          "set title 'nutation half-angle, RMS per window (fits: " +
-         (fits.empty() ? std::string("none") : fits) +
-         ")'\nset xlabel '" + ta.label +
+         (fits.empty() ? std::string("none") : fits) + ")'\nset xlabel '" + ta.label +
          "'\nset ylabel 'nutation half-angle (deg)'\n"
          "plot 'attitude_windows.dat' u 1:($4>0?$4:1/0) w p pt 7 ps 0.45 lc rgb '#1f77b4' "
          "t 'measured (noise removed)', "
@@ -145,11 +146,13 @@ std::string ellipse(const Eigen::Matrix2d& C) {
 
 void mpa_plot(const Estimate& e, const std::vector<Eigen::Vector3d>& truth, std::string* gp) {
   const size_t n = std::min<size_t>(e.segments.size(), 4);
-  *gp += "unset arrow\nset output 'attitude_mpa.png'\nset size ratio -1\n"
-         "set multiplot layout 1," + std::to_string(n) +
-         " title 'MPA estimates with 3-sigma ellipses (solid: random part; dashed: with the "
-         "alignment floor); offsets from each estimate'\n"
-         "set xlabel 'OCS tilt x offset (arcsec)'\nset ylabel 'OCS tilt y offset (arcsec)'\n";
+  *gp +=
+      "unset arrow\nset output 'attitude_mpa.png'\nset size ratio -1\n"
+      "set multiplot layout 1," +
+      std::to_string(n) +
+      " title 'MPA estimates with 3-sigma ellipses (solid: random part; dashed: with the "
+      "alignment floor); offsets from each estimate'\n"
+      "set xlabel 'OCS tilt x offset (arcsec)'\nset ylabel 'OCS tilt y offset (arcsec)'\n";
   for (size_t k = 0; k < n; ++k) {
     const Segment& s = e.segments[k];
     // Covariance in OCS tilt angles: J C J^T with J = d tilt / d mu.
@@ -158,16 +161,15 @@ void mpa_plot(const Estimate& e, const std::vector<Eigen::Vector3d>& truth, std:
     for (int c = 0; c < 2; ++c) {
       Eigen::Vector2d d = Eigen::Vector2d::Zero();
       d(c) = h;
-      J.col(c) = (tilt_of(seg_dir(s, s.mu + d)) - tilt_of(seg_dir(s, s.mu - d))) / (2 * h) / kDegPerRad;
+      J.col(c) =
+          (tilt_of(seg_dir(s, s.mu + d)) - tilt_of(seg_dir(s, s.mu - d))) / (2 * h) / kDegPerRad;
     }
     const double A = e.alignment_sigma_deg / kDegPerRad;
     const Eigen::Matrix2d Cr = J * s.cov * J.transpose();
     const std::string f = "attitude_mpa_" + std::to_string(k + 1) + ".dat";
     std::string data = ellipse(Cr) + ellipse(Cr + A * A * Eigen::Matrix2d::Identity());
     if (k < truth.size()) {
-      const Eigen::Vector2d d =
-          (tilt_of(truth[k]) - tilt_of(s.mpa)) / kDegPerRad *
-          kArcsecPerRad;
+      const Eigen::Vector2d d = (tilt_of(truth[k]) - tilt_of(s.mpa)) / kDegPerRad * kArcsecPerRad;
       data += num(d.x()) + " " + num(d.y()) + "\n";
     }
     io::write_file_atomic(f, data);
@@ -211,7 +213,8 @@ std::vector<std::string> write_attitude_plots(const Estimate& e, const std::stri
         "set datafile missing 'NaN'\nset key top right\n";
     spin_axis_plot(e, ta, &gp);
     nutation_plot(e, ta, &gp);
-    gp += "set terminal pngcairo size " + std::to_string(380 * std::min<size_t>(4, std::max<size_t>(1, e.segments.size())) + 120) +
+    gp += "set terminal pngcairo size " +
+          std::to_string(380 * std::min<size_t>(4, std::max<size_t>(1, e.segments.size())) + 120) +
           ",520 font 'sans,10' noenhanced\n";
     mpa_plot(e, truth, &gp);
     io::write_file_atomic("attitude_plots.gp", gp);

@@ -60,8 +60,9 @@ Prepared prepare(const AttData& d) {
     }
   }
   if (!(p.spin > 0))
-    throw InputError(d.source + ": the attitude does not turn between samples: no spin to "
-                                "find the axis of");
+    throw InputError(d.source +
+                     ": the attitude does not turn between samples: no spin to "
+                     "find the axis of");
   p.spin_period = 2 * kPi / p.spin;
   p.tf = TangentFrame(Eigen::Vector3d(median_of(ax), median_of(ay), median_of(az)));
   if (d.has_sigma) {

@@ -11,8 +11,12 @@ namespace boomtab::att {
 
 namespace {
 
-nlohmann::json v3(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-nlohmann::json fin(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json v3(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
+nlohmann::json fin(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
 
 nlohmann::json segment_json(const Estimate& e, const Segment& s) {
   nlohmann::json j;
@@ -61,8 +65,7 @@ std::string time_tag(const Estimate& e, double t) {
 double obs_sigma_deg(const Segment& s, double A) {
   const double a = A / kDegPerRad;
   const Eigen::Matrix2d C = s.cov + a * a * Eigen::Matrix2d::Identity();
-  return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues()(1)) *
-         kDegPerRad;
+  return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues()(1)) * kDegPerRad;
 }
 
 nlohmann::json estimate_json(const Estimate& e) {
@@ -76,11 +79,12 @@ nlohmann::json estimate_json(const Estimate& e) {
   nlohmann::json gaps = nlohmann::json::array();
   for (const auto& g : e.gaps)
     gaps.push_back({{"start", time_tag(e, g.first)}, {"start_s", g.first}, {"length_s", g.second}});
-  j["time"] = {{"iso_8601", e.iso_time},
-               {"epoch", e.iso_time ? nlohmann::json(format_iso8601(e.epoch)) : nlohmann::json(e.epoch)},
-               {"span_s", e.span_s},
-               {"median_step_s", e.median_dt_s},
-               {"gaps", gaps}};
+  j["time"] = {
+      {"iso_8601", e.iso_time},
+      {"epoch", e.iso_time ? nlohmann::json(format_iso8601(e.epoch)) : nlohmann::json(e.epoch)},
+      {"span_s", e.span_s},
+      {"median_step_s", e.median_dt_s},
+      {"gaps", gaps}};
   j["spin_rate_rpm"] = e.spin_rate_rpm;
   j["tangent_frame"] = {{"ref", v3(e.ref)}, {"e1", v3(e.e1)}, {"e2", v3(e.e2)}};
   j["noise"] = {{"estimated", e.noise.estimated},
@@ -93,15 +97,16 @@ nlohmann::json estimate_json(const Estimate& e) {
   for (const auto& s : e.segments) j["segments"].push_back(segment_json(e, s));
   j["events"] = nlohmann::json::array();
   for (const auto& v : e.events)
-    j["events"].push_back({{"time", time_tag(e, v.time_s)},
-                           {"time_s", v.time_s},
-                           {"time_sigma_s", v.time_sigma_s},
-                           {"time_interval_s", {v.time_lo_s, v.time_hi_s}},
-                           {"mpa_shift_deg", v.shift_deg},
-                           {"mpa_shift_sigma_deg", v.shift_sigma_deg},
-                           {"chi2", v.chi2},
-                           {"found_by", v.from_scan ? "step scan" : "nutation onset"},
-                           {"nutation", v.nutation < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.nutation)}});
+    j["events"].push_back(
+        {{"time", time_tag(e, v.time_s)},
+         {"time_s", v.time_s},
+         {"time_sigma_s", v.time_sigma_s},
+         {"time_interval_s", {v.time_lo_s, v.time_hi_s}},
+         {"mpa_shift_deg", v.shift_deg},
+         {"mpa_shift_sigma_deg", v.shift_sigma_deg},
+         {"chi2", v.chi2},
+         {"found_by", v.from_scan ? "step scan" : "nutation onset"},
+         {"nutation", v.nutation < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.nutation)}});
   j["disturbances"] = nlohmann::json::array();
   for (const auto& v : e.disturbances)
     j["disturbances"].push_back(
@@ -169,9 +174,9 @@ std::string estimate_text(const Estimate& e) {
     o += b;
   }
   if (e.gyro.present) {
-    std::snprintf(b, sizeof b, "gyro: %ld samples, bias (%.3g, %.3g, %.3g) rad/s, noise %.3g rad/s\n",
-                  e.gyro.samples, e.gyro.bias.x(), e.gyro.bias.y(), e.gyro.bias.z(),
-                  e.gyro.noise_rad_s);
+    std::snprintf(
+        b, sizeof b, "gyro: %ld samples, bias (%.3g, %.3g, %.3g) rad/s, noise %.3g rad/s\n",
+        e.gyro.samples, e.gyro.bias.x(), e.gyro.bias.y(), e.gyro.bias.z(), e.gyro.noise_rad_s);
     o += b;
   }
   for (const auto& n : e.notes) o += "note: " + n + "\n";
@@ -198,7 +203,8 @@ std::string obs_rows_text(const Estimate& e, size_t n_booms, const ObsRowsOption
     r.state.fuel = fuel;
     for (const auto& b : st->booms) r.state.f.push_back(b.fraction);
     for (size_t i = 0; i < st->booms.size(); ++i)
-      if (st->booms[i].mode == BoomMode::Undeployed) r.state.undeployed.push_back(static_cast<int>(i));
+      if (st->booms[i].mode == BoomMode::Undeployed)
+        r.state.undeployed.push_back(static_cast<int>(i));
     r.mpa = s.mpa;
     r.sigma_deg = obs_sigma_deg(s, e.alignment_sigma_deg);
     r.has_spin = s.spin_rate_rpm > 0;

@@ -57,7 +57,7 @@ NutationFit guess_nutation(const Prepared& p, const std::vector<Window>& ws,
 }  // namespace
 
 std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_threshold,
-                                   bool* initial_nutation) {
+                                    bool* initial_nutation) {
   // An onset is a nutating window well above the three usable windows
   // before it, so the tail of a decaying nutation, which hovers about the
   // threshold, does not start new ones.
@@ -131,8 +131,8 @@ bool place_onset(const Prepared& p, const std::vector<Window>& ws, const Eigen::
   NutationTerm n = start;
   n.tau = o->tau;
   n.lambda = o->lambda;
-  const ChangePoint cp =
-      locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, o->has_nut ? &n : nullptr, sigma);
+  const ChangePoint cp = locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m,
+                                      o->has_nut ? &n : nullptr, sigma);
   if (!cp.ok) return false;
   o->k = cp.k;
   o->t = cp.t;
@@ -144,10 +144,9 @@ bool place_onset(const Prepared& p, const std::vector<Window>& ws, const Eigen::
 
 std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
                               const std::vector<Eigen::Vector2d>& resid,
-                              const std::vector<Eigen::Vector2d>& nut,
-                              const Eigen::Vector2d& sigma, size_t i0, size_t i1,
-                              const std::vector<size_t>& avoid, double threshold,
-                              size_t max_samples) {
+                              const std::vector<Eigen::Vector2d>& nut, const Eigen::Vector2d& sigma,
+                              size_t i0, size_t i1, const std::vector<size_t>& avoid,
+                              double threshold, size_t max_samples) {
   // Windowed residual sums, away from existing onsets.
   struct W {
     size_t w;
@@ -208,12 +207,13 @@ std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
       size_t wk = o.w_first;
       while (wk < ws.size() && ws[wk].i1 <= cp.k) ++wk;
       NutationTerm n;
-      const NutationFit nf = guess_nutation(p, ws, sigma, cp.k, i1, std::min(wk, ws.size() - 1),
-                                            max_samples, &n);
+      const NutationFit nf =
+          guess_nutation(p, ws, sigma, cp.k, i1, std::min(wk, ws.size() - 1), max_samples, &n);
       if (nf.ok && nf.chi2_gain > 40) {
         n.tau = nf.tau;
         n.lambda = nf.lambda;
-        const ChangePoint c2 = locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, &n, sigma);
+        const ChangePoint c2 =
+            locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, &n, sigma);
         if (c2.ok) {
           cp = c2;
           o.has_nut = true;

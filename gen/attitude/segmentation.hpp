@@ -23,7 +23,7 @@ struct Onset {
 // Onsets from nutating windows, in time order, not yet placed; also whether
 // the file starts nutating.
 std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_threshold,
-                                   bool* initial_nutation);
+                                    bool* initial_nutation);
 
 // Onsets the current model does not explain: windows whose residual scatter
 // rises well above the three before them, away from the samples in `avoid`.
@@ -43,9 +43,8 @@ bool place_onset(const Prepared& p, const std::vector<Window>& ws, const Eigen::
 // nutation `nut` is above three times the noise; each onset returned is placed.
 std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
                               const std::vector<Eigen::Vector2d>& resid,
-                              const std::vector<Eigen::Vector2d>& nut,
-                              const Eigen::Vector2d& sigma, size_t i0, size_t i1,
-                              const std::vector<size_t>& avoid, double threshold,
-                              size_t max_samples);
+                              const std::vector<Eigen::Vector2d>& nut, const Eigen::Vector2d& sigma,
+                              size_t i0, size_t i1, const std::vector<size_t>& avoid,
+                              double threshold, size_t max_samples);
 
 }  // namespace boomtab::att

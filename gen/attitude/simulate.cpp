@@ -90,7 +90,8 @@ std::vector<double> sample_times(const SimOptions& o, std::mt19937_64& rng) {
     if (o.jitter_s > 0) tk += std::clamp(o.jitter_s * jit(rng), -0.4 * dt, 0.4 * dt);
     if (tk < 0 || tk > o.duration_s) continue;
     bool in_gap = false;
-    for (const auto& g : o.gaps) in_gap = in_gap || (tk >= g.start_s && tk < g.start_s + g.length_s);
+    for (const auto& g : o.gaps)
+      in_gap = in_gap || (tk >= g.start_s && tk < g.start_s + g.length_s);
     if (!in_gap) t.push_back(tk);
   }
   return t;
@@ -126,8 +127,9 @@ SimResult simulate(const Spacecraft& sc, const SimOptions& o) {
   const PhaseTruth& p0 = tr.phases.front();
   const PhaseTruth& pd = tr.phases.back();
   const double C0 = p0.moments(0), Cd = pd.moments(0);
-  const double h_after =
-      !o.has_event ? C0 * W1 : conserve ? C0 * W1 : (pd.inertia * p0.mpa).norm() * W1;
+  const double h_after = !o.has_event ? C0 * W1
+                         : conserve   ? C0 * W1
+                                      : (pd.inertia * p0.mpa).norm() * W1;
   tr.damper = design_damper(pd.inertia, h_after / Cd, o.tau_s);
 
   std::vector<Phase> ph;
@@ -140,8 +142,7 @@ SimResult simulate(const Spacecraft& sc, const SimOptions& o) {
   const Eigen::Vector3d H_dir = random_unit(rng);
   x.q = Quaterniond::FromTwoVectors(p0.mpa, H_dir) *
         Quaterniond(Eigen::AngleAxisd(2 * kPi * uni(rng), p0.mpa));
-  if (o.initial_nutation_deg > 0)
-    kick(ph[0], x, p0.mpa, o.initial_nutation_deg, 360 * uni(rng));
+  if (o.initial_nutation_deg > 0) kick(ph[0], x, p0.mpa, o.initial_nutation_deg, 360 * uni(rng));
 
   tr.misalignment = quat_from_rotvec(Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)) *
                                      (o.misalign_arcsec / kArcsecPerRad));
@@ -187,7 +188,8 @@ SimResult simulate(const Spacecraft& sc, const SimOptions& o) {
     s.x = x;
     s.x.q.normalize();
     const Eigen::Vector3d dth(gauss(rng), gauss(rng), gauss(rng));
-    Quaterniond qm = s.x.q * tr.misalignment * quat_from_rotvec(dth * (o.sigma_arcsec / kArcsecPerRad));
+    Quaterniond qm =
+        s.x.q * tr.misalignment * quat_from_rotvec(dth * (o.sigma_arcsec / kArcsecPerRad));
     if (qm.w() < 0) qm.coeffs() *= -1;
     if (o.sign_flip_prob > 0 && uni(rng) < o.sign_flip_prob) qm.coeffs() *= -1;
     s.measured.t = ts;
@@ -241,20 +243,21 @@ nlohmann::json sim_truth_json(const Spacecraft& sc, const SimResult& r, const Si
   j["epoch"] = o.iso_time ? nlohmann::json(o.epoch) : nlohmann::json(0.0);
   j["sigma_arcsec"] = o.sigma_arcsec;
   j["tau_chosen_s"] = o.tau_s;
-  j["damper"] = {{"axis", v3(tr.damper.axis)},
-                 {"inertia_kgm2", tr.damper.inertia},
-                 {"c_nms", tr.damper.c}};
+  j["damper"] = {
+      {"axis", v3(tr.damper.axis)}, {"inertia_kgm2", tr.damper.inertia}, {"c_nms", tr.damper.c}};
   j["event_time_s"] = o.has_event ? nlohmann::json(o.event_time_s) : nlohmann::json(nullptr);
-  j["kick"] = o.has_kick ? nlohmann::json({{"time_s", o.kick_time_s},
-                                           {"deg", o.kick_deg},
-                                           {"dir_deg", o.kick_dir_deg}})
-                         : nlohmann::json(nullptr);
+  j["kick"] =
+      o.has_kick
+          ? nlohmann::json(
+                {{"time_s", o.kick_time_s}, {"deg", o.kick_deg}, {"dir_deg", o.kick_dir_deg}})
+          : nlohmann::json(nullptr);
   j["initial_nutation_deg"] = o.initial_nutation_deg;
   const Eigen::AngleAxisd aa(tr.misalignment);
   j["misalignment_rotvec_arcsec"] = v3(aa.axis() * aa.angle() * kArcsecPerRad);
-  j["gyro"] = o.gyro ? nlohmann::json({{"noise_rad_s", o.gyro_noise_rad_s},
-                                       {"bias_rad_s", v3(tr.gyro_bias)}})
-                     : nlohmann::json(nullptr);
+  j["gyro"] =
+      o.gyro
+          ? nlohmann::json({{"noise_rad_s", o.gyro_noise_rad_s}, {"bias_rad_s", v3(tr.gyro_bias)}})
+          : nlohmann::json(nullptr);
   nlohmann::json gaps = nlohmann::json::array();
   for (const auto& g : o.gaps) gaps.push_back({g.start_s, g.length_s});
   j["gaps"] = gaps;

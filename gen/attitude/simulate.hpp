@@ -45,13 +45,13 @@ struct SimOptions {
   bool gyro = false;
   double gyro_noise_rad_s = 1e-5, gyro_bias_rad_s = 5e-6;  // bias: magnitude, random direction
   std::vector<Gap> gaps;
-  double sign_flip_prob = 0;   // random sign flips on top of the q_w >= 0 convention
-  bool sigma_column = false;   // write sigma_arcsec
-  bool fuel_column = false;    // write fuel_fraction
-  bool iso_time = false;       // ISO 8601 time tags from `epoch`
-  double epoch = 1772366400;   // 2026-03-01T12:00:00Z
+  double sign_flip_prob = 0;  // random sign flips on top of the q_w >= 0 convention
+  bool sigma_column = false;  // write sigma_arcsec
+  bool fuel_column = false;   // write fuel_fraction
+  bool iso_time = false;      // ISO 8601 time tags from `epoch`
+  double epoch = 1772366400;  // 2026-03-01T12:00:00Z
   unsigned long long seed = 1;
-  double tol = 1e-13;          // integrator error bound per step
+  double tol = 1e-13;  // integrator error bound per step
 };
 
 // One configuration with its linear modes (damper.hpp) and settled motion.
@@ -59,11 +59,11 @@ struct PhaseTruth {
   double start_s = 0;
   State state;
   Eigen::Matrix3d inertia;
-  Eigen::Vector3d moments, mpa;   // model MPA (OCS, m_z > 0)
-  Eigen::Vector3d mpa_measured;   // as the misaligned tracker sees it
-  Eigen::Vector3d h_inertial;     // angular momentum in this phase (inertial)
-  double spin_settled_rpm = 0;    // |h| / C
-  Modes modes;                    // tau, nutation frequency at the settled spin
+  Eigen::Vector3d moments, mpa;  // model MPA (OCS, m_z > 0)
+  Eigen::Vector3d mpa_measured;  // as the misaligned tracker sees it
+  Eigen::Vector3d h_inertial;    // angular momentum in this phase (inertial)
+  double spin_settled_rpm = 0;   // |h| / C
+  Modes modes;                   // tau, nutation frequency at the settled spin
 };
 
 struct SimTruth {

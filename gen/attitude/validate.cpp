@@ -48,14 +48,13 @@ void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
       << "," << t.sim.spin_rpm << "," << t.sim.kick_deg << "," << t.sim.gaps.size() << "," << r.ok
       << "," << r.events << "," << r.time_error_s << "," << r.spin_period_s << "," << zt << ","
       << zr << "," << cr << "," << r.located << "," << r.boom_right << "," << r.covered << ","
-      << r.beyond_tip << "," << r.x_ml << "," << r.samples << "," << r.seconds << ",\""
-      << r.error << "\"\n";
+      << r.beyond_tip << "," << r.x_ml << "," << r.samples << "," << r.seconds << ",\"" << r.error
+      << "\"\n";
   }
 }
 
 struct Summary {
-  Tally z3_total, z3_random, crb_ok, time_ok, quiet_false, kick_false, boom_named, covered,
-      ran;
+  Tally z3_total, z3_random, crb_ok, time_ok, quiet_false, kick_false, boom_named, covered, ran;
   std::vector<double> crb;
   std::map<std::string, Tally> r_found, r_time, r_boom, r_cover;
   std::vector<std::string> errors;
@@ -71,7 +70,8 @@ Summary summarise(const std::vector<TrialSpec>& specs, const std::vector<TrialRe
     s.ran.add(r.ok);
     s.samples += r.samples;
     s.trial_seconds += r.seconds;
-    if (!r.ok) s.errors.push_back(std::string(kind_name(t.kind)) + " " + std::to_string(i) + ": " + r.error);
+    if (!r.ok)
+      s.errors.push_back(std::string(kind_name(t.kind)) + " " + std::to_string(i) + ": " + r.error);
     // A failed trial fails every goal it enters.
     const int nseg = t.kind == TrialKind::Break ? 2 : 1;
     for (int k = 0; k < nseg; ++k)
@@ -109,8 +109,8 @@ double quantile(std::vector<double> v, double q) {
 
 bool report(const ValidateOptions& o, const std::vector<Spacecraft>& sc, const Summary& s,
             double wall) {
-  std::printf("\n%-26s %5s %8s %8s %8s %8s\n", "spacecraft, region", "n", "found%", "time%", "boom%",
-              "cover%");
+  std::printf("\n%-26s %5s %8s %8s %8s %8s\n", "spacecraft, region", "n", "found%", "time%",
+              "boom%", "cover%");
   for (const auto& [reg, t] : s.r_found)
     std::printf("%-26s %5ld %8.2f %8.2f %8.2f %8.2f\n", reg.c_str(), t.n, t.pct(),
                 s.r_time.at(reg).pct(), s.r_boom.at(reg).pct(), s.r_cover.at(reg).pct());
@@ -128,7 +128,8 @@ bool report(const ValidateOptions& o, const std::vector<Spacecraft>& sc, const S
   std::printf("%-62s median %.3f, 99th pct %.3f, max %.3f\n", "sigma_random / Cramer-Rao bound",
               quantile(s.crb, 0.5), quantile(s.crb, 0.99), quantile(s.crb, 1.0));
   all &= line("  sigma within 1.2 x Cramer-Rao", s.crb_ok, "100", s.crb_ok.k == s.crb_ok.n);
-  all &= line("event time within one spin period (breaks)", s.time_ok, ">= 99", s.time_ok.pct() >= 99);
+  all &=
+      line("event time within one spin period (breaks)", s.time_ok, ">= 99", s.time_ok.pct() >= 99);
   all &= line("false events, files without an event", s.quiet_false, "<= 0.5",
               s.quiet_false.pct() <= 0.5);
   all &= line("false events, files with a pulse, no inertia change", s.kick_false, "<= 1",
@@ -139,10 +140,10 @@ bool report(const ValidateOptions& o, const std::vector<Spacecraft>& sc, const S
               std::abs(s.covered.pct() - 99.73) <= 0.5);
   all &= line("trials that ran to the end", s.ran, "100", s.ran.k == s.ran.n);
   for (size_t i = 0; i < s.errors.size() && i < 10; ++i) std::printf("  %s\n", s.errors[i].c_str());
-  std::printf("\n%ld samples in %.1f s of trials (%.3g samples/s per thread); wall %.1f s on %d "
-              "threads\n",
-              s.samples, s.trial_seconds, s.samples / std::max(s.trial_seconds, 1e-9), wall,
-              o.threads);
+  std::printf(
+      "\n%ld samples in %.1f s of trials (%.3g samples/s per thread); wall %.1f s on %d "
+      "threads\n",
+      s.samples, s.trial_seconds, s.samples / std::max(s.trial_seconds, 1e-9), wall, o.threads);
   return all;
 }
 
@@ -163,7 +164,8 @@ bool short_checks(const std::vector<TrialSpec>& specs, const std::vector<TrialRe
     }
     for (const auto& s : r.seg)
       for (int a = 0; a < 2; ++a) {
-        if (!(std::abs(s.z_total[a]) < 4.5)) bad("MPA error " + std::to_string(s.z_total[a]) + " sigma");
+        if (!(std::abs(s.z_total[a]) < 4.5))
+          bad("MPA error " + std::to_string(s.z_total[a]) + " sigma");
         if (std::isfinite(s.crb_ratio[a]) && !(s.crb_ratio[a] < 1.3))
           bad("sigma / Cramer-Rao " + std::to_string(s.crb_ratio[a]));
       }
@@ -172,11 +174,13 @@ bool short_checks(const std::vector<TrialSpec>& specs, const std::vector<TrialRe
       continue;
     }
     if (r.events != 1) bad(std::to_string(r.events) + " events, 1 expected");
-    if (!(r.time_error_s <= r.spin_period_s)) bad("event time off by " + std::to_string(r.time_error_s) + " s");
+    if (!(r.time_error_s <= r.spin_period_s))
+      bad("event time off by " + std::to_string(r.time_error_s) + " s");
     if (!r.beyond_tip && !r.boom_right) bad("boom not named");
     if (!r.covered) bad("truth outside the 99.73 % set");
   }
-  std::printf("validate-attitude --short: %zu trials, %s\n", specs.size(), ok ? "all checks passed" : "FAILED");
+  std::printf("validate-attitude --short: %zu trials, %s\n", specs.size(),
+              ok ? "all checks passed" : "FAILED");
   return ok;
 }
 
@@ -184,18 +188,21 @@ bool short_checks(const std::vector<TrialSpec>& specs, const std::vector<TrialRe
 bool dump(const ValidateOptions& o, const std::vector<Spacecraft>& sc) {
   const size_t colon = o.dump_trial.find(':');
   const std::string kind = o.dump_trial.substr(0, colon);
-  const TrialKind k = kind == "break" ? TrialKind::Break
+  const TrialKind k = kind == "break"   ? TrialKind::Break
                       : kind == "quiet" ? TrialKind::Quiet
                       : kind == "kick"  ? TrialKind::Kick
-                                        : throw InputError("--dump-trial: KIND:INDEX with KIND "
-                                                           "break, quiet or kick");
+                                        : throw InputError(
+                                              "--dump-trial: KIND:INDEX with KIND "
+                                               "break, quiet or kick");
   const int index = std::stoi(o.dump_trial.substr(colon + 1));
   const TrialSpec t = draw_trial(o, sc, k, index);
   const SimResult r = simulate(sc[t.sc], t.sim);
   const std::string stem = o.dump_dir + "/" + kind + "-" + std::to_string(index);
   io::write_file_atomic(stem + ".csv", sim_att_text(r, t.sim));
   nlohmann::json j = sim_truth_json(sc[t.sc], r, t.sim);
-  j["validation"] = {{"boom", t.boom + 1}, {"x_m", t.x}, {"fuel_nominal", t.fuel_nominal},
+  j["validation"] = {{"boom", t.boom + 1},
+                     {"x_m", t.x},
+                     {"fuel_nominal", t.fuel_nominal},
                      {"fuel_sigma", t.fuel_sigma}};
   io::write_file_atomic(stem + ".json", j.dump(2) + "\n");
   std::printf("validate-attitude: wrote %s.csv and %s.json\n", stem.c_str(), stem.c_str());
@@ -216,15 +223,16 @@ bool validate_attitude(const ValidateOptions& o) {
   for (int i = 0; i < oo.quiet; ++i) specs.push_back(draw_trial(oo, sc, TrialKind::Quiet, i));
   for (int i = 0; i < oo.kicks; ++i) specs.push_back(draw_trial(oo, sc, TrialKind::Kick, i));
   if (o.short_run)
-    for (auto& t : specs) t.fuel_nominal = 0.3, t.sim.fuel = 0.3, t.fuel_sigma = 0,
-                          t.sim.before = intact_state(sc[t.sc], 0.3),
-                          t.sim.after.fuel = 0.3;
+    for (auto& t : specs)
+      t.fuel_nominal = 0.3, t.sim.fuel = 0.3, t.fuel_sigma = 0,
+      t.sim.before = intact_state(sc[t.sc], 0.3), t.sim.after.fuel = 0.3;
   int other = 0;
   for (const auto& t : specs) other += t.sc;
-  std::printf("validate-attitude: %d break files, %d without an event, %d with a thruster pulse; "
-              "%d on %s, the rest on %s; seed %llu\n",
-              oo.breaks, oo.quiet, oo.kicks, other, sc[1].name.c_str(), sc[0].name.c_str(),
-              static_cast<unsigned long long>(o.seed));
+  std::printf(
+      "validate-attitude: %d break files, %d without an event, %d with a thruster pulse; "
+      "%d on %s, the rest on %s; seed %llu\n",
+      oo.breaks, oo.quiet, oo.kicks, other, sc[1].name.c_str(), sc[0].name.c_str(),
+      static_cast<unsigned long long>(o.seed));
   TableCache tables(sc);
   std::vector<TrialResult> res(specs.size());
   const auto t0 = std::chrono::steady_clock::now();

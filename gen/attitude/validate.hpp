@@ -25,8 +25,8 @@ struct ValidateOptions {
   std::string other_spacecraft = "tests/data/spacecraft/cluster-like.json";
   unsigned long long seed = 20260301;
   int threads = 2;
-  bool short_run = false;   // a few short files: the check `make test` runs
-  std::string trials_csv;   // one line per trial (optional)
+  bool short_run = false;  // a few short files: the check `make test` runs
+  std::string trials_csv;  // one line per trial (optional)
   // Write one trial's telemetry and truth into `dump_dir` instead of running
   // (reproducing a trial by hand): "break:35", "quiet:2", "kick:7".
   std::string dump_trial, dump_dir = ".";

@@ -77,7 +77,7 @@ TrialSpec draw_trial(const ValidateOptions& o, const std::vector<Spacecraft>& sc
     const double a = bp.part_start(t.part), b = bp.part_start(t.part + 1);
     t.x = a + (b - a) * (1e-6 + (1 - 2e-6) * u(rng));
     t.mode = (index / nb) / static_cast<int>(bp.parts.size()) % 4 == 3 ? BoomMode::Undeployed
-                                                                     : BoomMode::Severed;
+                                                                       : BoomMode::Severed;
     m.has_event = true;
     m.event_time_s = before;
     m.after.booms[t.boom] = {t.x / bp.length(), t.mode};
@@ -180,7 +180,8 @@ void check_locate(const TrialSpec& t, const Estimate& e, TableCache& tables, Tri
   if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) return;
   r->located = true;
   double pb[BT_MAX_BOOMS] = {0};
-  for (uint32_t c = 0; c < lr.n_candidates; ++c) pb[lr.candidate[c].boom] += lr.candidate[c].probability;
+  for (uint32_t c = 0; c < lr.n_candidates; ++c)
+    pb[lr.candidate[c].boom] += lr.candidate[c].probability;
   int best = 0;
   for (int k = 1; k < BT_MAX_BOOMS; ++k)
     if (pb[k] > pb[best]) best = k;

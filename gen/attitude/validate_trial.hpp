@@ -24,8 +24,8 @@ struct TrialSpec {
 };
 
 struct SegmentCheck {
-  double z_total[2] = {NAN, NAN};   // error / reported sigma, per axis
-  double z_random[2] = {NAN, NAN};  // error against the misaligned truth / random sigma
+  double z_total[2] = {NAN, NAN};    // error / reported sigma, per axis
+  double z_random[2] = {NAN, NAN};   // error against the misaligned truth / random sigma
   double crb_ratio[2] = {NAN, NAN};  // random sigma / (true noise / sqrt(samples used))
 };
 

@@ -18,7 +18,7 @@ struct Window {
   Eigen::Vector3d m = Eigen::Vector3d::UnitZ(), H = Eigen::Vector3d::UnitZ();
   Eigen::Vector2d mu = Eigen::Vector2d::Zero();  // gnomonic coordinates of m
   Eigen::Vector2d ss = Eigen::Vector2d::Zero();  // sum of squared residuals per axis
-  double z = 0;        // excess scatter over the noise, standard units (set by score_windows)
+  double z = 0;  // excess scatter over the noise, standard units (set by score_windows)
   bool nutating = false;
   int n() const { return static_cast<int>(i1 - i0); }
 };

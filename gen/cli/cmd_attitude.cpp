@@ -59,7 +59,8 @@ void run(const Args& a) {
   else
     std::printf("%s", att::estimate_text(e).c_str());
   if (!a.obs_out.empty()) {
-    const Spacecraft sc = a.spacecraft.empty() ? default_spacecraft() : load_spacecraft(a.spacecraft);
+    const Spacecraft sc =
+        a.spacecraft.empty() ? default_spacecraft() : load_spacecraft(a.spacecraft);
     att::ObsRowsOptions o;
     o.fuel = a.fuel;
     o.id_prefix = "att";
@@ -68,7 +69,8 @@ void run(const Args& a) {
       o.after.push_back(state_from(sc, a.fuel, b, a.undeployed_after, "--booms-after"));
     std::vector<std::string> skipped;
     const std::string text = att::obs_rows_text(e, sc.booms.size(), o, &skipped);
-    for (const auto& s : skipped) std::fprintf(stderr, "attitude: --obs-out: no row for %s\n", s.c_str());
+    for (const auto& s : skipped)
+      std::fprintf(stderr, "attitude: --obs-out: no row for %s\n", s.c_str());
     if (skipped.size() == e.segments.size())
       throw InputError("attitude: --obs-out: no segment has a known state and fuel");
     io::write_file_atomic(a.obs_out, text);
@@ -98,7 +100,8 @@ void add_attitude(CLI::App& app) {
     sub->add_flag("--json", a->json, "print JSON (boomtab.attitude/1)");
     sub->add_option("--obs-out", a->obs_out, "write boomtab.obs/1 rows, one per segment");
     sub->add_option("--booms", a->booms, "boom fractions of the first segment (default: all 1)");
-    sub->add_option("--undeployed", a->undeployed, "booms of the first segment that are undeployed");
+    sub->add_option("--undeployed", a->undeployed,
+                    "booms of the first segment that are undeployed");
     sub->add_option("--booms-after", a->booms_after,
                     "boom fractions after each event, in order (e.g. from boomtab locate); "
                     "repeatable")

@@ -43,8 +43,9 @@ void run(Args& a) {
   const bool shortened = !a.state.booms.empty() || !a.state.undeployed.empty();
   o.has_event = !std::isnan(a.event);
   if (shortened && !o.has_event)
-    throw InputError("simulate-attitude: --booms/--undeployed describe the state after --event; "
-                     "give --event TIME");
+    throw InputError(
+        "simulate-attitude: --booms/--undeployed describe the state after --event; "
+        "give --event TIME");
   if (o.has_event) {
     if (!shortened) throw InputError("simulate-attitude: --event needs --booms (the state after)");
     o.event_time_s = a.event;
