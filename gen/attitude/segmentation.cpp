@@ -59,26 +59,32 @@ NutationFit guess_nutation(const Prepared& p, const std::vector<Window>& ws,
 std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_threshold,
                                     bool* initial_nutation) {
   // An onset is a nutating window well above the three usable windows
-  // before it, so the tail of a decaying nutation, which hovers about the
-  // threshold, does not start new ones.
+  // before the previous one, so the tail of a decaying nutation, which
+  // hovers about the threshold, does not start new ones.  The previous
+  // window is left out of the baseline: an onset inside it raises its
+  // scatter part-way, which would hide a rise on top of a nutation already
+  // present (an event during the decay of an earlier one).
   std::vector<Onset> out;
-  std::vector<double> recent;
+  std::vector<double> recent;  // usable windows, oldest first, at most four
   *initial_nutation = false;
+  bool fired = false;  // the previous usable window started an onset
   for (size_t k = 0; k < ws.size(); ++k) {
     const Window& w = ws[k];
     if (!w.usable) continue;
-    if (recent.empty()) {
-      *initial_nutation = w.nutating;
-    } else {
-      const double base = *std::max_element(recent.begin(), recent.end());
-      if (w.nutating && w.z > 4 * std::max(base, 1.0) + z_threshold) {
-        Onset o;
-        o.w_first = k;
-        out.push_back(o);
-      }
+    if (recent.empty()) *initial_nutation = w.nutating;
+    bool fire = false;
+    if (recent.size() >= 2 && !fired) {
+      const double base = *std::max_element(recent.begin(), recent.end() - 1);
+      fire = w.nutating && w.z > 4 * std::max(base, 1.0) + z_threshold;
     }
+    if (fire) {
+      Onset o;
+      o.w_first = k;
+      out.push_back(o);
+    }
+    fired = fire;
     recent.push_back(w.z);
-    if (recent.size() > 3) recent.erase(recent.begin());
+    if (recent.size() > 4) recent.erase(recent.begin());
   }
   return out;
 }
@@ -195,10 +201,14 @@ std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
     o.from_scan = true;
     o.has_nut = false;
     o.w_first = L[split + 1].w;
-    const size_t wa = L[std::max(a, split >= 3 ? split - 3 : a)].w;
-    const size_t wb = L[std::min(b - 1, split + 4)].w;
+    // The split of the window means is only roughly where the step is (a
+    // weak step with its small nutation): the change point is searched
+    // two windows either side of it, with steady stretches beyond.
+    const size_t wa = L[std::max(a, split >= 5 ? split - 5 : a)].w;
+    const size_t wb = L[std::min(b - 1, split + 6)].w;
     const size_t i_a = ws[wa].i0, i_b = ws[wb].i1;
-    const size_t k_lo = ws[L[split].w].i0, k_hi = ws[L[split + 1].w].i1 - 1;
+    const size_t k_lo = ws[L[std::max(a, split >= 2 ? split - 2 : a)].w].i0;
+    const size_t k_hi = ws[L[std::min(b - 1, split + 3)].w].i1 - 1;
     const SteadyFit f1 = steady_fit(p, i_a, k_lo), f2 = steady_fit(p, k_hi, i_b);
     ChangePoint cp = locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, nullptr, sigma);
     if (cp.ok) {
