@@ -31,10 +31,10 @@ for k in 0 1; do
   z=$(jq -r --slurpfile t "$tmp/brk.json" --argjson k $k '
         .segments[$k] as $s | $t[0].phases[$k].mpa as $m | $s.frame["e1"] as $a | $s.frame["e2"] as $b
         | ($m[0]*$s.mpa[0] + $m[1]*$s.mpa[1] + $m[2]*$s.mpa[2]) as $z
-        | [ ($m[0]*$a[0] + $m[1]*$a[1] + $m[2]*$a[2]) / $z / ($s.sigma_deg[0] * 0.017453292519943295),
-            ($m[0]*$b[0] + $m[1]*$b[1] + $m[2]*$b[2]) / $z / ($s.sigma_deg[1] * 0.017453292519943295) ]
+        | [ ($m[0]*$a[0] + $m[1]*$a[1] + $m[2]*$a[2]) / $z / ($s.sigma_random_deg[0] * 0.017453292519943295),
+            ($m[0]*$b[0] + $m[1]*$b[1] + $m[2]*$b[2]) / $z / ($s.sigma_random_deg[1] * 0.017453292519943295) ]
         | map(fabs) | max' "$tmp/est.json")
-  if awk -v z="$z" 'BEGIN { exit !(z ~ /^[0-9.e+-]+$/ && z < 4) }'; then ok "segment $((k + 1)): MPA within 4 sigma of the truth ($z)"
+  if awk -v z="$z" 'BEGIN { exit !(z ~ /^[0-9.e+-]+$/ && z < 4) }'; then ok "segment $((k + 1)): MPA within 4 sigma_random of the truth ($z)"
   else bad "segment $((k + 1)): MPA $z sigma from the truth"; fi
 done
 
