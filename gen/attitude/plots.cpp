@@ -111,11 +111,14 @@ void spin_axis_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
 }
 
 void nutation_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
+  // The unit of the time axis, from its label "... (h)".
+  const std::string unit =
+      ta.label.substr(ta.label.rfind('(') + 1, ta.label.size() - ta.label.rfind('(') - 2);
   std::string fits;
   for (const auto& n : e.nutations) {
     char b[160];
-    std::snprintf(b, sizeof b, "%s%s at %.4g: %.3g deg, tau %.4g s", fits.empty() ? "" : "; ",
-                  n.kind.c_str(), n.onset_s / ta.scale, n.amplitude_deg, n.tau_s);
+    std::snprintf(b, sizeof b, "%s%s at %.4g %s: %.3g deg, tau %.4g s", fits.empty() ? "" : "; ",
+                  n.kind.c_str(), n.onset_s / ta.scale, unit.c_str(), n.amplitude_deg, n.tau_s);
     fits += b;
   }
   *gp += markers(e, ta) +
@@ -125,7 +128,7 @@ void nutation_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
          "'\nset ylabel 'nutation half-angle (deg)'\n"
          "plot 'attitude_windows.dat' u 1:($4>0?$4:1/0) w p pt 7 ps 0.45 lc rgb '#1f77b4' "
          "t 'measured (noise removed)', "
-         "'' u 1:($5>$6/100?$5:1/0) w l lw 2 lc rgb '#d62728' t 'fitted decay', "
+         "'' u 1:($5>$6/100?$5:1/0) w l lw 2 lc rgb '#000000' t 'fitted decay', "
          "'' u 1:6 w l dt 2 lc rgb '#777777' t 'noise floor of one window'\n"
          "unset logscale y\nset format y '%g'\n";
 }
