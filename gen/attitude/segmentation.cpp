@@ -63,17 +63,20 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
   // hovers about the threshold, does not start new ones.  The previous
   // window is left out of the baseline: an onset inside it raises its
   // scatter part-way, which would hide a rise on top of a nutation already
-  // present (an event during the decay of an earlier one).
+  // present (an event during the decay of an earlier one).  After an
+  // onset the next three windows start none: their baseline still holds
+  // the rise of the first (a window the onset straddled would otherwise
+  // make the full window after it look like a second onset).
   std::vector<Onset> out;
   std::vector<double> recent;  // usable windows, oldest first, at most four
   *initial_nutation = false;
-  bool fired = false;  // the previous usable window started an onset
+  int quiet_for = 0;  // usable windows left that may not start an onset
   for (size_t k = 0; k < ws.size(); ++k) {
     const Window& w = ws[k];
     if (!w.usable) continue;
     if (recent.empty()) *initial_nutation = w.nutating;
     bool fire = false;
-    if (recent.size() >= 2 && !fired) {
+    if (recent.size() >= 2 && quiet_for == 0) {
       const double base = *std::max_element(recent.begin(), recent.end() - 1);
       fire = w.nutating && w.z > 4 * std::max(base, 1.0) + z_threshold;
     }
@@ -82,7 +85,7 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
       o.w_first = k;
       out.push_back(o);
     }
-    fired = fire;
+    quiet_for = fire ? 3 : std::max(quiet_for - 1, 0);
     recent.push_back(w.z);
     if (recent.size() > 4) recent.erase(recent.begin());
   }

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <map>
 
 #include "attitude/validate_trial.hpp"
@@ -28,10 +28,10 @@ const char* kind_name(TrialKind k) {
 
 void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
                const std::vector<TrialResult>& res) {
-  std::ofstream f(path);
+  std::ostringstream f;
   f << "kind,sc,boom,region,x_m,mode,fuel,rate_hz,sigma_arcsec,gyro,tau_s,spin_rpm,kick_deg,gaps,"
        "ok,events,time_error_s,spin_period_s,z_total,z_random,crb_ratio,located,boom_right,"
-       "covered,beyond_tip,x_ml,samples,seconds,error\n";
+       "covered,beyond_tip,x_ml,shift_deg,shift_z,samples,seconds,error\n";
   for (size_t i = 0; i < specs.size(); ++i) {
     const TrialSpec& t = specs[i];
     const TrialResult& r = res[i];
@@ -48,13 +48,15 @@ void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
       << "," << t.sim.spin_rpm << "," << t.sim.kick_deg << "," << t.sim.gaps.size() << "," << r.ok
       << "," << r.events << "," << r.time_error_s << "," << r.spin_period_s << "," << zt << ","
       << zr << "," << cr << "," << r.located << "," << r.boom_right << "," << r.covered << ","
-      << r.beyond_tip << "," << r.x_ml << "," << r.samples << "," << r.seconds << ",\"" << r.error
-      << "\"\n";
+      << r.beyond_tip << "," << r.x_ml << "," << r.shift_deg << "," << r.shift_z << "," << r.samples
+      << "," << r.seconds << ",\"" << r.error << "\"\n";
   }
+  io::write_file_atomic(path, f.str());
 }
 
 struct Summary {
   Tally z3_total, z3_random, crb_ok, time_ok, quiet_false, kick_false, boom_named, covered, ran;
+  Tally time_ok_det, covered_det;  // breaks whose shift is detectable (kDetectableZ)
   std::vector<double> crb;
   std::map<std::string, Tally> r_found, r_time, r_boom, r_cover;
   std::vector<std::string> errors;
@@ -91,6 +93,10 @@ Summary summarise(const std::vector<TrialSpec>& specs, const std::vector<TrialRe
     const bool tok = found && r.time_error_s <= r.spin_period_s;
     s.time_ok.add(tok);
     s.covered.add(r.ok && r.covered);
+    if (!(r.shift_z < kDetectableZ)) {  // a trial without the number counts here too
+      s.time_ok_det.add(tok);
+      s.covered_det.add(r.ok && r.covered);
+    }
     if (!r.beyond_tip) s.boom_named.add(r.ok && r.boom_right);
     const std::string reg = (t.sc ? "B " : "A ") + r.region;
     s.r_found[reg].add(found);
@@ -130,6 +136,10 @@ bool report(const ValidateOptions& o, const std::vector<Spacecraft>& sc, const S
   all &= line("  sigma within 1.2 x Cramer-Rao", s.crb_ok, "100", s.crb_ok.k == s.crb_ok.n);
   all &=
       line("event time within one spin period (breaks)", s.time_ok, ">= 99", s.time_ok.pct() >= 99);
+  std::printf(
+      "  breaks with the true MPA shift >= %.0f sigma of the shift (detectable): %ld of %ld\n",
+      kDetectableZ, s.time_ok_det.n, s.time_ok.n);
+  line("  event time within one spin period, detectable breaks", s.time_ok_det, "-", true);
   all &= line("false events, files without an event", s.quiet_false, "<= 0.5",
               s.quiet_false.pct() <= 0.5);
   all &= line("false events, files with a pulse, no inertia change", s.kick_false, "<= 1",
@@ -138,6 +148,7 @@ bool report(const ValidateOptions& o, const std::vector<Spacecraft>& sc, const S
               s.boom_named.pct() >= 99.9);
   all &= line("truth inside the 99.73 % set (breaks)", s.covered, "99.73 +- 0.5",
               std::abs(s.covered.pct() - 99.73) <= 0.5);
+  line("  truth inside the 99.73 % set, detectable breaks", s.covered_det, "-", true);
   all &= line("trials that ran to the end", s.ran, "100", s.ran.k == s.ran.n);
   for (size_t i = 0; i < s.errors.size() && i < 10; ++i) std::printf("  %s\n", s.errors[i].c_str());
   std::printf(

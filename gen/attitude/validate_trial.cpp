@@ -162,6 +162,17 @@ void check_segments(const TrialSpec& t, const SimResult& sim, const Estimate& e,
     }
     r->seg.push_back(c);
   }
+  if (ph.size() == 2) {
+    double sig = 0;
+    for (size_t k = 0; k < ph.size(); ++k) {
+      const double t0 = ph[k].start_s - offset;
+      const double t1 = k + 1 < ph.size() ? ph[k + 1].start_s - offset : e.span_s;
+      const Segment& s = e.segments[segment_at(e, 0.5 * (t0 + t1))];
+      sig = std::max({sig, s.sigma_random_deg[0], s.sigma_random_deg[1]});
+    }
+    r->shift_deg = angle_rad(ph[0].mpa, ph[1].mpa) * kDegPerRad;
+    r->shift_z = r->shift_deg / (std::sqrt(2.0) * sig);
+  }
 }
 
 void check_locate(const TrialSpec& t, const Estimate& e, TableCache& tables, TrialResult* r) {

@@ -13,6 +13,11 @@ namespace boomtab::att {
 
 enum class TrialKind { Break, Quiet, Kick };
 
+// Shift z above which a break counts as detectable: the scan for a step
+// without a visible nutation asks chi2 > 25 (5 sigma); 8 sigma leaves it
+// missed with a probability below 1e-3.
+constexpr double kDetectableZ = 8;
+
 struct TrialSpec {
   TrialKind kind = TrialKind::Break;
   int sc = 0;  // 0: default, 1: the second spacecraft
@@ -38,6 +43,11 @@ struct TrialResult {
   bool segmented_right = false;   // as many segments as phases
   bool located = false, boom_right = false, covered = false, beyond_tip = false;
   double x_ml = NAN;
+  // How visible the break is: the true MPA shift and that shift in units
+  // of the random sigma of a difference of two estimates (sqrt 2 times the
+  // larger segment sigma); a shift of a few sigma cannot be found by any
+  // estimator, one above kDetectableZ should always be.
+  double shift_deg = NAN, shift_z = NAN;
   std::string region;
   double seconds = 0;
   long samples = 0;

@@ -71,13 +71,19 @@ Eigen::Vector2d noise_from_windows(const std::vector<Window>& ws) {
   }
   if (v0.empty()) return Eigen::Vector2d::Constant(NAN);
   const double nu = nu_sum / v0.size();
-  // Median of chi2_nu / nu is about (1 - 2 / (9 nu))^3 (Wilson-Hilferty).
-  const double med_factor = std::pow(1 - 2 / (9 * nu), 3);
-  auto med = [](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
+  // The 10th percentile, not the median: after an event the nutation can
+  // outlast half the file (a long decay time), and a median would then
+  // take nutation for noise and hide the nutation from the detector.  The
+  // 10th percentile of chi2_nu / nu is about (1 - 2 / (9 nu) - 1.2816
+  // sqrt(2 / (9 nu)))^3 (Wilson-Hilferty).
+  const double c = 2 / (9 * nu);
+  const double q_factor = std::pow(std::max(1 - c - 1.2816 * std::sqrt(c), 0.05), 3);
+  auto q10 = [](std::vector<double>& v) {
+    const size_t k = v.size() / 10;
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return v[k];
   };
-  return Eigen::Vector2d(std::sqrt(med(v0) / med_factor), std::sqrt(med(v1) / med_factor));
+  return Eigen::Vector2d(std::sqrt(q10(v0) / q_factor), std::sqrt(q10(v1) / q_factor));
 }
 
 }  // namespace boomtab::att

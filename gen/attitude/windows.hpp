@@ -29,8 +29,9 @@ std::vector<Window> make_windows(const Prepared& p);
 // `sigma` (rad), nu = 2 n - 4; nutating when z > z_threshold.
 void score_windows(std::vector<Window>& w, const Eigen::Vector2d& sigma, double z_threshold);
 
-// Per-axis noise from the windows: the median of the per-window variance,
-// corrected to a mean (chi-square with about n - 2 dof per axis).
+// Per-axis noise from the windows: the 10th percentile of the per-window
+// variance, corrected to a mean (chi-square with about n - 2 dof per axis);
+// robust to a nutation that lasts over most of the file.
 Eigen::Vector2d noise_from_windows(const std::vector<Window>& w);
 
 // The steady-rotation fit over samples [i0, i1): m (body), H (inertial),

@@ -80,8 +80,7 @@ static void break_found_and_both_mpas_right(void** state) {
     assert_true(e.segments[k].sigma_random_deg[0] / kDegPerRad < 1.3 * crb);
     // The reported sigma is the random part and the alignment floor in quadrature.
     assert_rel_near(e.segments[k].sigma_deg[0],
-                    std::hypot(e.segments[k].sigma_random_deg[0], e.alignment_sigma_deg), 1e-12,
-                    1);
+                    std::hypot(e.segments[k].sigma_random_deg[0], e.alignment_sigma_deg), 1e-12, 1);
   }
   assert_true(e.gyro.present);
   // The nutation the event started decays as the damper was designed for.
