@@ -3,6 +3,8 @@
 // noise, gyro, and the per-window series the plots draw.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "attitude/estimate_work.hpp"
 
@@ -238,22 +240,45 @@ void gyro(Work& w, const std::vector<char>& steady) {
   if (!w.d.has_gyro) return;
   GyroSummary& g = w.out.gyro;
   g.present = true;
-  std::vector<Eigen::Vector3d> dev;
+  // Deviations from the steady spin of each segment, summarised by medians
+  // and the median absolute deviation about each segment's own median: a
+  // sample next to an event (placed to within a sample or two; the rates
+  // jump when a wire stays on board) must not pass for gyro noise.
+  const size_t nseg = w.out.segments.size();
+  std::vector<std::vector<Eigen::Vector3d>> dev(nseg);
   for (size_t i = 0; i < w.p.n; ++i) {
     if (std::isnan(w.d.w[i].x())) continue;
     ++g.samples;
     if (!steady[i]) continue;
-    const Segment& s = w.out.segments[segment_of_sample(w, i)];
-    dev.push_back(w.d.w[i] - s.spin_rate_rpm * 2 * kPi / 60 * s.mpa);
+    const int m = segment_of_sample(w, i);
+    const Segment& s = w.out.segments[m];
+    dev[m].push_back(w.d.w[i] - s.spin_rate_rpm * 2 * kPi / 60 * s.mpa);
   }
-  if (dev.size() < 3) return;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& v : dev) mean += v;
-  mean /= dev.size();
-  double ss = 0;
-  for (const auto& v : dev) ss += (v - mean).squaredNorm();
-  g.bias = mean;
-  g.noise_rad_s = std::sqrt(ss / (3.0 * (dev.size() - 1)));
+  double var = 0, nvar = 0;
+  std::vector<double> bx, by, bz;
+  for (const auto& d : dev) {
+    if (d.size() < 5) continue;
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double> v;
+      for (const auto& x : d) v.push_back(x(a));
+      const double med = median_of(v);
+      (a == 0   ? bx
+       : a == 1 ? by
+                : bz)
+          .insert((a == 0   ? bx
+                   : a == 1 ? by
+                            : bz)
+                      .end(),
+                  v.begin(), v.end());
+      for (double& x : v) x = std::abs(x - med);
+      const double sd = 1.4826 * median_of(v);
+      var += sd * sd * static_cast<double>(d.size());
+      nvar += static_cast<double>(d.size());
+    }
+  }
+  if (nvar == 0) return;
+  g.bias = Eigen::Vector3d(median_of(bx), median_of(by), median_of(bz));
+  g.noise_rad_s = std::sqrt(var / nvar);
 }
 
 }  // namespace
