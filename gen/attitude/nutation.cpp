@@ -171,6 +171,75 @@ double tau_from_windows(const std::vector<Window>& ws, size_t w0, size_t w1, dou
   return std::clamp(-2.0 / slope, lo, hi);
 }
 
+namespace {
+
+// Sampled at dt, lambda and its aliases |+-lambda + 2 pi k / dt| fit the
+// samples alike but for the time tags' irregularity: each alias is
+// refined over one resolution step either side (golden section on the
+// linear fit's chi2) and the best on the whole block is kept.
+double pick_lambda(const std::vector<Obs>& obs, double span, double lambda_max, NutationTerm& n,
+                   Eigen::Matrix<double, 10, 1>* lin_out) {
+  Eigen::Matrix<double, 10, 1>& lin = *lin_out;
+  auto chi2_at = [&](double lam) {
+    NutationTerm c = n;
+    c.lambda = lam;
+    return linear(obs, &c, &lin);
+  };
+  auto refine = [&](double lam) {
+    double a = lam - 2 * kPi / span, b = lam + 2 * kPi / span;
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    for (int it = 0; it < 30; ++it) {
+      const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+      if (chi2_at(x1) < chi2_at(x2))
+        b = x2;
+      else
+        a = x1;
+    }
+    return 0.5 * (a + b);
+  };
+  const double base = n.lambda, w = 2 * kPi / mean_step(obs);
+  double best = chi2_at(base);
+  for (int k = -3; k <= 3; ++k)
+    for (double sgn : {-1.0, 1.0}) {
+      double lam = std::abs(sgn * base + k * w);
+      if (std::abs(lam - base) < 1e-6 * w || lam < 4 * kPi / span || lam > 1.2 * lambda_max)
+        continue;
+      lam = refine(lam);
+      const double chi2 = chi2_at(lam);
+      if (chi2 < best) best = chi2, n.lambda = lam;
+    }
+  return best;
+}
+
+// Covariance of (lambda, ln tau) from the Jacobian at the solution,
+// J^T J inverted in full (the parameters differ in scale by orders of
+// magnitude, so no eigenvalue may be dropped as "null space").
+void nutation_sigmas(ceres::Problem& problem, Eigen::Matrix<double, 10, 1>& lin, double* nl,
+                     size_t n_obs, NutationFit* out_ptr) {
+  NutationFit& out = *out_ptr;
+  ceres::CRSMatrix J;
+  double cost = 0;
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = {lin.data(), nl};
+  problem.Evaluate(eo, &cost, nullptr, nullptr, &J);
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(J.num_cols, J.num_cols);
+  for (int r = 0; r < J.num_rows; ++r)
+    for (int a = J.rows[r]; a < J.rows[r + 1]; ++a)
+      for (int b = J.rows[r]; b < J.rows[r + 1]; ++b)
+        F(J.cols[a], J.cols[b]) += J.values[a] * J.values[b];
+  // Equilibrated first: the columns differ in scale by many orders.
+  const Eigen::VectorXd d = F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Fs = d.asDiagonal() * F * d.asDiagonal();
+  const Eigen::MatrixXd C = d.asDiagonal() *
+                            Fs.ldlt().solve(Eigen::MatrixXd::Identity(F.rows(), F.cols())) *
+                            d.asDiagonal();
+  const double s2 = 2 * cost / std::max(1.0, 2.0 * n_obs - 13);
+  out.sigma_lambda = std::sqrt(std::max(0.0, C(10, 10) * s2));
+  out.sigma_tau = out.tau * std::sqrt(std::max(0.0, C(11, 11) * s2));
+}
+
+}  // namespace
+
 NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1,
                          const NutationTerm& start, double lambda_max, const Eigen::Vector2d& sigma,
                          const std::vector<Eigen::Vector2d>* offset, size_t max_samples) {
@@ -191,41 +260,8 @@ NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1
     for (size_t k = 0; k < head.size(); k += st) sub.push_back(head[k]);
     n.lambda = periodogram_peak(sub, n.tau, 4 * kPi / t_p, lambda_max);
   }
-  // Sampled at dt, lambda and its aliases |+-lambda + 2 pi k / dt| fit the
-  // samples alike but for the time tags' irregularity: each alias is
-  // refined over one resolution step either side (golden section on the
-  // linear fit's chi2) and the best on the whole block is kept.
   Eigen::Matrix<double, 10, 1> lin;
-  {
-    auto chi2_at = [&](double lam) {
-      NutationTerm c = n;
-      c.lambda = lam;
-      return linear(obs, &c, &lin);
-    };
-    auto refine = [&](double lam) {
-      double a = lam - 2 * kPi / span, b = lam + 2 * kPi / span;
-      const double g = 0.5 * (std::sqrt(5.0) - 1);
-      for (int it = 0; it < 30; ++it) {
-        const double x1 = b - g * (b - a), x2 = a + g * (b - a);
-        if (chi2_at(x1) < chi2_at(x2))
-          b = x2;
-        else
-          a = x1;
-      }
-      return 0.5 * (a + b);
-    };
-    const double base = n.lambda, w = 2 * kPi / mean_step(obs);
-    double best = chi2_at(base);
-    for (int k = -3; k <= 3; ++k)
-      for (double sgn : {-1.0, 1.0}) {
-        double lam = std::abs(sgn * base + k * w);
-        if (std::abs(lam - base) < 1e-6 * w || lam < 4 * kPi / span || lam > 1.2 * lambda_max)
-          continue;
-        lam = refine(lam);
-        const double chi2 = chi2_at(lam);
-        if (chi2 < best) best = chi2, n.lambda = lam;
-      }
-  }
+  pick_lambda(obs, span, lambda_max, n, &lin);
   const double chi2_none = linear(obs, nullptr, &lin);
   linear(obs, &n, &lin);
   double nl[3] = {n.lambda, std::log(n.tau), n.kappa};
@@ -250,30 +286,7 @@ NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1
   out.kappa = nl[2];
   out.chi2_gain = chi2_none - 2 * sum.final_cost;
   out.ok = sum.IsSolutionUsable() && std::isfinite(out.lambda) && std::isfinite(out.tau);
-  // Covariance of (lambda, ln tau) from the Jacobian at the solution,
-  // J^T J inverted in full (the parameters differ in scale by orders of
-  // magnitude, so no eigenvalue may be dropped as "null space").
-  if (out.ok) {
-    ceres::CRSMatrix J;
-    double cost = 0;
-    ceres::Problem::EvaluateOptions eo;
-    eo.parameter_blocks = {lin.data(), nl};
-    problem.Evaluate(eo, &cost, nullptr, nullptr, &J);
-    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(J.num_cols, J.num_cols);
-    for (int r = 0; r < J.num_rows; ++r)
-      for (int a = J.rows[r]; a < J.rows[r + 1]; ++a)
-        for (int b = J.rows[r]; b < J.rows[r + 1]; ++b)
-          F(J.cols[a], J.cols[b]) += J.values[a] * J.values[b];
-    // Equilibrated first: the columns differ in scale by many orders.
-    const Eigen::VectorXd d = F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-    const Eigen::MatrixXd Fs = d.asDiagonal() * F * d.asDiagonal();
-    const Eigen::MatrixXd C = d.asDiagonal() *
-                              Fs.ldlt().solve(Eigen::MatrixXd::Identity(F.rows(), F.cols())) *
-                              d.asDiagonal();
-    const double s2 = 2 * cost / std::max(1.0, 2.0 * obs.size() - 13);
-    out.sigma_lambda = std::sqrt(std::max(0.0, C(10, 10) * s2));
-    out.sigma_tau = out.tau * std::sqrt(std::max(0.0, C(11, 11) * s2));
-  }
+  if (out.ok) nutation_sigmas(problem, lin, nl, obs.size(), &out);
   return out;
 }
 

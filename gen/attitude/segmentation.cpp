@@ -151,18 +151,21 @@ bool place_onset(const Prepared& p, const std::vector<Window>& ws, const Eigen::
   return true;
 }
 
-std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
-                              const std::vector<Eigen::Vector2d>& resid,
-                              const std::vector<Eigen::Vector2d>& nut, const Eigen::Vector2d& sigma,
-                              size_t i0, size_t i1, const std::vector<size_t>& avoid,
-                              double threshold, size_t max_samples) {
-  // Windowed residual sums, away from existing onsets.
-  struct W {
-    size_t w;
-    Eigen::Vector2d sum;
-    double n;
-  };
-  std::vector<W> L;
+namespace {
+
+// Windowed residual sums over samples [i0, i1), away from existing onsets.
+struct WinSum {
+  size_t w;
+  Eigen::Vector2d sum;
+  double n;
+};
+
+std::vector<WinSum> window_sums(const std::vector<Window>& ws,
+                                const std::vector<Eigen::Vector2d>& resid,
+                                const std::vector<Eigen::Vector2d>& nut,
+                                const Eigen::Vector2d& sigma, size_t i0, size_t i1,
+                                const std::vector<size_t>& avoid) {
+  std::vector<WinSum> L;
   for (size_t k = 0; k < ws.size(); ++k) {
     const Window& w = ws[k];
     if (!w.usable || w.i0 < i0 || w.i1 > i1) continue;
@@ -176,10 +179,55 @@ std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
     double nut2 = 0;
     for (size_t i = w.i0; i < w.i1; ++i) nut2 += nut[i].squaredNorm();
     if (nut2 / w.n() > 9 * sigma.squaredNorm()) continue;
-    W x{k, Eigen::Vector2d::Zero(), static_cast<double>(w.n())};
+    WinSum x{k, Eigen::Vector2d::Zero(), static_cast<double>(w.n())};
     for (size_t i = w.i0; i < w.i1; ++i) x.sum += resid[i];
     L.push_back(x);
   }
+  return L;
+}
+
+// Places a step between samples k_lo and k_hi of stretch [i_a, i_b), with
+// the nutation it started when one is seen; false when it cannot be placed.
+bool place_step(const Prepared& p, const std::vector<Window>& ws, const Eigen::Vector2d& sigma,
+                size_t i1, size_t max_samples, size_t i_a, size_t i_b, size_t k_lo, size_t k_hi,
+                Onset* o) {
+  const SteadyFit f1 = steady_fit(p, i_a, k_lo), f2 = steady_fit(p, k_hi, i_b);
+  ChangePoint cp = locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, nullptr, sigma);
+  if (!cp.ok) return false;
+  // A step is an event too: look for the nutation it started, and place
+  // the onset with it when it is there.
+  size_t wk = o->w_first;
+  while (wk < ws.size() && ws[wk].i1 <= cp.k) ++wk;
+  NutationTerm n;
+  const NutationFit nf =
+      guess_nutation(p, ws, sigma, cp.k, i1, std::min(wk, ws.size() - 1), max_samples, &n);
+  if (nf.ok && nf.chi2_gain > 40) {
+    n.tau = nf.tau;
+    n.lambda = nf.lambda;
+    const ChangePoint c2 = locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, &n, sigma);
+    if (c2.ok) {
+      cp = c2;
+      o->has_nut = true;
+      o->tau = nf.tau;
+      o->lambda = nf.lambda;
+    }
+  }
+  o->k = cp.k;
+  o->t = cp.t;
+  o->sigma_t = cp.sigma_t;
+  o->lo = cp.lo;
+  o->hi = cp.hi;
+  return true;
+}
+
+}  // namespace
+
+std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
+                              const std::vector<Eigen::Vector2d>& resid,
+                              const std::vector<Eigen::Vector2d>& nut, const Eigen::Vector2d& sigma,
+                              size_t i0, size_t i1, const std::vector<size_t>& avoid,
+                              double threshold, size_t max_samples) {
+  const std::vector<WinSum> L = window_sums(ws, resid, nut, sigma, i0, i1, avoid);
   std::vector<Onset> out;
   const Eigen::Vector2d s2 = sigma.cwiseProduct(sigma);
   // Binary segmentation over L[a, b), depth-limited.
@@ -212,35 +260,7 @@ std::vector<Onset> scan_steps(const Prepared& p, const std::vector<Window>& ws,
     const size_t i_a = ws[wa].i0, i_b = ws[wb].i1;
     const size_t k_lo = ws[L[std::max(a, split >= 2 ? split - 2 : a)].w].i0;
     const size_t k_hi = ws[L[std::min(b - 1, split + 3)].w].i1 - 1;
-    const SteadyFit f1 = steady_fit(p, i_a, k_lo), f2 = steady_fit(p, k_hi, i_b);
-    ChangePoint cp = locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, nullptr, sigma);
-    if (cp.ok) {
-      // A step is an event too: look for the nutation it started, and place
-      // the onset with it when it is there.
-      size_t wk = o.w_first;
-      while (wk < ws.size() && ws[wk].i1 <= cp.k) ++wk;
-      NutationTerm n;
-      const NutationFit nf =
-          guess_nutation(p, ws, sigma, cp.k, i1, std::min(wk, ws.size() - 1), max_samples, &n);
-      if (nf.ok && nf.chi2_gain > 40) {
-        n.tau = nf.tau;
-        n.lambda = nf.lambda;
-        const ChangePoint c2 =
-            locate_onset(p, i_a, i_b, k_lo, k_hi, f1.H, f1.m, f2.H, f2.m, &n, sigma);
-        if (c2.ok) {
-          cp = c2;
-          o.has_nut = true;
-          o.tau = nf.tau;
-          o.lambda = nf.lambda;
-        }
-      }
-      o.k = cp.k;
-      o.t = cp.t;
-      o.sigma_t = cp.sigma_t;
-      o.lo = cp.lo;
-      o.hi = cp.hi;
-      out.push_back(o);
-    }
+    if (place_step(p, ws, sigma, i1, max_samples, i_a, i_b, k_lo, k_hi, &o)) out.push_back(o);
     self(self, a, split + 1, depth + 1);
     self(self, split + 1, b, depth + 1);
   };

@@ -107,6 +107,43 @@ Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   return v.normalized();
 }
 
+// A boom that stops deploying keeps its wire on board: the body's
+// momentum is continuous and its rates jump (I2 w+ = I1 w-); the rotor's
+// absolute rate is unchanged.
+void keep_momentum(const Phase& from, const Phase& to, BodyState& x) {
+  const Eigen::Vector3d& n = from.damper.axis;
+  const double w_abs = n.dot(x.w) + x.s;
+  x.w = body_part(to).inverse() * (body_part(from) * x.w);
+  x.s = w_abs - n.dot(x.w);
+}
+
+// What the sensors report at time ts for the true state x: the star
+// tracker's quaternion (misaligned, noisy, q_w >= 0 unless flipped) and
+// the gyro's rates (bias and noise).
+// The distributions are the caller's: one stream of draws for the whole
+// file (std::normal_distribution keeps the second value of a pair).
+SimSample measure(const SimOptions& o, const SimTruth& tr, double ts, const BodyState& x,
+                  std::mt19937_64& rng, std::normal_distribution<double>& gauss,
+                  std::uniform_real_distribution<double>& uni) {
+  SimSample s;
+  s.t = ts;
+  s.x = x;
+  s.x.q.normalize();
+  const Eigen::Vector3d dth(gauss(rng), gauss(rng), gauss(rng));
+  Quaterniond qm =
+      s.x.q * tr.misalignment * quat_from_rotvec(dth * (o.sigma_arcsec / kArcsecPerRad));
+  if (qm.w() < 0) qm.coeffs() *= -1;
+  if (o.sign_flip_prob > 0 && uni(rng) < o.sign_flip_prob) qm.coeffs() *= -1;
+  s.measured.t = ts;
+  s.measured.q = qm;
+  if (o.gyro)
+    s.measured.w = x.w + tr.gyro_bias +
+                   o.gyro_noise_rad_s * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+  if (o.sigma_column) s.measured.sigma_arcsec = o.sigma_arcsec;
+  if (o.fuel_column) s.measured.fuel = o.fuel;
+  return s;
+}
+
 }  // namespace
 
 SimResult simulate(const Spacecraft& sc, const SimOptions& o) {
@@ -169,12 +206,7 @@ SimResult simulate(const Spacecraft& sc, const SimOptions& o) {
         kick(ph[phase], x, tr.phases[phase].mpa, o.kick_deg, o.kick_dir_deg);
         kicked = true;
       } else {
-        if (conserve) {
-          const Eigen::Vector3d& n = tr.damper.axis;
-          const double w_abs = n.dot(x.w) + x.s;
-          x.w = body_part(ph[1]).inverse() * (body_part(ph[0]) * x.w);
-          x.s = w_abs - n.dot(x.w);
-        }
+        if (conserve) keep_momentum(ph[0], ph[1], x);
         phase = 1;
         switched = true;
       }
@@ -183,23 +215,7 @@ SimResult simulate(const Spacecraft& sc, const SimOptions& o) {
     }
     integ->advance(x, t, ts);
     t = ts;
-    SimSample s;
-    s.t = ts;
-    s.x = x;
-    s.x.q.normalize();
-    const Eigen::Vector3d dth(gauss(rng), gauss(rng), gauss(rng));
-    Quaterniond qm =
-        s.x.q * tr.misalignment * quat_from_rotvec(dth * (o.sigma_arcsec / kArcsecPerRad));
-    if (qm.w() < 0) qm.coeffs() *= -1;
-    if (o.sign_flip_prob > 0 && uni(rng) < o.sign_flip_prob) qm.coeffs() *= -1;
-    s.measured.t = ts;
-    s.measured.q = qm;
-    if (o.gyro)
-      s.measured.w = x.w + tr.gyro_bias +
-                     o.gyro_noise_rad_s * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
-    if (o.sigma_column) s.measured.sigma_arcsec = o.sigma_arcsec;
-    if (o.fuel_column) s.measured.fuel = o.fuel;
-    r.samples.push_back(s);
+    r.samples.push_back(measure(o, tr, ts, x, rng, gauss, uni));
   }
   // A phase no sample reached (event in a trailing gap) keeps h = 0 and is
   // described at the predicted momentum.
