@@ -181,14 +181,14 @@ void check_locate(const TrialSpec& t, const Estimate& e, TableCache& tables, Tri
   const std::vector<const bt_table*> tb = tables.around(t.sc, t.fuel_nominal, &budget);
   bt_locate_options o;
   bt_locate_options_init(&o);
-  o.sigma_rad = li.sigma_deg / kDegPerRad;
+  o.mpa_sigma_rad = li.sigma_deg / kDegPerRad;
   o.fuel_fraction = t.fuel_nominal;
   o.fuel_sigma = t.fuel_sigma;
   o.model_sigma_rad = budget;
   bt_locate_result lr;
   const int rc = bt_locate(tb.data(), static_cast<uint32_t>(tb.size()), li.before.data(),
                            li.after[0].data(), &o, &lr);
-  if (rc != BT_OK && rc != BT_E_LOCATE_NO_FIT) return;
+  if (rc != BT_OK && rc != BT_E_NO_FIT) return;
   r->located = true;
   double pb[BT_MAX_BOOMS] = {0};
   for (uint32_t c = 0; c < lr.n_candidates; ++c)
