@@ -19,7 +19,7 @@ set arrow from 2.499861111, graph 0 to 2.499861111, graph 1 nohead lw 1.5 dt 2 l
 set output 'attitude_nutation.png'
 set logscale y
 set format y '%g'
-set title 'nutation half-angle, RMS per window (fits: event at 0.8332 h: 0.838 deg, tau 899.5 s; pulse at 2.5 h: 0.355 deg, tau 900.6 s)'
+set title 'nutation half-angle, RMS per window (fits: event at 0.8332 h: 0.887 deg, tau 900.3 s; pulse at 2.5 h: 0.368 deg, tau 899.6 s)'
 set xlabel 'time since the first sample (h)'
 set ylabel 'nutation half-angle (deg)'
 plot 'attitude_windows.dat' u 1:($4>0?$4:1/0) w p pt 7 ps 0.45 lc rgb '#1f77b4' t 'measured (noise removed)', '' u 1:($5>$6/100?$5:1/0) w l lw 2 lc rgb '#000000' t 'fitted decay', '' u 1:6 w l dt 2 lc rgb '#777777' t 'noise floor of one window'
@@ -32,9 +32,9 @@ set size ratio -1
 set multiplot layout 1,2 title 'MPA estimates with 3-sigma ellipses (solid: random part; dashed: with the alignment floor); offsets from each estimate'
 set xlabel 'OCS tilt x offset (arcsec)'
 set ylabel 'OCS tilt y offset (arcsec)'
-set title 'segment 1: tilt (-0.01571, 0.01141) deg'
+set title 'segment 1: tilt (-0.01948, -0.00664) deg'
 plot 'attitude_mpa_1.dat' index 0 w l lw 2 lc rgb '#1f77b4' t 'random, 3 sigma', '' index 1 w l dt 2 lw 2 lc rgb '#ff7f0e' t 'with floor', '+' u (0):(0) every ::0::0 w p pt 7 ps 1 lc rgb 'black' t 'estimate'
-set title 'segment 2: tilt (-0.80443, -0.83814) deg'
+set title 'segment 2: tilt (-0.83234, -0.91113) deg'
 plot 'attitude_mpa_2.dat' index 0 w l lw 2 lc rgb '#1f77b4' t 'random, 3 sigma', '' index 1 w l dt 2 lw 2 lc rgb '#ff7f0e' t 'with floor', '+' u (0):(0) every ::0::0 w p pt 7 ps 1 lc rgb 'black' t 'estimate'
 unset multiplot
 set size noratio
