@@ -1,8 +1,9 @@
+part = exists("ARGC") && ARGC > 0 ? ARG1 : ''
 set terminal pngcairo size 1100,700 font 'sans,10' noenhanced
 set grid
 set datafile missing 'NaN'
 set key top right
-set output 'attitude_spin_axis.png'
+set output 'attitude_spin_axis.png'.part
 set multiplot layout 2,1 title 'spin axis in the body frame (direction of the angular momentum), segments and events (red: event, orange dashed: nutation without an MPA change)'
 unset arrow
 set arrow from 0.8331944444, graph 0 to 0.8331944444, graph 1 nohead lw 2 lc rgb '#d62728' front
@@ -16,7 +17,7 @@ unset multiplot
 unset arrow
 set arrow from 0.8331944444, graph 0 to 0.8331944444, graph 1 nohead lw 2 lc rgb '#d62728' front
 set arrow from 2.499861111, graph 0 to 2.499861111, graph 1 nohead lw 1.5 dt 2 lc rgb '#ff7f0e' front
-set output 'attitude_nutation.png'
+set output 'attitude_nutation.png'.part
 set logscale y
 set format y '%g'
 set title 'nutation half-angle, RMS per window (fits: event at 0.8332 h: 0.887 deg, tau 900.3 s; pulse at 2.5 h: 0.368 deg, tau 899.6 s)'
@@ -27,7 +28,7 @@ unset logscale y
 set format y '%g'
 set terminal pngcairo size 880,520 font 'sans,10' noenhanced
 unset arrow
-set output 'attitude_mpa.png'
+set output 'attitude_mpa.png'.part
 set size ratio -1
 set multiplot layout 1,2 title 'MPA estimates with 3-sigma ellipses (solid: random part; dashed: with the alignment floor); offsets from each estimate'
 set xlabel 'OCS tilt x offset (arcsec)'

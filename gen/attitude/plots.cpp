@@ -90,7 +90,7 @@ void spin_axis_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
     sg += "\n\n";
   }
   io::write_file_atomic("attitude_segments.dat", sg);
-  *gp += "set output 'attitude_spin_axis.png'\nset multiplot layout 2,1 title '" +
+  *gp += io::gnuplot_set_output("attitude_spin_axis.png") + "set multiplot layout 2,1 title '" +
          std::string("spin axis in the body frame (direction of the angular momentum), ") +
          "segments and events (red: event, orange dashed: nutation without an MPA change)'\n" +
          markers(e, ta) + "set xlabel '" + ta.label + "'\n";
@@ -121,8 +121,8 @@ void nutation_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
                   n.kind.c_str(), n.onset_s / ta.scale, unit.c_str(), n.amplitude_deg, n.tau_s);
     fits += b;
   }
-  *gp += markers(e, ta) +
-         "set output 'attitude_nutation.png'\nset logscale y\nset format y '%g'\n"
+  *gp += markers(e, ta) + io::gnuplot_set_output("attitude_nutation.png") +
+         "set logscale y\nset format y '%g'\n"
          "set title 'nutation half-angle, RMS per window (fits: " +
          (fits.empty() ? std::string("none") : fits) + ")'\nset xlabel '" + ta.label +
          "'\nset ylabel 'nutation half-angle (deg)'\n"
@@ -149,13 +149,13 @@ std::string ellipse(const Eigen::Matrix2d& C) {
 
 void mpa_plot(const Estimate& e, const std::vector<Eigen::Vector3d>& truth, std::string* gp) {
   const size_t n = std::min<size_t>(e.segments.size(), 4);
-  *gp +=
-      "unset arrow\nset output 'attitude_mpa.png'\nset size ratio -1\n"
-      "set multiplot layout 1," +
-      std::to_string(n) +
-      " title 'MPA estimates with 3-sigma ellipses (solid: random part; dashed: with the "
-      "alignment floor); offsets from each estimate'\n"
-      "set xlabel 'OCS tilt x offset (arcsec)'\nset ylabel 'OCS tilt y offset (arcsec)'\n";
+  *gp += "unset arrow\n" + io::gnuplot_set_output("attitude_mpa.png") +
+         "set size ratio -1\n"
+         "set multiplot layout 1," +
+         std::to_string(n) +
+         " title 'MPA estimates with 3-sigma ellipses (solid: random part; dashed: with the "
+         "alignment floor); offsets from each estimate'\n"
+         "set xlabel 'OCS tilt x offset (arcsec)'\nset ylabel 'OCS tilt y offset (arcsec)'\n";
   for (size_t k = 0; k < n; ++k) {
     const Segment& s = e.segments[k];
     // Covariance in OCS tilt angles: J C J^T with J = d tilt / d mu.
@@ -211,9 +211,9 @@ std::vector<std::string> write_attitude_plots(const Estimate& e, const std::stri
   {
     InDir in(dir);
     const TimeAxis ta = time_axis(e);
-    std::string gp =
-        "set terminal pngcairo size 1100,700 font 'sans,10' noenhanced\nset grid\n"
-        "set datafile missing 'NaN'\nset key top right\n";
+    std::string gp = std::string(io::kGnuplotPrologue) +
+                     "set terminal pngcairo size 1100,700 font 'sans,10' noenhanced\nset grid\n"
+                     "set datafile missing 'NaN'\nset key top right\n";
     spin_axis_plot(e, ta, &gp);
     nutation_plot(e, ta, &gp);
     gp += "set terminal pngcairo size " +
@@ -221,7 +221,9 @@ std::vector<std::string> write_attitude_plots(const Estimate& e, const std::stri
           ",520 font 'sans,10' noenhanced\n";
     mpa_plot(e, truth, &gp);
     io::write_file_atomic("attitude_plots.gp", gp);
-    io::run_gnuplot("attitude --plots", "attitude_plots.gp");
+    // gnuplot runs here (".", the plot directory) on the relative names.
+    io::run_gnuplot("attitude --plots", ".", "attitude_plots.gp",
+                    {"attitude_spin_axis.png", "attitude_nutation.png", "attitude_mpa.png"});
   }
   return {dir + "/attitude_spin_axis.png", dir + "/attitude_nutation.png",
           dir + "/attitude_mpa.png"};
