@@ -90,13 +90,15 @@ void add_attitude(CLI::App& app) {
     auto a = std::make_shared<Args>();
     sub->add_option("--att", a->att, "attitude telemetry (boomtab.att/1)")->required();
     sub->add_option("--fuel", a->fuel,
-                    "fill fraction for --obs-out (default: the file's fuel_fraction column)");
+                    "fill fraction for --obs-out (default: the file's fuel_fraction column)")
+        ->check(fraction());
     sub->add_option("--spacecraft", a->spacecraft,
                     "spacecraft of --obs-out's boom columns (default: built-in MMS-like)");
     sub->add_option("--alignment-sigma-deg", a->opt.alignment_sigma_deg,
                     "star tracker alignment, 1-sigma per axis, added in quadrature (default: the "
                     "paper's 0.003 deg 3-sigma MPA calibration)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(non_negative());
     sub->add_flag("--json", a->json, "print JSON (boomtab.attitude/1)");
     sub->add_option("--obs-out", a->obs_out, "write boomtab.obs/1 rows, one per segment");
     sub->add_option("--booms", a->booms, "boom fractions of the first segment (default: all 1)");
@@ -113,10 +115,12 @@ void add_attitude(CLI::App& app) {
     sub->add_flag("--skip-bad-rows", a->skip, "drop bad rows (and report them) instead of failing");
     sub->add_option("--event-chi2", a->opt.event_chi2,
                     "MPA-shift chi2 (2 dof) that makes a visible nutation onset a break")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(positive());
     sub->add_option("--step-chi2", a->opt.step_chi2,
                     "scan chi2 for a step without a visible nutation (pays for the search)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(positive());
     sub->callback([a] { run(*a); });
   }
   {
@@ -124,16 +128,23 @@ void add_attitude(CLI::App& app) {
         "validate-attitude",
         "Monte-Carlo check of simulate-attitude, attitude and break location together");
     auto o = std::make_shared<att::ValidateOptions>();
-    sub->add_option("--breaks", o->breaks, "files with a break")->capture_default_str();
-    sub->add_option("--quiet", o->quiet, "files without an event")->capture_default_str();
+    sub->add_option("--breaks", o->breaks, "files with a break")
+        ->capture_default_str()
+        ->check(integer_in(0, 1000000));
+    sub->add_option("--quiet", o->quiet, "files without an event")
+        ->capture_default_str()
+        ->check(integer_in(0, 1000000));
     sub->add_option("--kicks", o->kicks, "files with a thruster pulse and no inertia change")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(integer_in(0, 1000000));
     sub->add_option("--other-spacecraft", o->other_spacecraft,
                     "second spacecraft (every --other-every-th trial)")
         ->capture_default_str();
     sub->add_option("--other-every", o->other_every, "0: never")->capture_default_str();
     sub->add_option("--seed", o->seed, "random seed")->capture_default_str();
-    sub->add_option("--threads", o->threads, "worker threads")->capture_default_str();
+    sub->add_option("--threads", o->threads, "worker threads")
+        ->capture_default_str()
+        ->check(threads());
     sub->add_option("--trials-csv", o->trials_csv, "write one line per trial here");
     sub->add_option("--dump-trial", o->dump_trial,
                     "write trial KIND:INDEX (break, quiet, kick) to --dump-dir instead of running");

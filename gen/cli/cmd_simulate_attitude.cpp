@@ -85,12 +85,18 @@ void add_simulate_attitude(CLI::App& app) {
   auto a = std::make_shared<Args>();
   a->state.add_to(sub, /*require_fuel=*/true);
   att::SimOptions& o = a->sim;
-  sub->add_option("--event", a->event, "event time, s: the booms become --booms/--undeployed");
-  sub->add_option("--kick-deg", o.kick_deg, "thruster pulse: nutation half-angle it excites, deg");
-  sub->add_option("--kick-time", a->kick_time, "thruster pulse time, s");
+  sub->add_option("--event", a->event,
+                  "event time, s: the booms become --booms/--undeployed (default: no event)")
+      ->check(finite());
+  sub->add_option("--kick-deg", o.kick_deg,
+                  "thruster pulse: nutation half-angle it excites, deg (default: no pulse)")
+      ->check(finite());
+  sub->add_option("--kick-time", a->kick_time, "thruster pulse time, s (default: no pulse)")
+      ->check(finite());
   sub->add_option("--kick-dir-deg", o.kick_dir_deg,
                   "direction of the pulse's momentum in the MPA's tangent plane, deg")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite());
   sub->add_option("--initial-nutation-deg", o.initial_nutation_deg,
                   "nutation half-angle present at the start, deg")
       ->capture_default_str();
