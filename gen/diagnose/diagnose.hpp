@@ -1,45 +1,38 @@
 // Sim-to-real gap diagnosis: where the residual of the nominal model lies
-// (regimes), which effect of the vocabulary explains it (Ceres fits ranked by
-// BIC and cross-validated held-out error, forward selection for further
-// effects), and how far the gap shrinks on held-out rows.
+// (regimes and time), which effects of the vocabulary explain it (select.hpp),
+// how far the gap shrinks on held-out rows, whether anything is left
+// (adequacy.hpp), what to observe next (next_obs.hpp) and where the fitted
+// correction can be trusted (domain.hpp). The result is typed
+// (diagnosis.hpp); report.hpp writes it as JSON and text.
 #pragma once
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "diagnose/obs.hpp"
+#include "diagnose/diagnosis.hpp"
+#include "io/progress.hpp"
 
 namespace boomtab::diag {
 
 struct DiagnoseOptions {
   std::vector<std::string> effects;  // candidates; empty: the whole vocabulary
-  int max_added = 2;                 // forward-selection steps after the first effect
-  int folds = 10;       // cross-validation folds (stratified by regime); >= n gives leave-one-out
-  int threads = 0;      // candidate fits in parallel; 0: hardware concurrency
-  double alpha = 0.01;  // family-wise false-detection rate of one selection step
-};
-
-struct Diagnosis {
-  nlohmann::json json;  // boomtab.diagnosis/1
-  std::string summary;  // human-readable
-  // The same answer in plain fields (validation, tests).
-  std::string verdict;
-  std::vector<std::string> confused_with;
-  std::vector<std::string> added;
-  std::vector<std::vector<std::string>> added_confused_with;
-  std::vector<Effect> final_effects;  // fitted, verdict then added
-  std::vector<std::vector<double>> final_sigma;
-  double noise_floor_deg = 0;
-  double heldout_before_deg = 0, heldout_after_deg = 0;
-  // Per-row data for plots: residual magnitudes (deg) before and after.
-  std::vector<double> before_deg, after_deg;
+  int max_added = 2;                 // effects beyond the first in the final model
+  int folds = 10;                    // cross-validation folds (stratified by regime), 2 .. rows
+  int threads = 1;                   // model solves in parallel, >= 1
+  double alpha = 0.01;  // family-wise false-detection rate of the selection and of the tests
+  io::Progress* progress = nullptr;  // steps: model solves
+  Provenance prov;  // tool version, inputs, spacecraft source (name and hash are filled in)
 };
 
 // Only from the observation rows: nothing else about the data is used.
+// Throws InputError for options or data that cannot be diagnosed.
 Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOptions& opt = {});
 
-// PNG plots (gnuplot) of the residuals before and after against fuel
-// fraction and break location. Returns the files written; throws
+// About how many model solves a diagnosis of `n_rows` makes (for progress).
+long expected_solves(const Spacecraft& sc, size_t n_rows, const DiagnoseOptions& opt);
+
+// PNG plots (gnuplot) of a diagnosis: residual directions before and after,
+// the candidates compared, residual size against fuel and time, residuals
+// against break location per boom. Returns the files written; throws
 // std::runtime_error when gnuplot fails (io/gnuplot.hpp).
 std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, const Diagnosis& d,
                                      const std::string& dir);

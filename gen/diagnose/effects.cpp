@@ -1,5 +1,6 @@
 #include "diagnose/effects.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -35,16 +36,39 @@ std::vector<std::string> effect_param_names(const std::string& n, const Spacecra
   throw InputError("unknown effect \"" + n + "\" (see formats README sec. 5)");
 }
 
-// Scales: roughly the size that moves the MPA by a few millidegrees on the
-// default geometry; only the conditioning of the fit depends on them.
+// Scales: roughly the size that moves the MPA by a few millidegrees. The
+// dimensionless ones (fractions, scales) and the sensor bias are the same
+// for any spacecraft; lengths scale with the dry body's radius of gyration
+// about Z and products of inertia with its axial moment (on the default
+// body: about 1.4 mm, 14 mm and 0.1 kg m^2). Only the conditioning of the
+// fits and the size of an unconstrained parameter's prior depend on them.
 std::vector<double> effect_param_scales(const std::string& n, const Spacecraft& sc) {
+  const double jzz = std::max(sc.dry_inertia(2, 2), 1e-12);
+  const double gyr = std::sqrt(jzz / std::max(sc.dry_mass_kg, 1e-12));
   if (n == "fuel_asymmetry") return std::vector<double>(sc.tanks.size(), 0.01);
-  if (n == "body_cm_offset") return {1e-3, 1e-3};
-  if (n == "body_products") return {0.1, 0.1};
+  if (n == "body_cm_offset") return {1e-3 * gyr, 1e-3 * gyr};
+  if (n == "body_products") return {5e-5 * jzz, 5e-5 * jzz};
   if (n == "mpa_bias") return {1e-3, 1e-3};
   if (n == "boom_density_scale" || n == "tip_mass_scale") return {0.01};
-  if (n == "attachment_height") return {0.01};
+  if (n == "attachment_height") return {1e-2 * gyr};
   return {};
+}
+
+bool effect_bounded(const std::string& n) {
+  return n == "fuel_asymmetry" || n == "boom_density_scale" || n == "tip_mass_scale";
+}
+
+bool effect_applicable(const std::string& n, const Spacecraft& sc) {
+  if (n == "fuel_asymmetry") return sc.tanks.size() >= 2;
+  if (n == "boom_density_scale" || n == "attachment_height" || n == "undeployed_on_spool")
+    return !sc.booms.empty();
+  if (n == "tip_mass_scale" || n == "lumped_hardware") {
+    for (const Boom& b : sc.booms)
+      for (const Part& p : b.parts.parts)
+        if (p.kind != PartKind::Rod) return true;
+    return false;
+  }
+  return is_effect(n);
 }
 
 int effect_free_dim(const std::string& n, const Spacecraft& sc) {

@@ -18,8 +18,15 @@ const std::vector<std::string>& effect_names();
 bool is_effect(const std::string& name);
 // Parameter names of an effect for this spacecraft (fuel_asymmetry: d1..dK).
 std::vector<std::string> effect_param_names(const std::string& name, const Spacecraft& sc);
-// Typical magnitude of each parameter: fits work in units of it.
+// Typical magnitude of each parameter: fits work in units of it, and it sets
+// what "small" means for a parameter the data do not constrain. Derived from
+// the spacecraft's dry body where the parameter has units (m, kg m^2).
 std::vector<double> effect_param_scales(const std::string& name, const Spacecraft& sc);
+// Mass scales and tank fractions: physical only above -1 (fits keep > -0.9).
+bool effect_bounded(const std::string& name);
+// False when the effect cannot change anything on this spacecraft (a tank
+// asymmetry with one tank, tip hardware on booms without any).
+bool effect_applicable(const std::string& name, const Spacecraft& sc);
 // Number of free parameters (fuel_asymmetry: K-1, the last dk is -sum).
 int effect_free_dim(const std::string& name, const Spacecraft& sc);
 // Full parameter vector from the free one, and its Jacobian (full x free).

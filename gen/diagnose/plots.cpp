@@ -1,64 +1,179 @@
-// Residual plots of a diagnosis: gnuplot (pngcairo) fed from data files
-// written next to the PNGs, so the figures can be redrawn by hand.
+// Plots of a diagnosis (gnuplot, pngcairo), fed from data files written
+// next to the PNGs so the figures can be redrawn by hand:
+//   diagnosis_directions.png  residual directions before / after (which effect)
+//   diagnosis_candidates.png  the candidates: -dBIC and held-out shrink, confused groups
+//   diagnosis_vs_fuel_time.png residual size against fuel and time, log scale
+//   diagnosis_vs_break.png    residual size against break location, per boom, with
+//                             the boom's part boundaries
+// gnuplot runs in the plot directory and the script names its files
+// relative to it (io/gnuplot.hpp), so the directory's name never enters the
+// script; each PNG is renamed into place only when gnuplot succeeds.
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "diagnose/diagnose.hpp"
+#include "diagnose/plots.hpp"
+#include "diagnose/regimes.hpp"
 #include "io/files.hpp"
 #include "io/gnuplot.hpp"
 
 namespace boomtab::diag {
 
+namespace {
+
+struct Ctx {
+  std::string dir;
+  const Spacecraft& sc;
+  const ObsSet& obs;
+  const Diagnosis& d;
+  double floor_mdeg;
+  std::string model;
+};
+
+bool broken(const ObsState& s) {
+  return std::any_of(s.f.begin(), s.f.end(), [](double f) { return f < 1; });
+}
+
+std::string rows_dat(const Ctx& c) {
+  std::ostringstream f;
+  f.precision(10);
+  f << "# fuel time_days broken before_x before_y before_mag after_x after_y after_mag (mdeg; "
+       "after: held-out, final model)\n";
+  const double t0 = c.obs.rows.empty() ? 0 : c.obs.rows.front().t;
+  for (size_t i = 0; i < c.d.rows.size(); ++i) {
+    const RowResult& r = c.d.rows[i];
+    const ObsRow& o = c.obs.rows[i];
+    const double t = o.time.empty() ? NAN : (c.obs.time_iso ? (o.t - t0) / 86400 : o.t);
+    f << r.fuel << " " << t << " " << broken(o.state) << " " << 1e3 * r.before_deg.x() << " "
+      << 1e3 * r.before_deg.y() << " " << 1e3 * r.before_deg.norm() << " " << 1e3 * r.after_deg.x()
+      << " " << 1e3 * r.after_deg.y() << " " << 1e3 * r.after_deg.norm() << "\n";
+  }
+  return f.str();
+}
+
+std::string directions_gp(const Ctx& c, const std::string& dat) {
+  std::ostringstream g;
+  g << "reset\nset terminal pngcairo size 1100,560 font 'sans,10' noenhanced\n"
+    << io::gnuplot_set_output("diagnosis_directions.png")
+    << "set multiplot layout 1,2 title 'MPA residual directions in the tangent plane (mdeg), "
+       "colour: fuel fraction; circle: 2 sigma of noise'\n"
+    << "set size ratio -1\nset grid\nset xlabel 'along X (mdeg)'\nset ylabel 'along Y (mdeg)'\n"
+    << "set palette rgb 33,13,10\nset cbrange [0:1]\nset cblabel 'fuel'\n"
+    << "set object 1 circle at 0,0 size " << 2 * c.floor_mdeg / std::sqrt(2.0)
+    << " fc rgb 'gray' lw 1.5 dt 2\nset key top left\n"
+    << "set title 'before: nominal model'\n"
+    << "plot " << q(dat) << " u ($3==0?$4:1/0):5:1 w p pt 7 ps 1 lc palette t 'intact', '' u "
+    << "($3==1?$4:1/0):5:1 w p pt 9 ps 1.2 lc palette t 'broken'\n"
+    << "set title " << q("after: " + c.model + " (held-out)") << "\n"
+    << "plot " << q(dat) << " u ($3==0?$7:1/0):8:1 w p pt 7 ps 1 lc palette t 'intact', '' u "
+    << "($3==1?$7:1/0):8:1 w p pt 9 ps 1.2 lc palette t 'broken'\n"
+    << "unset multiplot\nunset object 1\n";
+  return g.str();
+}
+
+std::string size_plot(const std::string& dat, int xcol) {
+  std::ostringstream g;
+  const std::string x = "$" + std::to_string(xcol);
+  g << "plot " << q(dat) << " u ($3==0?" << x << ":1/0):6 w p pt 6 ps 1 lc rgb '#d62728' t "
+    << "'before, intact', '' u ($3==1?" << x << ":1/0):6 w p pt 8 ps 1.1 lc rgb '#d62728' t "
+    << "'before, broken', '' u ($3==0?" << x << ":1/0):9 w p pt 7 ps 0.9 lc rgb '#1f77b4' t "
+    << "'after, intact', '' u ($3==1?" << x << ":1/0):9 w p pt 9 ps 1 lc rgb '#1f77b4' t "
+    << "'after, broken', floor w l dt 2 lc rgb 'gray40' t 'noise alone: sigma sqrt(2)'\n";
+  return g.str();
+}
+
+std::string fuel_time_gp(const Ctx& c, const std::string& dat) {
+  std::ostringstream g;
+  const bool timed = c.d.gap.time.has_time;
+  g << "reset\nset terminal pngcairo size " << (timed ? 1200 : 700)
+    << ",520 font 'sans,10' noenhanced\n"
+    << io::gnuplot_set_output("diagnosis_vs_fuel_time.png")
+    << "set multiplot layout 1," << (timed ? 2 : 1) << " title "
+    << q("MPA residual size, before (nominal) and after (" + c.model + ", held-out)") << "\n"
+    << "set grid\nset logscale y\nset format y '%g'\nset ylabel 'residual angle (mdeg)'\n"
+    << "set key bottom right opaque\nfloor = " << c.floor_mdeg << "\n"
+    << "set xlabel 'fuel fill fraction'\nset title 'against fuel'\n"
+    << size_plot(dat, 1);
+  if (timed)
+    g << "set xlabel "
+      << q(c.obs.time_iso ? "days since the first observation" : "time (units of the file)")
+      << "\nset title 'against time'\n"
+      << size_plot(dat, 2);
+  g << "unset multiplot\nunset logscale y\n";
+  return g.str();
+}
+
+}  // namespace
+
 std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, const Diagnosis& d,
                                      const std::string& dir) {
   io::make_directories(dir);
-  // Names relative to `dir`: gnuplot runs there (io/gnuplot.hpp).
-  const std::string dat = "diagnosis_residuals.dat", gp = "diagnosis_plots.gp",
-                    png_fuel = "diagnosis_vs_fuel.png", png_break = "diagnosis_vs_break.png";
-  std::ostringstream f;
-  f << "# id fuel_fraction boom break_m before_deg after_deg (after: held-out, final model)\n";
-  for (size_t i = 0; i < obs.rows.size(); ++i) {
-    const ObsRow& r = obs.rows[i];
-    int boom = 0;
-    double x = -1;
-    for (size_t b = 0; b < r.state.f.size(); ++b)
-      if (r.state.f[b] < 1) {
-        boom = (int)b + 1;
-        x = r.state.f[b] * sc.booms[b].parts.length();
-        break;
-      }
-    std::string id = r.id;  // one whitespace-separated column, whatever the label holds
-    for (char& c : id)
-      if (static_cast<unsigned char>(c) <= ' ' || c == '#' || c == '"' || c == 0x7f) c = '_';
-    f << id << " " << r.state.fuel << " " << boom << " " << x << " " << d.before_deg[i] << " "
-      << d.after_deg[i] << "\n";
+  std::string model;
+  for (const auto& m : d.verdict.members) model += (model.empty() ? "" : " + ") + m.name;
+  if (model.empty()) model = "none";
+  const Ctx c{dir, sc, obs, d, 1e3 * d.noise_floor_deg * std::sqrt(2.0), model};
+  const std::string dat = "diagnosis_rows.dat";  // relative: gnuplot runs in dir
+  io::write_file_atomic(dir + "/" + dat, rows_dat(c));
+  std::string gp = directions_gp(c, dat) + fuel_time_gp(c, dat);
+  plots_candidates(dir, d, gp);
+  plots_breaks(dir, sc, obs, d, c.floor_mdeg, model, gp);
+  io::write_file_atomic(dir + "/diagnosis_plots.gp", io::kGnuplotPrologue + gp);
+  const std::vector<std::string> pngs = {"diagnosis_directions.png", "diagnosis_candidates.png",
+                                         "diagnosis_vs_fuel_time.png", "diagnosis_vs_break.png"};
+  io::run_gnuplot("diagnose", dir, "diagnosis_plots.gp", pngs);
+  return {dir + "/diagnosis_directions.png", dir + "/diagnosis_candidates.png",
+          dir + "/diagnosis_vs_fuel_time.png", dir + "/diagnosis_vs_break.png"};
+}
+
+// The candidates, best BIC first from the top: -dBIC on a log axis (an
+// effect no better than the nominal model sits at 1, in grey) and the
+// held-out shrink; effects confused with each other share a colour.
+std::string plots_candidates(const std::string& dir, const Diagnosis& d, std::string& gp) {
+  std::map<std::string, int> group;
+  int groups = 0;
+  for (const auto& e : d.effects) {
+    if (e.confused_with.empty() || group.count(e.name)) continue;
+    ++groups;
+    group[e.name] = groups;
+    for (const auto& o : e.confused_with) group[o] = groups;
   }
-  std::string model = d.verdict;
-  for (const auto& a : d.added) model += " + " + a;
+  std::ostringstream f;
+  f << "# y name neg_dbic(clipped at 1) better shrink_pct group beats_noise\n";
+  const int n = int(d.effects.size());
+  for (int i = 0; i < n; ++i) {
+    const EffectScore& e = d.effects[i];
+    const double nd = e.ok ? -e.delta_bic : 0;
+    std::string label =
+        e.name + (e.beats_noise ? " *" : "") + (e.name == d.verdict.effect ? " (verdict)" : "");
+    f << n - i << " \"" << label << "\" " << std::max(1.0, nd) << " " << (nd > 1) << " "
+      << (e.ok ? 100 * e.shrink : 0) << " " << (group.count(e.name) ? group[e.name] : 0) << " "
+      << e.beats_noise << "\n";
+  }
+  const std::string dat = "diagnosis_candidates.dat";  // relative: gnuplot runs in dir
+  io::write_file_atomic(dir + "/" + dat, f.str());
   std::ostringstream g;
-  g << io::kGnuplotPrologue << "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\n"
-    << "set grid\nset key top left\nset ylabel 'residual angle (deg)'\n"
-    << "floor = " << d.noise_floor_deg * std::sqrt(2.0) << "\n"
-    << io::gnuplot_set_output(png_fuel) << "set title "
-    << io::gnuplot_quote("MPA residual vs fuel fraction: nominal vs nominal + " + model +
-                         " (held-out)")
-    << "\nset xlabel 'fuel fill fraction'\n"
-    << "plot " << io::gnuplot_quote(dat)
-    << " u 2:5 w p pt 7 ps 0.8 t 'before (nominal)', '' u 2:6 w p pt 5 ps 0.8 t 'after', "
-    << "floor w l dt 2 lc rgb 'gray' t 'noise floor sigma*sqrt(2)'\n"
-    << io::gnuplot_set_output(png_break) << "set title "
-    << io::gnuplot_quote("MPA residual vs break location (broken rows): before and after " + model)
-    << "\nset xlabel 'break location along the boom (m from the attachment)'\n"
-    << "plot " << io::gnuplot_quote(dat)
-    << " u ($3>0?$4:1/0):5 w p pt 7 ps 0.8 t 'before (nominal)', '' u ($3>0?$4:1/0):6 w p pt 5 "
-       "ps 0.8 t 'after', "
-    << "floor w l dt 2 lc rgb 'gray' t 'noise floor'\n";
-  io::AtomicFiles files;
-  files.add(dir + "/" + dat, f.str());
-  files.add(dir + "/" + gp, g.str());
-  files.commit();
-  io::run_gnuplot("diagnose", dir, gp, {png_fuel, png_break});
-  return {dir + "/" + png_fuel, dir + "/" + png_break};
+  g << "reset\nset terminal pngcairo size 1100,520 font 'sans,10' noenhanced\n"
+    << io::gnuplot_set_output("diagnosis_candidates.png")
+    << "set multiplot layout 1,2 title 'Each effect alone on the nominal model (* beats noise; "
+       "a shared colour: confused with each other)'\n"
+    << "set grid x\nset yrange [0.3:" << n + 0.7 << "]\nset ytics 1 scale 0\nunset key\n"
+    << "set style fill solid 0.8 border -1\n"
+    << "set palette defined (0 'gray70', 1 '#1f77b4', 2 '#d62728', 3 '#2ca02c', 4 '#9467bd', 5 "
+       "'#ff7f0e')\nset cbrange [0:5]\nunset colorbox\n"
+    << "set logscale x\nset xlabel '-dBIC against the nominal model (log; 10: decisive)'\n"
+    << "set arrow 1 from 10, graph 0 to 10, graph 1 nohead dt 2 lc rgb 'gray30'\n"
+    << "set title 'in-sample evidence'\n"
+    << "plot " << q(dat) << " u (sqrt($3)):1:(1):3:($1-0.35):($1+0.35):($4>0.5?$6:0):ytic(2) w "
+    << "boxxyerror lc palette\n"
+    << "unset arrow 1\nunset logscale x\nset xlabel 'held-out RMS shrink (%)'\n"
+    << "set xrange [-100:100]\nset title 'held-out rows'\nset format y ''\n"
+    << "plot " << q(dat) << " u ($5/2):1:(0):($5<-100?-100:$5):($1-0.35):($1+0.35):6 w "
+    << "boxxyerror lc palette\n"
+    << "unset multiplot\nset format y '%g'\nset autoscale x\nset autoscale y\nset ytics autofreq\n";
+  gp += g.str();
+  return dat;
 }
 
 }  // namespace boomtab::diag

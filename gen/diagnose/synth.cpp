@@ -49,7 +49,8 @@ std::vector<ObsRow> random_rows(const Spacecraft& sc, int n, const StateDraw& d,
 
 void synth_rows(const Spacecraft& nominal, const std::vector<Effect>& effects,
                 std::vector<ObsRow>& rows, double noise_deg, std::mt19937_64& rng) {
-  if (!(noise_deg > 0)) throw InputError("--noise-deg must be > 0 (sigma_deg of the observations)");
+  if (!(noise_deg > 0 && std::isfinite(noise_deg)))
+    throw InputError("--noise-deg must be finite and > 0 (sigma_deg of the observations)");
   const Applied a = apply_effects(nominal, effects);
   std::normal_distribution<double> N(0, noise_deg * M_PI / 180);
   for (ObsRow& r : rows) {

@@ -1,10 +1,12 @@
 // synth -> obs text -> reader -> diagnose round trips: each effect of the
-// vocabulary at a large magnitude is found exactly, with its parameters;
-// pure noise gives `none`. Expectations come from the model, not numbers.
+// vocabulary at a large magnitude is found exactly, with its parameters,
+// and explained; pure noise gives `none`; the report has the format's keys,
+// the provenance and every row. Expectations come from the model, not numbers.
 #include <cmath>
 #include <string>
 
 #include "diagnose/diagnose.hpp"
+#include "diagnose/report.hpp"
 #include "diagnose/stats.hpp"
 #include "diagnose/synth.hpp"
 
@@ -21,38 +23,42 @@ extern "C" {  // cmocka 1.1.5 declares print_error without C linkage
 using namespace boomtab;
 using namespace boomtab::diag;
 
-static Diagnosis run(const std::vector<Effect>& truth, uint64_t seed) {
+static ObsSet make_obs(const std::vector<Effect>& truth, uint64_t seed, int n = 30) {
   const Spacecraft sc = default_spacecraft();
   std::mt19937_64 rng(seed);
   StateDraw d;
   d.p_broken = 0.6;
   d.p_tip_cut = 0.5;
-  std::vector<ObsRow> rows = random_rows(sc, 30, d, rng);
+  std::vector<ObsRow> rows = random_rows(sc, n, d, rng);
   synth_rows(sc, truth, rows, 0.001, rng);
-  const ObsSet obs =
-      read_obs_text(write_obs_text(rows, sc.booms.size()), "roundtrip.csv", sc.booms.size());
+  return read_obs_text(write_obs_text(rows, sc.booms.size()), "roundtrip.csv", sc.booms.size());
+}
+
+static Diagnosis run(const std::vector<Effect>& truth, uint64_t seed) {
   DiagnoseOptions opt;
   opt.threads = 2;
-  return diagnose(sc, obs, opt);
+  return diagnose(default_spacecraft(), make_obs(truth, seed), opt);
 }
 
 static void round_trip(const Effect& truth) {
   const Diagnosis d = run({truth}, 20240 + truth.name.size());
-  if (d.verdict != truth.name) {
-    print_error("%s: verdict %s\n%s", truth.name.c_str(), d.verdict.c_str(), d.summary.c_str());
+  if (d.verdict.effect != truth.name || !d.verdict.explained) {
+    print_error("%s: verdict %s\n%s", truth.name.c_str(), d.verdict.headline.c_str(),
+                full_report(default_spacecraft(), d).c_str());
     fail();
   }
-  assert_int_equal(d.added.size(), 0);
-  assert_true(d.final_effects.size() == 1);
+  assert_int_equal(d.added().size(), 0);
+  assert_true(d.final_effects().size() == 1);
   double big = 0;
   for (double p : truth.params) big = std::fmax(big, std::fabs(p));
   for (size_t k = 0; k < truth.params.size(); ++k) {
     // Within 4 sigma of the fit covariance, or 3 % of the effect's size
     // (the covariance is a linearisation; it is tiny at large magnitude).
-    const double tol = std::fmax(4 * d.final_sigma[0][k], 0.03 * big);
-    assert_near(d.final_effects[0].params[k], truth.params[k], tol);
+    const double tol = std::fmax(4 * d.final_sigma()[0][k], 0.03 * big);
+    assert_near(d.final_effects()[0].params[k], truth.params[k], tol);
   }
-  assert_true(d.heldout_after_deg < 1.3 * d.noise_floor_deg * std::sqrt(2.0));
+  assert_true(d.verdict.heldout_after_deg < 1.3 * d.noise_floor_deg * std::sqrt(2.0));
+  assert_string_equal(d.verdict.evidence.c_str(), "decisive");
 }
 
 static void fuel_asymmetry(void** s) {
@@ -96,32 +102,88 @@ static void pure_noise(void** s) {
   (void)s;
   for (uint64_t seed : {7u, 8u}) {
     const Diagnosis d = run({}, seed);
-    if (d.verdict != "none") {
-      print_error("verdict %s on pure noise\n%s", d.verdict.c_str(), d.summary.c_str());
+    if (d.verdict.effect != "none" || !d.verdict.explained) {
+      print_error("verdict %s on pure noise\n", d.verdict.headline.c_str());
       fail();
     }
-    assert_int_equal(d.added.size(), 0);
-    assert_string_equal(d.json["verdict"]["effect"].get<std::string>().c_str(), "none");
+    assert_int_equal(d.verdict.members.size(), 0);
+    assert_string_equal(d.verdict.evidence.c_str(), "noise");
+    for (const auto& e : d.effects) assert_false(e.beats_noise);
   }
 }
 
+// The formats README's keys (boomtab.diagnosis/1) are all still there in
+// /2, with the provenance, the verdict's new keys and one entry per row.
 static void report_shape(void** s) {
   (void)s;
-  const Diagnosis d = run({{"body_cm_offset", {0.004, -0.003}}}, 5);
-  const auto& j = d.json;
-  assert_string_equal(j["format"].get<std::string>().c_str(), "boomtab.diagnosis/1");
+  const Spacecraft sc = default_spacecraft();
+  DiagnoseOptions opt;
+  opt.threads = 2;
+  opt.prov.tool_version = "boomtab test";
+  opt.prov.inputs = {"in.csv"};
+  const ObsSet obs = make_obs({{"body_cm_offset", {0.004, -0.003}}}, 5);
+  const Diagnosis d = diagnose(sc, obs, opt);
+  const nlohmann::json j = to_json(sc, d);
+  assert_string_equal(j["format"].get<std::string>().c_str(), "boomtab.diagnosis/2");
+  assert_string_equal(j["tool"]["version"].get<std::string>().c_str(), "boomtab test");
+  assert_string_equal(j["spacecraft"]["name"].get<std::string>().c_str(), sc.name.c_str());
+  assert_string_equal(j["spacecraft"]["hash"].get<std::string>().c_str(),
+                      hex_hash(spacecraft_hash(sc)).c_str());
+  assert_string_equal(j["inputs"][0].get<std::string>().c_str(), "in.csv");
   assert_int_equal(j["n_obs"].get<int>(), 30);
-  for (const char* k : {"rms_deg", "chi2_per_dof", "by_regime"}) assert_true(j["gap"].contains(k));
+  for (const char* k : {"rms_deg", "chi2_per_dof", "by_regime", "time"})
+    assert_true(j["gap"].contains(k));
   assert_true(j["effects"].size() == effect_names().size());  // the whole vocabulary and none
   for (const auto& e : j["effects"])
     for (const char* k : {"name", "params", "sigma", "delta_bic", "heldout_rms_before_deg",
-                          "heldout_rms_after_deg", "shrink", "confused_with"})
+                          "heldout_rms_after_deg", "shrink", "confused_with", "beats_noise"})
       assert_true(e.contains(k));
   for (size_t i = 1; i < j["effects"].size(); ++i)  // best first
     assert_true(j["effects"][i - 1]["delta_bic"].get<double>() <=
                 j["effects"][i]["delta_bic"].get<double>());
-  for (const char* k : {"effect", "evidence", "confused_with", "added"})
+  for (const char* k : {"effect", "evidence", "confused_with", "added", "explained", "gap_removed",
+                        "headline", "remaining"})
     assert_true(j["verdict"].contains(k));
+  assert_true(j["rows"].size() == obs.rows.size());
+  for (size_t i = 0; i < obs.rows.size(); ++i) {
+    const auto& r = j["rows"][i];
+    assert_string_equal(r["id"].get<std::string>().c_str(), obs.rows[i].id.c_str());
+    // before: the nominal residual, recomputed here from the row itself
+    const Vector2d b =
+        tangent_residual(predict_mpa(apply_effects(sc, {}), obs.rows[i].state), obs.rows[i].mpa) *
+        180 / M_PI;
+    assert_near(r["before_deg"][0].get<double>(), b.x(), 1e-9);
+    assert_near(r["before_deg"][1].get<double>(), b.y(), 1e-9);
+    assert_true(r.contains("after_deg") && r.contains("after_fit_deg"));
+  }
+  for (const char* k : {"fuel_range", "states", "probes", "warnings"})
+    assert_true(j["domain"].contains(k));
+}
+
+static void options_checked(void** s) {
+  (void)s;
+  const Spacecraft sc = default_spacecraft();
+  const ObsSet obs = make_obs({}, 3, 20);
+  for (int folds : {1, 0, 21}) {
+    DiagnoseOptions o;
+    o.folds = folds;
+    bool threw = false;
+    try {
+      diagnose(sc, obs, o);
+    } catch (const InputError& e) {
+      threw = std::string(e.what()).find("--folds") != std::string::npos;
+    }
+    assert_true(threw);
+  }
+  DiagnoseOptions o;
+  o.threads = 0;
+  bool threw = false;
+  try {
+    diagnose(sc, obs, o);
+  } catch (const InputError&) {
+    threw = true;
+  }
+  assert_true(threw);
 }
 
 // The tail probabilities against closed forms: chi2(2) is exp(-x/2),
@@ -147,7 +209,8 @@ int main(void) {
       cmocka_unit_test(boom_density_scale), cmocka_unit_test(tip_mass_scale),
       cmocka_unit_test(attachment_height),  cmocka_unit_test(undeployed_on_spool),
       cmocka_unit_test(lumped_hardware),    cmocka_unit_test(pure_noise),
-      cmocka_unit_test(report_shape),       cmocka_unit_test(tail_probabilities),
+      cmocka_unit_test(report_shape),       cmocka_unit_test(options_checked),
+      cmocka_unit_test(tail_probabilities),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -61,7 +61,76 @@ static void missing_column(void** state) {
 }
 static void nan_value(void** state) {
   (void)state;
-  expect_error("obs_nan.csv", {"obs_nan.csv:3:", "mpa_x", "finite"});
+  // line 3, column 18: where "nan" starts in the data file
+  expect_error("obs_nan.csv", {"obs_nan.csv:3:18:", "mpa_x", "finite"});
+}
+static void byte_order_mark(void** state) {
+  (void)state;
+  const ObsSet s = read_obs_file(kDir + "obs_bom.csv", 4);
+  assert_int_equal(s.rows.size(), 1);
+  assert_string_equal(s.rows[0].id.c_str(), "a");
+}
+static void subnormal_numbers(void** state) {
+  (void)state;
+  const ObsSet s = read_obs_file(kDir + "obs_subnormal.csv", 4);
+  assert_int_equal(s.rows.size(), 2);
+  assert_true(s.rows[0].mpa.x() > 0 && s.rows[0].mpa.x() < 1e-300);
+}
+static void overflow_number(void** state) {
+  (void)state;
+  expect_error("obs_overflow.csv", {"obs_overflow.csv:3:15:", "mpa_x", "1e400", "range"});
+}
+static void huge_boom_column(void** state) {
+  (void)state;
+  expect_error("obs_big_boom_column.csv",
+               {"obs_big_boom_column.csv:1:", "f99999999999999999999", "boom count mismatch"});
+}
+static void bad_utf8_id(void** state) {
+  (void)state;
+  expect_error("obs_bad_utf8.csv", {"obs_bad_utf8.csv:2:1:", "id", "UTF-8"});
+}
+static void not_a_file(void** state) {
+  (void)state;
+  expect_error("", {"tests/gen/data/", "regular file"});  // the directory itself
+}
+static void spacecraft_hash_line(void** state) {
+  (void)state;
+  const ObsSet s = read_obs_file(kDir + "obs_hash.csv", 4);
+  assert_true(s.declares_hash);
+  assert_true(s.declared_hash == 0x0123456789abcdefULL);
+  assert_int_equal(s.hash_line, 1);
+  ReadOptions ro;
+  ro.check_hash = true;
+  ro.expect_hash = 0x0123456789abcdefULL;
+  assert_int_equal(read_obs_file(kDir + "obs_hash.csv", 4, ro).rows.size(), 1);
+  ro.expect_hash = 0xfeedULL;
+  ro.expect_name = "other-craft";
+  bool threw = false;
+  try {
+    read_obs_file(kDir + "obs_hash.csv", 4, ro);
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    threw = m.find("obs_hash.csv:1:") != std::string::npos &&
+            m.find("0x0123456789abcdef") != std::string::npos &&
+            m.find("other-craft, 0x000000000000feed") != std::string::npos;
+    if (!threw) print_error("message: %s\n", m.c_str());
+  }
+  assert_true(threw);
+  expect_error("obs_hash_bad.csv", {"obs_hash_bad.csv:1:", "0xnothex", "hexadecimal"});
+  expect_error("obs_hash_twice.csv", {"obs_hash_twice.csv:2:", "second time", "line 1"});
+  assert_string_equal(hash_comment(0xabcULL).c_str(), "spacecraft_hash: 0x0000000000000abc");
+}
+static void iso_time(void** state) {
+  (void)state;
+  const ObsSet s = read_obs_file(kDir + "obs_time_iso.csv", 4);
+  assert_true(s.time_iso);
+  // 2026-03-01T12:00:00Z is 1772366400 s after the epoch (Python's datetime)
+  assert_near(s.rows[0].t, 1772366400.0, 0);
+  assert_near(s.rows[1].t, 1772366400.0 + 1800, 0);  // 14:30 at +02:00 is 12:30 UTC
+  assert_near(s.rows[2].t, 1772366400.0 + 9000.5, 0);
+  expect_error("obs_time_bad.csv", {"3 bad row(s)", "obs_time_bad.csv:3:27:", "mixes",
+                                    "obs_time_bad.csv:4:27:", "neither a number nor ISO 8601",
+                                    "obs_time_bad.csv:5:27:", "earlier than"});
 }
 static void non_unit(void** state) {
   (void)state;
@@ -160,6 +229,14 @@ int main(void) {
       cmocka_unit_test(good_file),
       cmocka_unit_test(missing_column),
       cmocka_unit_test(nan_value),
+      cmocka_unit_test(byte_order_mark),
+      cmocka_unit_test(subnormal_numbers),
+      cmocka_unit_test(overflow_number),
+      cmocka_unit_test(huge_boom_column),
+      cmocka_unit_test(bad_utf8_id),
+      cmocka_unit_test(not_a_file),
+      cmocka_unit_test(spacecraft_hash_line),
+      cmocka_unit_test(iso_time),
       cmocka_unit_test(non_unit),
       cmocka_unit_test(duplicate_id),
       cmocka_unit_test(boom_count),

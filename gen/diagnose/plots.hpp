@@ -1,0 +1,18 @@
+// Pieces of the diagnosis plots (plots.cpp, plots_break.cpp): each appends
+// its gnuplot commands to one script and writes its data file.
+#pragma once
+#include <string>
+
+#include "diagnose/diagnosis.hpp"
+
+namespace boomtab::diag {
+
+// A gnuplot single-quoted string: a quote doubled, nothing substituted.
+std::string q(const std::string& s);
+
+std::string plots_candidates(const std::string& dir, const Diagnosis& d, std::string& gp);
+std::string plots_breaks(const std::string& dir, const Spacecraft& sc, const ObsSet& obs,
+                         const Diagnosis& d, double floor_mdeg, const std::string& model,
+                         std::string& gp);
+
+}  // namespace boomtab::diag
