@@ -180,7 +180,7 @@ $(BUILD)/tests/gen/%: $(BUILD)/tests/gen/%.o $(TEST_GEN_LINK) $(LIB_A)
 # failure; the last line is the overall count (mk/run-suites.sh).
 CHECKS := check-lib-heap check-layers format-check quality install-check examples-check locate-cli-check \
           attitude-cli-check \
-          python-check deb-check hostile-check
+          python-check deb-check hostile-check diagnose-cli-check
 test: deps
 	@$(MAKE) --no-print-directory -j$(shell nproc 2>/dev/null || echo 2) all
 	@BOOMTAB=$(CURDIR)/$(BOOMTAB) bash mk/run-suites.sh "$(MAKE) --no-print-directory" \

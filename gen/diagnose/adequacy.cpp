@@ -36,24 +36,27 @@ void test_time(Adequacy& a, double level, std::vector<std::string>& why) {
 }
 
 // Chow test on the linear model at the final fit: the final model's free
-// parameters and a constant tilt (mpa_bias's columns) fitted separately
-// before and after each candidate epoch, against one fit for all rows.
-ChangePoint model_change(const AdequacyInput& in) {
+// parameters and a constant tilt (mpa_bias's columns) fitted separately on
+// the rows below and above each split of `key` (rows with use[i]), against
+// one fit for all of them. Parameters that differ along time, fuel or the
+// break location are an effect the model does not hold.
+ChangePoint model_change(const AdequacyInput& in, const std::vector<double>& key,
+                         const std::vector<bool>& use) {
   const Linearization& L = *in.L;
   std::vector<int> cols = lin_columns(L, in.fit->mask);
   for (size_t v = 0; v < L.vocab.size(); ++v)
     if (L.vocab[v] == "mpa_bias" && !(in.fit->mask >> v & 1u))
       for (int i = 0; i < L.ncol[v]; ++i) cols.push_back(L.col0[v] + i);
   std::vector<size_t> idx;
-  for (size_t i = 0; i < in.t.size(); ++i)
-    if (in.has_time[i]) idx.push_back(i);
+  for (size_t i = 0; i < key.size(); ++i)
+    if (use[i]) idx.push_back(i);
   if (cols.empty() || idx.size() < 6) return {};
-  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return in.t[a] < in.t[b]; });
+  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
   const Eigen::VectorXd z = lin_coeffs(L, in.fit->mask, in.fit->u);
   const int c = int(cols.size()), n = int(idx.size());
   std::vector<Eigen::MatrixXd> G(n + 1, Eigen::MatrixXd::Zero(c, c));
   std::vector<Eigen::VectorXd> g(n + 1, Eigen::VectorXd::Zero(c));
-  std::vector<double> rr(n + 1, 0), ts;
+  std::vector<double> rr(n + 1, 0), ks;
   for (int k = 0; k < n; ++k) {
     const auto rows = L.X.middleRows(2 * idx[k], 2);
     Eigen::MatrixXd J(2, c);
@@ -62,7 +65,7 @@ ChangePoint model_change(const AdequacyInput& in) {
     G[k + 1] = G[k] + J.transpose() * J;
     g[k + 1] = g[k] + J.transpose() * r;
     rr[k + 1] = rr[k] + r.squaredNorm();
-    ts.push_back(in.t[idx[k]]);
+    ks.push_back(key[idx[k]]);
   }
   auto chi2 = [&](const Eigen::MatrixXd& Gb, const Eigen::VectorXd& gb, double rb) {
     Eigen::MatrixXd inv, null;
@@ -71,11 +74,43 @@ ChangePoint model_change(const AdequacyInput& in) {
   };
   const double all = chi2(G[n], g[n], rr[n]);
   return scan_change(
-      ts,
+      ks,
       [&](int k) {
         return all - chi2(G[k], g[k], rr[k]) - chi2(G[n] - G[k], g[n] - g[k], rr[n] - rr[k]);
       },
       c);
+}
+
+// Where a row's booms are cut: the smallest boom fraction remaining (the
+// deepest cut); intact rows are not on this axis.
+void cut_axis(const FitData& d, std::vector<double>& key, std::vector<bool>& use) {
+  key.assign(d.n(), 0);
+  use.assign(d.n(), false);
+  for (size_t i = 0; i < d.n(); ++i)
+    for (size_t b = 0; b < d.states[i].f.size(); ++b)
+      if (d.states[i].f[b] < 1) {
+        const double x = d.states[i].f[b];
+        key[i] = use[i] ? std::min(key[i], x) : x;
+        use[i] = true;
+      }
+}
+
+void test_stability(Adequacy& a, double level, std::vector<std::string>& why) {
+  int tests = 0;
+  double p = 1;
+  for (const ChangePoint* c : {&a.fuel_change, &a.cut_change})
+    if (c->found) {
+      ++tests;
+      p = std::min(p, c->p_value);
+    }
+  if (!tests || !(p * tests < level)) return;
+  const bool fuel = a.fuel_change.found && a.fuel_change.p_value == p;
+  const ChangePoint& c = fuel ? a.fuel_change : a.cut_change;
+  char b[256];
+  std::snprintf(b, sizeof b, "the fitted parameters differ %s %.3g (%s)",
+                fuel ? "below and above fuel" : "for cuts inboard and outboard of boom fraction",
+                c.epoch, pct(c.p_value * tests).c_str());
+  why.push_back(b);
 }
 
 }  // namespace
@@ -131,7 +166,15 @@ Adequacy assess(const AdequacyInput& in, std::vector<double>& row_chi2, std::vec
     }
   a.regime_p = std::min(1.0, pmin * std::max(1, groups));
   a.remaining_time = time_axis(in.t, in.has_time, in.iso, in.heldout, W);
-  if (a.remaining_time.has_time) a.remaining_time.model = model_change(in);
+  if (a.remaining_time.has_time) a.remaining_time.model = model_change(in, in.t, in.has_time);
+  std::vector<double> fuel(n), cut;
+  std::vector<bool> all_rows(n, true), cut_rows;
+  for (size_t i = 0; i < n; ++i) fuel[i] = d.states[i].fuel;
+  a.fuel_change = model_change(in, fuel, all_rows);
+  cut_axis(d, cut, cut_rows);
+  a.cut_change = model_change(in, cut, cut_rows);
+  // Three families at alpha / 3 each: all rows, the regimes, the structure
+  // (time, and the parameters' stability along fuel and break location).
   const double level = in.alpha / 3;
   std::vector<std::string> why;
   if (a.p_value < level)
@@ -145,7 +188,8 @@ Adequacy assess(const AdequacyInput& in, std::vector<double>& row_chi2, std::vec
     why.push_back("a gap remains in " + worst->regime + " (" + pct(a.regime_p) +
                   " over all regimes)");
   }
-  test_time(a, level, why);
+  test_time(a, level / 2, why);
+  test_stability(a, level / 2, why);
   a.explained = why.empty();
   for (size_t k = 0; k < why.size(); ++k) a.reason += (k ? "; " : "") + why[k];
   const double excess = in.nominal_chi2 - 2.0 * n;

@@ -1,10 +1,13 @@
 // Explained or not: are the final model's held-out residuals consistent with
-// noise? Three tests at a family-wise level alpha (a third each): all rows
-// together, each regime (Bonferroni over the regimes), and time (trend and
-// change point). Each held-out residual is weighted by its predictive
-// covariance, noise plus the fold fit's parameter uncertainty (exact for a
-// linear Gaussian model: pure noise gives chi2 with the rows' dof), and a
-// direction a fold leaves unconstrained is not tested on its held-out rows.
+// noise? Three families of tests at a family-wise level alpha (a third
+// each): all rows together; each regime (Bonferroni over the regimes); the
+// structure -- time (trend, step, change in size, the parameters before and
+// after an epoch) and the stability of the fitted parameters along fuel and
+// along the break location (Chow tests on the linear model). Each held-out
+// residual is weighted by its predictive covariance, noise plus the fold
+// fit's parameter uncertainty (exact for a linear Gaussian model: pure noise
+// gives chi2 with the rows' dof), and a direction a fold leaves
+// unconstrained is not tested on its held-out rows.
 #pragma once
 #include <vector>
 

@@ -98,6 +98,9 @@ struct Adequacy {
   std::vector<RegimeStat> remaining_by_regime;  // held-out, most of what is left first
   double regime_p = 1;                          // smallest regime p x number of regimes
   TimeAxis remaining_time;
+  // the final model's parameters fitted apart below and above a fuel
+  // fraction, and a boom fraction of the cut (a Chow test along each axis)
+  ChangePoint fuel_change, cut_change;
   double alpha = 0.01;        // family-wise level of the three tests
   double gap_removed = 0;     // fraction of the nominal excess chi2 gone on held-out rows
   double hidden_chi2_95 = 0;  // a gap this large could still hide in the rows (95 %)

@@ -141,7 +141,19 @@ std::vector<Step> plan_rows(const ProbeSet& P, const Known& a, const std::vector
       const int m = rows_at(P, a, alts[worst], plan, i, std::min(budget, need));
       if (m < need) need = m, best = i;
     }
-    if (need > budget) break;
+    if (need > budget) {
+      // Out of reach: the most the remaining rows can do for it.
+      double top = separation(P, a, alts[worst], plan) + 1;
+      bool any = false;
+      for (size_t i = 0; i < P.probes.size() && budget > 0; ++i) {
+        std::vector<Step> with = plan;
+        with.push_back({i, budget});
+        const double sep = separation(P, a, alts[worst], with);
+        if (sep > top) top = sep, best = i, any = true;
+      }
+      if (any) plan.push_back({best, budget});
+      break;
+    }
     plan.push_back({best, need});
     used += need;
   }

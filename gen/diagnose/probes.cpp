@@ -32,14 +32,15 @@ std::vector<ObsState> probe_states(const FitData& d, const Domain& dom) {
   std::stable_sort(order.begin(), order.end(), [](auto& a, auto& b) { return a.first > b.first; });
   for (size_t j = 0; j < order.size() && int(j) < kMaxStates; ++j)
     shapes.push_back(d.states[order[j].second]);
-  // each boom cut half way along its first part, unless already there
+  // each boom cut half way along each of its parts, unless already there
   for (size_t b = 0; b < sc.booms.size(); ++b) {
-    ObsState s = intact;
     const BoomParts& bp = sc.booms[b].parts;
-    if (bp.parts.empty() || !(bp.length() > 0)) continue;
-    s.f[b] = 0.5 * bp.parts[0].length_m / bp.length();
-    const std::string cls = state_class(sc, s);
-    if (!seen.count(cls)) shapes.push_back(s);
+    if (!(bp.length() > 0)) continue;
+    for (size_t p = 0; p < bp.parts.size(); ++p) {
+      ObsState s = intact;
+      s.f[b] = (bp.part_start(p) + 0.5 * bp.parts[p].length_m) / bp.length();
+      if (!seen.count(state_class(sc, s))) shapes.push_back(s);
+    }
   }
   (void)dom;
   std::vector<ObsState> out;

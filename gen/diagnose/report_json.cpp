@@ -99,6 +99,12 @@ json effect_json(const Spacecraft& sc, const EffectScore& e) {
   return j;
 }
 
+json change_json(const ChangePoint& c) {
+  return {{"found", c.found},      {"at", num(c.epoch)},    {"lo", num(c.epoch_lo)},
+          {"hi", num(c.epoch_hi)}, {"n_below", c.n_before}, {"n_above", c.n_after},
+          {"chi2", num(c.chi2)},   {"dof", c.dof},          {"p_value", num(c.p_value)}};
+}
+
 json adequacy_json(const Adequacy& a) {
   return {{"heldout_chi2", num(a.heldout_chi2)},
           {"dof", num(a.dof)},
@@ -109,6 +115,8 @@ json adequacy_json(const Adequacy& a) {
           {"by_regime", regimes(a.remaining_by_regime)},
           {"regime_p_value", num(a.regime_p)},
           {"time", time_json(a.remaining_time)},
+          {"fuel_stability", change_json(a.fuel_change)},
+          {"cut_stability", change_json(a.cut_change)},
           {"alpha", a.alpha},
           {"reason", a.reason},
           {"hidden_gap_chi2_95", num(a.hidden_chi2_95)},

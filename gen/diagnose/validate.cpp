@@ -77,6 +77,17 @@ double remaining_gap(const Spacecraft& sc, const SetResult& r, const std::vector
   return c;
 }
 
+ObsSet read_back(const Spacecraft& sc, const std::vector<ObsRow>& rows, const std::string& name);
+
+// The diagnosis of the noise-free truth: its final model is the closest the
+// vocabulary comes, and what it leaves is the part of the gap outside it.
+double beyond_vocabulary(const Spacecraft& sc, const ValidateOptions& opt, const MadeSet& m) {
+  std::vector<ObsRow> rows = m.rows;
+  for (ObsRow& r : rows) r.mpa = truth_mpa(sc, m.truth, r);
+  const Diagnosis d = diagnose(sc, read_back(sc, rows, "noise-free.csv"), set_options(opt));
+  return d.adequacy.insample_chi2;
+}
+
 ObsSet read_back(const Spacecraft& sc, const std::vector<ObsRow>& rows, const std::string& name) {
   const std::string text =
       write_obs_text(rows, sc.booms.size(), {hash_comment(spacecraft_hash(sc))});
@@ -145,6 +156,7 @@ SetResult run_generated(const Spacecraft& sc, const ValidateOptions& opt, const 
     // as `boomtab diagnose --obs` reads a file.
     r.d = diagnose(sc, read_back(sc, m.rows, "validation.csv"), set_options(opt));
     r.remaining_gap = remaining_gap(sc, r, m.rows);
+    if (r.kind == "oov") r.beyond_vocab = beyond_vocabulary(sc, opt, m);
     r.ok = true;
     check_next(sc, opt, m.rows, spec.seed, r);
   } catch (const std::exception& e) {

@@ -42,6 +42,10 @@ struct SetResult {
   std::string error;
   Diagnosis d;
   double remaining_gap = 0;  // noise-free chi2 of the final model against the truth
+  // out of vocabulary: noise-free chi2 of the truth against the closest
+  // model of the vocabulary (the diagnosis run on noise-free rows), the part
+  // of the gap no vocabulary effect can take
+  double beyond_vocab = -1;
   // the recommended rows added to a confused set
   bool next_tried = false, next_ok = false, next_separated = false, next_exact = false;
   int next_rows = 0;

@@ -116,16 +116,18 @@ void detection(std::string& out, const ValidationResult& res) {
 }
 
 void oov_table(std::string& out, const ValidationResult& res) {
-  std::map<std::string, std::array<int, 6>>
-      t;  // n, flagged, n >= 300, flagged >= 300, n < 300, flagged
+  std::map<std::string, std::array<int, 4>> t;  // n >= 300, flagged; n < 300, flagged
+  std::array<int, 6> part{};  // beyond the vocabulary: < 30, 30-100, >= 100 (n, flagged)
   int epoch_n = 0, epoch_in = 0;
   for (const auto& r : res.sets) {
     if (r.kind != "oov") continue;
     auto& s = t[r.truth.oov];
-    s[0]++;
-    s[1] += flagged(r);
-    (r.gap >= 300 ? s[2] : s[4])++;
-    (r.gap >= 300 ? s[3] : s[5]) += flagged(r);
+    const int big = r.gap >= 300 ? 0 : 2;
+    s[big]++;
+    s[big + 1] += flagged(r);
+    const int b = r.beyond_vocab < 30 ? 0 : r.beyond_vocab < 100 ? 2 : 4;
+    part[b]++;
+    part[b + 1] += flagged(r);
     if (r.truth.oov == "late_cm_shift" && r.ok && r.gap >= 300) {
       // the nominal gap's change in size: when the offset appeared
       const ChangePoint& c = r.d.gap.time.size;
@@ -137,8 +139,13 @@ void oov_table(std::string& out, const ValidationResult& res) {
   if (t.empty()) return;
   out += "\nout of vocabulary: flagged \"not explained\" (gap chi2 >= 300 / < 300)\n";
   for (const auto& [k, s] : t)
-    out += fmt("  %-20s %-20s %-20s  %s\n", k.c_str(), pct(s[3], s[2]).c_str(),
-               pct(s[5], s[4]).c_str(), oov_effect(k).what.c_str());
+    out += fmt("  %-20s %-20s %-20s  %s\n", k.c_str(), pct(s[1], s[0]).c_str(),
+               pct(s[3], s[2]).c_str(), oov_effect(k).what.c_str());
+  out +=
+      "  by the part of the gap beyond the vocabulary (noise-free chi2 of the truth against the\n"
+      "  closest vocabulary model): < 30 " +
+      pct(part[1], part[0]) + ", 30-100 " + pct(part[3], part[2]) + ", >= 100 " +
+      pct(part[5], part[4]) + "\n";
   out += fmt("  late_cm_shift, gap >= 300: true epoch inside the reported interval %s\n",
              pct(epoch_in, epoch_n).c_str());
 }
@@ -172,7 +179,8 @@ void misses(std::string& out, const Spacecraft& sc, const ValidationResult& res)
   out += "\nmisses (single and OOV at gap >= 30 / 300, none, two) and failures\n";
   for (const auto& r : res.sets) {
     if (!failed(r)) continue;
-    out += fmt("  %-6s gap %8.1f n=%2d %s %s  truth %s -> %s%s%s\n", r.kind.c_str(), r.gap, r.n,
+    out += fmt("  %-6s gap %8.1f%s n=%2d %s %s  truth %s -> %s%s%s\n", r.kind.c_str(), r.gap,
+               r.beyond_vocab >= 0 ? fmt(" (beyond %.0f)", r.beyond_vocab).c_str() : "", r.n,
                r.narrow ? "narrow" : "spread", r.broken_heavy ? "broken" : "intact",
                r.truth.describe(sc).c_str(), verdict_text(r).c_str(),
                r.ok ? "" : "  error: ", r.error.c_str());
@@ -229,6 +237,7 @@ nlohmann::json validation_json(const Spacecraft& sc, const ValidationResult& res
                     {"gap_chi2", r.gap},
                     {"gap_chi2_each", r.gap_each},
                     {"remaining_gap_chi2", r.remaining_gap},
+                    {"beyond_vocabulary_chi2", r.beyond_vocab},
                     {"error", r.error},
                     {"next",
                      {{"tried", r.next_tried},

@@ -26,27 +26,28 @@ bool is_broken(const ObsState& s) {
   return false;
 }
 
-// Time tags on a mission timeline (fuel falls as time goes on, with some
-// scatter) and spin rates of 2.5-3.5 rpm; rows are put in time order.
-void timeline(std::vector<ObsRow>& rows, std::mt19937_64& rng) {
-  std::normal_distribution<double> N(0, 1);
+// Time tags on a mission timeline: 4 to 10 manoeuvres split the span into
+// phases, the fuel falls from phase to phase (each phase holds one fill
+// fraction of the set's band) and stays put within one, so time and fuel
+// are tied as in flight but not the same axis. Spin rates of 2.5-3.5 rpm.
+// Rows are put in time order.
+void timeline(std::vector<ObsRow>& rows, double fuel_lo, double fuel_hi, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(0, 1);
-  const size_t n = rows.size();
-  std::vector<size_t> by_fuel(n);
-  std::iota(by_fuel.begin(), by_fuel.end(), 0);
-  std::stable_sort(by_fuel.begin(), by_fuel.end(),
-                   [&](size_t a, size_t b) { return rows[a].state.fuel > rows[b].state.fuel; });
-  for (size_t k = 0; k < n; ++k) {
-    ObsRow& r = rows[by_fuel[k]];
-    const double pos = (k + 0.1 * n * N(rng)) / std::max<size_t>(1, n - 1);
-    r.t = std::round(kSpanDays * std::clamp(pos, 0.0, 1.0) * 100) / 100;
+  const int phases = std::uniform_int_distribution<int>(4, 10)(rng);
+  std::vector<double> level(phases);
+  for (double& f : level) f = fuel_lo + (fuel_hi - fuel_lo) * U(rng);
+  std::sort(level.rbegin(), level.rend());
+  for (ObsRow& r : rows) {
+    const int k = std::uniform_int_distribution<int>(0, phases - 1)(rng);
+    r.state.fuel = level[k];
+    r.t = std::round(kSpanDays * (k + U(rng)) / phases * 100) / 100;
     r.has_spin = true;
     r.spin_rate_rpm = 2.5 + U(rng);
   }
   std::stable_sort(rows.begin(), rows.end(),
                    [](const ObsRow& a, const ObsRow& b) { return a.t < b.t; });
   char b[32];
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < rows.size(); ++i) {
     rows[i].id = "r" + std::to_string(i + 1);
     std::snprintf(b, sizeof b, "%.2f", rows[i].t);
     rows[i].time = b;
@@ -297,7 +298,7 @@ MadeSet make_set(const Spacecraft& sc, const SetSpec& spec) {
   d.p_broken = m.broken_heavy ? 0.7 : 0.15;
   d.p_tip_cut = 0.3;
   m.rows = random_rows(sc, n, d, rng);
-  timeline(m.rows, rng);
+  timeline(m.rows, d.fuel_lo, d.fuel_hi, rng);
   if (spec.kind == "oov") {
     m.truth = calibrate_oov(sc, spec.names[0], spec.targets[0], m.rows, rng);
   } else {
