@@ -33,8 +33,10 @@ long expected_solves(const Spacecraft& sc, size_t n_rows, const DiagnoseOptions&
 // PNG plots (gnuplot) of a diagnosis: residual directions before and after,
 // the candidates compared, residual size against fuel and time, residuals
 // against break location per boom. Returns the files written; throws
-// std::runtime_error when gnuplot fails (io/gnuplot.hpp).
+// std::runtime_error when gnuplot fails (io/gnuplot.hpp). Files are
+// DIR/PREFIX_directions.png etc., with their data and script beside them.
 std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, const Diagnosis& d,
-                                     const std::string& dir);
+                                     const std::string& dir,
+                                     const std::string& prefix = "diagnosis");
 
 }  // namespace boomtab::diag

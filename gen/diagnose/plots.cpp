@@ -24,7 +24,7 @@ namespace boomtab::diag {
 namespace {
 
 struct Ctx {
-  std::string dir;
+  std::string stem;  // file prefix, relative to the plot directory
   const Spacecraft& sc;
   const ObsSet& obs;
   const Diagnosis& d;
@@ -56,7 +56,7 @@ std::string rows_dat(const Ctx& c) {
 std::string directions_gp(const Ctx& c, const std::string& dat) {
   std::ostringstream g;
   g << "reset\nset terminal pngcairo size 1100,560 font 'sans,10' noenhanced\n"
-    << io::gnuplot_set_output("diagnosis_directions.png")
+    << io::gnuplot_set_output(c.stem + "_directions.png")
     << "set multiplot layout 1,2 title 'MPA residual directions in the tangent plane (mdeg), "
        "colour: fuel fraction; circle: 2 sigma of noise'\n"
     << "set size ratio -1\nset grid\nset xlabel 'along X (mdeg)'\nset ylabel 'along Y (mdeg)'\n"
@@ -85,15 +85,22 @@ std::string size_plot(const std::string& dat, int xcol) {
 }
 
 std::string fuel_time_gp(const Ctx& c, const std::string& dat) {
+  double lo = c.floor_mdeg, hi = c.floor_mdeg;
+  for (const RowResult& r : c.d.rows)
+    for (double v : {1e3 * r.before_deg.norm(), 1e3 * r.after_deg.norm()})
+      if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
+  lo /= 1.5;
+  hi *= 1.5;
   std::ostringstream g;
   const bool timed = c.d.gap.time.has_time;
   g << "reset\nset terminal pngcairo size " << (timed ? 1200 : 700)
     << ",520 font 'sans,10' noenhanced\n"
-    << io::gnuplot_set_output("diagnosis_vs_fuel_time.png")
-    << "set multiplot layout 1," << (timed ? 2 : 1) << " title "
+    << io::gnuplot_set_output(c.stem + "_vs_fuel_time.png") << "set multiplot layout 1,"
+    << (timed ? 2 : 1) << " title "
     << q("MPA residual size, before (nominal) and after (" + c.model + ", held-out)") << "\n"
     << "set grid\nset logscale y\nset format y '%g'\nset ylabel 'residual angle (mdeg)'\n"
-    << "set key bottom right opaque\nfloor = " << c.floor_mdeg << "\n"
+    << "set yrange [" << lo << ":" << hi << "]\n"
+    << ticks_125(lo, hi) << "set key bottom right opaque\nfloor = " << c.floor_mdeg << "\n"
     << "set xlabel 'fuel fill fraction'\nset title 'against fuel'\n"
     << size_plot(dat, 1);
   if (timed)
@@ -108,29 +115,32 @@ std::string fuel_time_gp(const Ctx& c, const std::string& dat) {
 }  // namespace
 
 std::vector<std::string> write_plots(const Spacecraft& sc, const ObsSet& obs, const Diagnosis& d,
-                                     const std::string& dir) {
+                                     const std::string& dir, const std::string& prefix) {
   io::make_directories(dir);
   std::string model;
   for (const auto& m : d.verdict.members) model += (model.empty() ? "" : " + ") + m.name;
   if (model.empty()) model = "none";
-  const Ctx c{dir, sc, obs, d, 1e3 * d.noise_floor_deg * std::sqrt(2.0), model};
-  const std::string dat = "diagnosis_rows.dat";  // relative: gnuplot runs in dir
+  const std::string& stem = prefix;  // file names relative to dir, where gnuplot runs
+  const Ctx c{stem, sc, obs, d, 1e3 * d.noise_floor_deg * std::sqrt(2.0), model};
+  const std::string dat = stem + "_rows.dat";
   io::write_file_atomic(dir + "/" + dat, rows_dat(c));
   std::string gp = directions_gp(c, dat) + fuel_time_gp(c, dat);
-  plots_candidates(dir, d, gp);
-  plots_breaks(dir, sc, obs, d, c.floor_mdeg, model, gp);
-  io::write_file_atomic(dir + "/diagnosis_plots.gp", io::kGnuplotPrologue + gp);
-  const std::vector<std::string> pngs = {"diagnosis_directions.png", "diagnosis_candidates.png",
-                                         "diagnosis_vs_fuel_time.png", "diagnosis_vs_break.png"};
-  io::run_gnuplot("diagnose", dir, "diagnosis_plots.gp", pngs);
-  return {dir + "/diagnosis_directions.png", dir + "/diagnosis_candidates.png",
-          dir + "/diagnosis_vs_fuel_time.png", dir + "/diagnosis_vs_break.png"};
+  plots_candidates(dir, stem, d, gp);
+  plots_breaks(dir, stem, sc, obs, d, c.floor_mdeg, model, gp);
+  io::write_file_atomic(dir + "/" + stem + "_plots.gp", io::kGnuplotPrologue + gp);
+  const std::vector<std::string> pngs = {stem + "_directions.png", stem + "_candidates.png",
+                                         stem + "_vs_fuel_time.png", stem + "_vs_break.png"};
+  io::run_gnuplot("diagnose", dir, stem + "_plots.gp", pngs);
+  std::vector<std::string> paths;
+  for (const std::string& p : pngs) paths.push_back(dir + "/" + p);
+  return paths;
 }
 
 // The candidates, best BIC first from the top: -dBIC on a log axis (an
 // effect no better than the nominal model sits at 1, in grey) and the
 // held-out shrink; effects confused with each other share a colour.
-std::string plots_candidates(const std::string& dir, const Diagnosis& d, std::string& gp) {
+std::string plots_candidates(const std::string& dir, const std::string& stem, const Diagnosis& d,
+                             std::string& gp) {
   std::map<std::string, int> group;
   int groups = 0;
   for (const auto& e : d.effects) {
@@ -140,7 +150,7 @@ std::string plots_candidates(const std::string& dir, const Diagnosis& d, std::st
     for (const auto& o : e.confused_with) group[o] = groups;
   }
   std::ostringstream f;
-  f << "# y name neg_dbic(clipped at 1) better shrink_pct group beats_noise\n";
+  f << "# y name neg_dbic(clipped at 1) better shrink_pct group beats_noise dbic\n";
   const int n = int(d.effects.size());
   for (int i = 0; i < n; ++i) {
     const EffectScore& e = d.effects[i];
@@ -149,13 +159,13 @@ std::string plots_candidates(const std::string& dir, const Diagnosis& d, std::st
         e.name + (e.beats_noise ? " *" : "") + (e.name == d.verdict.effect ? " (verdict)" : "");
     f << n - i << " \"" << label << "\" " << std::max(1.0, nd) << " " << (nd > 1) << " "
       << (e.ok ? 100 * e.shrink : 0) << " " << (group.count(e.name) ? group[e.name] : 0) << " "
-      << e.beats_noise << "\n";
+      << e.beats_noise << " " << (e.ok ? e.delta_bic : 0) << "\n";
   }
-  const std::string dat = "diagnosis_candidates.dat";  // relative: gnuplot runs in dir
+  const std::string dat = stem + "_candidates.dat";  // relative: gnuplot runs in dir
   io::write_file_atomic(dir + "/" + dat, f.str());
   std::ostringstream g;
   g << "reset\nset terminal pngcairo size 1100,520 font 'sans,10' noenhanced\n"
-    << io::gnuplot_set_output("diagnosis_candidates.png")
+    << io::gnuplot_set_output(stem + "_candidates.png")
     << "set multiplot layout 1,2 title 'Each effect alone on the nominal model (* beats noise; "
        "a shared colour: confused with each other)'\n"
     << "set grid x\nset yrange [0.3:" << n + 0.7 << "]\nset ytics 1 scale 0\nunset key\n"
@@ -166,11 +176,13 @@ std::string plots_candidates(const std::string& dir, const Diagnosis& d, std::st
     << "set arrow 1 from 10, graph 0 to 10, graph 1 nohead dt 2 lc rgb 'gray30'\n"
     << "set title 'in-sample evidence'\n"
     << "plot " << q(dat) << " u (sqrt($3)):1:(1):3:($1-0.35):($1+0.35):($4>0.5?$6:0):ytic(2) w "
-    << "boxxyerror lc palette\n"
+    << "boxxyerror lc palette, '' u ($3*1.25):1:(sprintf('dBIC %+.0f', $8)) w labels left "
+    << "font ',8'\n"
     << "unset arrow 1\nunset logscale x\nset xlabel 'held-out RMS shrink (%)'\n"
     << "set xrange [-100:100]\nset title 'held-out rows'\nset format y ''\n"
     << "plot " << q(dat) << " u ($5/2):1:(0):($5<-100?-100:$5):($1-0.35):($1+0.35):6 w "
-    << "boxxyerror lc palette\n"
+    << "boxxyerror lc palette, '' u ($5<-100?-97:1/0):1:(sprintf('%.0f %%', $5)) w labels left "
+    << "font ',8' tc rgb 'white'\n"
     << "unset multiplot\nset format y '%g'\nset autoscale x\nset autoscale y\nset ytics autofreq\n";
   gp += g.str();
   return dat;

@@ -2,6 +2,7 @@
 // undeployed rows apart, with the boundaries of the boom's own parts drawn.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "diagnose/plots.hpp"
@@ -40,15 +41,30 @@ std::string boundaries_gp(const BoomParts& bp) {
 
 }  // namespace
 
+std::string ticks_125(double lo, double hi) {
+  std::string t = "set ytics (";
+  bool first = true;
+  for (double dec = std::pow(10, std::floor(std::log10(lo))); dec <= hi; dec *= 10)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * dec;
+      if (v < lo || v > hi) continue;
+      char b[48];
+      std::snprintf(b, sizeof b, "%s'%g' %g", first ? "" : ", ", v, v);
+      t += b;
+      first = false;
+    }
+  return t + ")\n";
+}
+
 std::string q(const std::string& s) {
   std::string o = "'";
   for (char c : s) o += c == '\'' ? std::string("''") : std::string(1, c);
   return o + "'";
 }
 
-std::string plots_breaks(const std::string& dir, const Spacecraft& sc, const ObsSet& obs,
-                         const Diagnosis& d, double floor_mdeg, const std::string& model,
-                         std::string& gp) {
+std::string plots_breaks(const std::string& dir, const std::string& stem, const Spacecraft& sc,
+                         const ObsSet& obs, const Diagnosis& d, double floor_mdeg,
+                         const std::string& model, std::string& gp) {
   const size_t nb = sc.booms.size();
   std::ostringstream f;
   f.precision(10);
@@ -70,7 +86,7 @@ std::string plots_breaks(const std::string& dir, const Spacecraft& sc, const Obs
     if (!rows) f << "nan nan nan nan\n";
     f << "\n\n";
   }
-  const std::string dat = "diagnosis_breaks.dat";  // relative: gnuplot runs in dir
+  const std::string dat = stem + "_breaks.dat";  // relative: gnuplot runs in dir
   io::write_file_atomic(dir + "/" + dat, f.str());
   if (!(hi > 0)) lo = hi = floor_mdeg;
   lo = std::max(1e-6, std::min(lo, floor_mdeg) / 2);
@@ -79,12 +95,14 @@ std::string plots_breaks(const std::string& dir, const Spacecraft& sc, const Obs
   const int rows = int((nb + cols - 1) / cols);
   std::ostringstream g;
   g << "reset\nset terminal pngcairo size " << 420 * cols + 100 << "," << 360 * rows + 60
-    << " font 'sans,10' noenhanced\n" << io::gnuplot_set_output("diagnosis_vs_break.png")
-    << "set multiplot layout " << rows << "," << cols << " title "
+    << " font 'sans,10' noenhanced\n"
+    << io::gnuplot_set_output(stem + "_vs_break.png") << "set multiplot layout " << rows << ","
+    << cols << " title "
     << q("MPA residual size against break location (before: nominal; after: " + model +
          ", held-out)")
     << "\n"
     << "set grid\nset logscale y\nset format y '%g'\nset yrange [" << lo << ":" << hi << "]\n"
+    << ticks_125(lo, hi)
     << "set ylabel 'residual (mdeg)'\nset xlabel 'break location (m from the attachment)'\n"
     << "set key bottom left font ',8'\n";
   for (size_t b = 0; b < nb; ++b) {

@@ -143,6 +143,7 @@ SetResult run_generated(const Spacecraft& sc, const ValidateOptions& opt, const 
   SetResult r;
   r.index = index;
   r.kind = spec.kind;
+  r.spec = spec;
   try {
     const MadeSet m = make_set(sc, spec);
     r.truth = m.truth;
@@ -219,6 +220,20 @@ std::vector<std::string> set_files(const std::string& dir) {
   return files;
 }
 
+// The plots of an out-of-vocabulary set the diagnosis flagged: a body CM
+// offset appearing mid-mission (the first one with a gap chi2 >= 300).
+std::vector<std::string> unexplained_plots(const Spacecraft& sc, const ValidateOptions& opt,
+                                           const ValidationResult& res) {
+  for (const SetResult& r : res.sets) {
+    if (r.kind != "oov" || r.truth.oov != "late_cm_shift" || r.gap < 300 || !flagged(r)) continue;
+    const MadeSet m = make_set(sc, r.spec);
+    const ObsSet obs = read_back(sc, m.rows, "validation.csv");
+    return write_plots(sc, obs, diagnose(sc, obs, set_options(opt)), opt.plots_dir,
+                       "diagnosis_unexplained");
+  }
+  return {};
+}
+
 // The 60-row diagnosis against the whole vocabulary, best of two at 1 and
 // 2 threads, and the plots of that diagnosis.
 void timing_and_plots(const Spacecraft& sc, const ValidateOptions& opt, ValidationResult& res) {
@@ -235,7 +250,9 @@ void timing_and_plots(const Spacecraft& sc, const ValidateOptions& opt, Validati
       res.diag60_s[th - 1] = std::min(res.diag60_s[th - 1], seconds_since(t0));
     }
   }
-  if (!opt.plots_dir.empty()) res.plots = write_plots(sc, obs, last, opt.plots_dir);
+  if (opt.plots_dir.empty()) return;
+  res.plots = write_plots(sc, obs, last, opt.plots_dir);
+  for (const auto& p : unexplained_plots(sc, opt, res)) res.plots.push_back(p);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ struct SetResult {
   int index = 0;
   std::string kind;  // single, none, two, oov
   std::string file;  // a set made elsewhere (--sets)
+  SetSpec spec;      // a generated set: what make_set made it from
   Truth truth;
   int n = 0;
   bool narrow = false, broken_heavy = false;

@@ -230,6 +230,8 @@ nlohmann::json validation_json(const Spacecraft& sc, const ValidationResult& res
     sets.push_back({{"index", r.index},
                     {"kind", r.kind},
                     {"file", r.file},
+                    {"seed", r.spec.seed},
+                    {"targets", r.spec.targets},
                     {"truth", r.truth.describe(sc)},
                     {"n", r.n},
                     {"narrow", r.narrow},
