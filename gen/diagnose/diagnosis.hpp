@@ -128,7 +128,7 @@ struct NextObservation {
   std::vector<PlanStep> plan;      // what to observe, in order of need
   std::vector<Separation> against;
   int total_rows = 0;
-  bool separates_all = false;  // every alternative reaches an expected |dBIC| of 10
+  bool separates_all = false;  // every alternative reaches an expected |dBIC| of kPlanBic (20)
   std::string note;
 };
 

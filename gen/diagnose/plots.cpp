@@ -94,13 +94,14 @@ std::string fuel_time_gp(const Ctx& c, const std::string& dat) {
   std::ostringstream g;
   const bool timed = c.d.gap.time.has_time;
   g << "reset\nset terminal pngcairo size " << (timed ? 1200 : 700)
-    << ",520 font 'sans,10' noenhanced\n"
+    << ",560 font 'sans,10' noenhanced\n"
     << io::gnuplot_set_output(c.stem + "_vs_fuel_time.png") << "set multiplot layout 1,"
     << (timed ? 2 : 1) << " title "
     << q("MPA residual size, before (nominal) and after (" + c.model + ", held-out)") << "\n"
     << "set grid\nset logscale y\nset format y '%g'\nset ylabel 'residual angle (mdeg)'\n"
     << "set yrange [" << lo << ":" << hi << "]\n"
-    << ticks_125(lo, hi) << "set key bottom right opaque\nfloor = " << c.floor_mdeg << "\n"
+    << ticks_125(lo, hi) << "set key below horizontal\nset bmargin 7\nfloor = " << c.floor_mdeg
+    << "\n"
     << "set xlabel 'fuel fill fraction'\nset title 'against fuel'\n"
     << size_plot(dat, 1);
   if (timed)
@@ -152,9 +153,11 @@ std::string plots_candidates(const std::string& dir, const std::string& stem, co
   std::ostringstream f;
   f << "# y name neg_dbic(clipped at 1) better shrink_pct group beats_noise dbic\n";
   const int n = int(d.effects.size());
+  double nd_max = 10;  // the x range leaves room for the dBIC label right of the longest bar
   for (int i = 0; i < n; ++i) {
     const EffectScore& e = d.effects[i];
     const double nd = e.ok ? -e.delta_bic : 0;
+    nd_max = std::max(nd_max, nd);
     std::string label =
         e.name + (e.beats_noise ? " *" : "") + (e.name == d.verdict.effect ? " (verdict)" : "");
     f << n - i << " \"" << label << "\" " << std::max(1.0, nd) << " " << (nd > 1) << " "
@@ -174,15 +177,17 @@ std::string plots_candidates(const std::string& dir, const std::string& stem, co
        "'#ff7f0e')\nset cbrange [0:5]\nunset colorbox\n"
     << "set logscale x\nset xlabel '-dBIC against the nominal model (log; 10: decisive)'\n"
     << "set arrow 1 from 10, graph 0 to 10, graph 1 nohead dt 2 lc rgb 'gray30'\n"
+    << "set xrange [1:" << std::pow(10, std::ceil(std::log10(nd_max * 6))) << "]\n"
     << "set title 'in-sample evidence'\n"
     << "plot " << q(dat) << " u (sqrt($3)):1:(1):3:($1-0.35):($1+0.35):($4>0.5?$6:0):ytic(2) w "
     << "boxxyerror lc palette, '' u ($3*1.25):1:(sprintf('dBIC %+.0f', $8)) w labels left "
     << "font ',8'\n"
     << "unset arrow 1\nunset logscale x\nset xlabel 'held-out RMS shrink (%)'\n"
-    << "set xrange [-100:100]\nset title 'held-out rows'\nset format y ''\n"
+    << "set xrange [-100:100]\nset title 'held-out rows (a bar cut at -100: its value "
+       "written)'\nset format y ''\n"
     << "plot " << q(dat) << " u ($5/2):1:(0):($5<-100?-100:$5):($1-0.35):($1+0.35):6 w "
     << "boxxyerror lc palette, '' u ($5<-100?-97:1/0):1:(sprintf('%.0f %%', $5)) w labels left "
-    << "font ',8' tc rgb 'white'\n"
+    << "font ',8'\n"
     << "unset multiplot\nset format y '%g'\nset autoscale x\nset autoscale y\nset ytics autofreq\n";
   gp += g.str();
   return dat;

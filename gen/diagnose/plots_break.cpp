@@ -104,7 +104,7 @@ std::string plots_breaks(const std::string& dir, const std::string& stem, const 
     << "set grid\nset logscale y\nset format y '%g'\nset yrange [" << lo << ":" << hi << "]\n"
     << ticks_125(lo, hi)
     << "set ylabel 'residual (mdeg)'\nset xlabel 'break location (m from the attachment)'\n"
-    << "set key bottom left font ',8'\n";
+    << "set key top left font ',8'\n";
   for (size_t b = 0; b < nb; ++b) {
     const BoomParts& bp = sc.booms[b].parts;
     g << "set title 'boom " << b + 1 << "'\nset xrange [0:" << bp.length() * 1.02 << "]\n"

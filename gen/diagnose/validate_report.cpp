@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "diagnose/next_obs.hpp"
 #include "diagnose/oov.hpp"
 #include "diagnose/regimes.hpp"
 #include "diagnose/report.hpp"
@@ -151,19 +152,27 @@ void oov_table(std::string& out, const ValidationResult& res) {
 }
 
 void next_table(std::string& out, const ValidationResult& res) {
-  int tried = 0, sep = 0, ex = 0, rows = 0;
+  // [0]: every confused set; [1] / [2]: plans that reach / do not reach an
+  // expected |dBIC| of kPlanBic against every alternative within 500 rows.
+  int tried[3] = {0, 0, 0}, sep[3] = {0, 0, 0}, ex = 0, rows = 0;
   for (const auto& r : res.sets)
     if (r.next_tried) {
-      ++tried;
-      sep += r.next_separated;
+      const int k = r.d.next.separates_all ? 1 : 2;
+      for (int i : {0, k}) {
+        ++tried[i];
+        sep[i] += r.next_separated;
+      }
       ex += r.next_exact;
       rows += r.next_rows;
     }
-  if (!tried) return;
+  if (!tried[0]) return;
   out +=
       fmt("\nwhat to observe next (confused in-vocabulary sets, the recommended rows added): "
-          "separated %s, then exact %s, %.1f rows added on average\n",
-          pct(sep, tried).c_str(), pct(ex, tried).c_str(), double(rows) / tried);
+          "separated %s, then exact %s, %.1f rows added on average\n"
+          "  plans that reach an expected |dBIC| of %.0f: separated %s; plans out of reach "
+          "(500 rows): %s\n",
+          pct(sep[0], tried[0]).c_str(), pct(ex, tried[0]).c_str(), double(rows) / tried[0],
+          kPlanBic, pct(sep[1], tried[1]).c_str(), pct(sep[2], tried[2]).c_str());
 }
 
 bool failed(const SetResult& r) {
