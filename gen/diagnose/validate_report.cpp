@@ -119,9 +119,13 @@ void detection(std::string& out, const ValidationResult& res) {
 void oov_table(std::string& out, const ValidationResult& res) {
   std::map<std::string, std::array<int, 4>> t;  // n >= 300, flagged; n < 300, flagged
   std::array<int, 6> part{};  // beyond the vocabulary: < 30, 30-100, >= 100 (n, flagged)
-  int epoch_n = 0, epoch_in = 0;
+  int epoch_n = 0, epoch_in = 0, quiet_n = 0, quiet_bound = 0;
   for (const auto& r : res.sets) {
     if (r.kind != "oov") continue;
+    if (r.ok && !flagged(r)) {  // explained: does its hidden-gap bound cover what is left?
+      ++quiet_n;
+      quiet_bound += r.d.adequacy.hidden_chi2_95 >= r.beyond_vocab;
+    }
     auto& s = t[r.truth.oov];
     const int big = r.gap >= 300 ? 0 : 2;
     s[big]++;
@@ -147,6 +151,9 @@ void oov_table(std::string& out, const ValidationResult& res) {
       "  closest vocabulary model): < 30 " +
       pct(part[1], part[0]) + ", 30-100 " + pct(part[3], part[2]) + ", >= 100 " +
       pct(part[5], part[4]) + "\n";
+  out +=
+      fmt("  explained: the hidden-gap bound (95 %%) at least the part beyond the vocabulary %s\n",
+          pct(quiet_bound, quiet_n).c_str());
   out += fmt("  late_cm_shift, gap >= 300: true epoch inside the reported interval %s\n",
              pct(epoch_in, epoch_n).c_str());
 }
