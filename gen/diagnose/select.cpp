@@ -30,16 +30,32 @@ double log_n(const FitData& d) {
   return std::log(2.0 * d.n());
 }
 
-// Likelihood-ratio test of a model against itself without vocab effect v.
-// For a parameter-free effect the prediction change dv is fixed, so under
-// "no effect" (r0 . dv)/|dv| is standard normal: one-sided in its direction,
-// and an effect that makes the fit worse never passes.
-double lrt_p(const Linearization& L, double chi2_without, double chi2_with, int v) {
+// Likelihood-ratio test of a model against itself without vocab effect v
+// (`without`: the mask of that smaller model). For a parameter-free effect
+// the prediction change dv is fixed, so under "no effect" (r0 . dv)/|dv| is
+// standard normal: one-sided in its direction, and an effect that makes the
+// fit worse never passes. The free parameters of the other members are
+// refitted with and without the switch, so only the part of dv they cannot
+// absorb counts: dv projected off their columns (a switch of a huge raw
+// change that the others almost cancel is judged by what is left of it).
+double lrt_p(const Linearization& L, double chi2_without, double chi2_with, int v,
+             unsigned without) {
   const double gain = chi2_without - chi2_with;
   if (L.ncol[v] > 0) return chi2_sf(std::max(0.0, gain), L.ncol[v]);
   if (!(gain > 0)) return 1.0;
   const int c = L.P + 1 + L.toggle[v];
-  const double dv2 = L.Q(c, c);
+  double dv2 = L.Q(c, c);
+  const std::vector<int> cols = lin_columns(L, without);
+  if (!cols.empty()) {
+    const int k = int(cols.size());
+    Eigen::MatrixXd G(k, k);
+    Eigen::VectorXd g(k);
+    for (int i = 0; i < k; ++i) {
+      g(i) = L.Q(cols[i], c);
+      for (int j = 0; j < k; ++j) G(i, j) = L.Q(cols[i], cols[j]);
+    }
+    dv2 -= g.dot(G.completeOrthogonalDecomposition().pseudoInverse() * g);
+  }
   if (dv2 <= 1e-12) return 1.0;
   return normal_sf((gain + dv2) / (2 * std::sqrt(dv2)));
 }
@@ -53,7 +69,7 @@ bool admissible(Engine& E, unsigned mask, double alpha_each) {
     if (!(mask >> v & 1u)) continue;
     const LinFit& s = E.get(mask & ~(1u << v));
     if (!(f.bic < s.bic) || f.ho_chi2 > s.ho_chi2 + kHeldoutWorse) return false;
-    if (!(lrt_p(E.L, s.chi2, f.chi2, int(v)) < alpha_each)) return false;
+    if (!(lrt_p(E.L, s.chi2, f.chi2, int(v), mask & ~(1u << v)) < alpha_each)) return false;
   }
   return true;
 }
@@ -114,7 +130,7 @@ EffectScore score_single(const SingleCtx& c, size_t v) {
   e.sigma = physical_sigma(sc, {e.name}, f.cov, f.null)[0];
   e.chi2 = r.chi2;
   e.delta_bic = r.chi2 + e.n_params * log_n(c.d) - c.nominal_chi2;
-  e.p_value = lrt_p(c.L0, c.nominal_chi2, r.chi2, int(v));
+  e.p_value = lrt_p(c.L0, c.nominal_chi2, r.chi2, int(v), 0);
   e.heldout_chi2 = f.ho_chi2;
   e.heldout_gain = c.nominal_chi2 - f.ho_chi2;
   e.heldout_rms_after_deg = rms_deg(heldout_residuals(L, f));
@@ -192,7 +208,8 @@ std::vector<std::string> swaps_of(const FitData& d, Engine& E, unsigned chosen, 
     const Refined r = refine(d, g);  // the linear model far from its point: check exactly
     if (!r.ok) continue;
     const double bic = r.chi2 + g.k * log_n(d);
-    const bool beats = bic < g0.bic && lrt_p(L, g0.chi2, r.chi2, int(a)) < alpha_each;
+    const bool beats =
+        bic < g0.bic && lrt_p(L, g0.chi2, r.chi2, int(a), m & ~(1u << a)) < alpha_each;
     if (beats && (std::fabs(bic - chosen_bic) < kConfuseBic ||
                   std::fabs(g.ho_chi2 - f.ho_chi2) < kConfuseHeldout)) {
       out.push_back(L.vocab[a]);
@@ -224,7 +241,7 @@ void order_members(const FitData& d, Engine& E, unsigned chosen, Selection& S, d
     m.fitted = fitted[at];
     m.sigma = sig[at];
     m.delta_bic = now.bic - before.bic;
-    m.p_value = lrt_p(L, before.chi2, now.chi2, int(v));
+    m.p_value = lrt_p(L, before.chi2, now.chi2, int(v), before.mask);
     m.heldout_before_deg = rms_deg(heldout_residuals(L, before));
     m.heldout_after_deg = rms_deg(heldout_residuals(L, now));
     m.confused_with = swaps_of(d, E, chosen, v, chosen_bic, alpha_each,
