@@ -12,11 +12,17 @@ set cblabel 'fuel'
 set object 1 circle at 0,0 size 2 fc rgb 'gray' lw 1.5 dt 2
 set key top left
 set title 'before: nominal model'
+set xrange [-4.12126:4.12126]
+set yrange [-4.12126:4.12126]
 plot 'docs/plots/diagnosis_rows.dat' u ($3==0?$4:1/0):5:1 w p pt 7 ps 1 lc palette t 'intact', '' u ($3==1?$4:1/0):5:1 w p pt 9 ps 1.2 lc palette t 'broken'
 set title 'after: body_cm_offset (held-out)'
+set xrange [-2.84028:2.84028]
+set yrange [-2.84028:2.84028]
 plot 'docs/plots/diagnosis_rows.dat' u ($3==0?$7:1/0):8:1 w p pt 7 ps 1 lc palette t 'intact', '' u ($3==1?$7:1/0):8:1 w p pt 9 ps 1.2 lc palette t 'broken'
 unset multiplot
 unset object 1
+set autoscale x
+set autoscale y
 reset
 set terminal pngcairo size 1200,560 font 'sans,10' noenhanced
 set output 'docs/plots/diagnosis_vs_fuel_time.png'
@@ -25,8 +31,8 @@ set grid
 set logscale y
 set format y '%g'
 set ylabel 'residual angle (mdeg)'
-set yrange [0.139831:6.54401]
-set ytics ('0.2' 0.2, '0.5' 0.5, '1' 1, '2' 2, '5' 5)
+set yrange [0.0341382:5.74754]
+set ytics ('0.05' 0.05, '0.1' 0.1, '0.2' 0.2, '0.5' 0.5, '1' 1, '2' 2, '5' 5)
 set key below horizontal
 set bmargin 7
 floor = 1.41421
@@ -75,8 +81,8 @@ set multiplot layout 2,2 title 'MPA residual size against break location (before
 set grid
 set logscale y
 set format y '%g'
-set yrange [0.182159:13.088]
-set ytics ('0.2' 0.2, '0.5' 0.5, '1' 1, '2' 2, '5' 5, '10' 10)
+set yrange [0.0256037:38.317]
+set ytics ('0.05' 0.05, '0.1' 0.1, '0.2' 0.2, '0.5' 0.5, '1' 1, '2' 2, '5' 5, '10' 10, '20' 20)
 set ylabel 'residual (mdeg)'
 set xlabel 'break location (m from the attachment)'
 set key top left font ',8'

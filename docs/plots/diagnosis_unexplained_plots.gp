@@ -12,20 +12,26 @@ set cblabel 'fuel'
 set object 1 circle at 0,0 size 2 fc rgb 'gray' lw 1.5 dt 2
 set key top left
 set title 'before: nominal model'
+set xrange [-18.012:18.012]
+set yrange [-18.012:18.012]
 plot 'docs/plots/diagnosis_unexplained_rows.dat' u ($3==0?$4:1/0):5:1 w p pt 7 ps 1 lc palette t 'intact', '' u ($3==1?$4:1/0):5:1 w p pt 9 ps 1.2 lc palette t 'broken'
-set title 'after: body_cm_offset + fuel_asymmetry (held-out)'
+set title 'after: body_products (held-out)'
+set xrange [-12.2321:12.2321]
+set yrange [-12.2321:12.2321]
 plot 'docs/plots/diagnosis_unexplained_rows.dat' u ($3==0?$7:1/0):8:1 w p pt 7 ps 1 lc palette t 'intact', '' u ($3==1?$7:1/0):8:1 w p pt 9 ps 1.2 lc palette t 'broken'
 unset multiplot
 unset object 1
+set autoscale x
+set autoscale y
 reset
 set terminal pngcairo size 1200,560 font 'sans,10' noenhanced
 set output 'docs/plots/diagnosis_unexplained_vs_fuel_time.png'
-set multiplot layout 1,2 title 'MPA residual size, before (nominal) and after (body_cm_offset + fuel_asymmetry, held-out)'
+set multiplot layout 1,2 title 'MPA residual size, before (nominal) and after (body_products, held-out)'
 set grid
 set logscale y
 set format y '%g'
 set ylabel 'residual angle (mdeg)'
-set yrange [0.373938:29.0634]
+set yrange [0.373938:25.0188]
 set ytics ('0.5' 0.5, '1' 1, '2' 2, '5' 5, '10' 10, '20' 20)
 set key below horizontal
 set bmargin 7
@@ -71,12 +77,12 @@ set ytics autofreq
 reset
 set terminal pngcairo size 940,780 font 'sans,10' noenhanced
 set output 'docs/plots/diagnosis_unexplained_vs_break.png'
-set multiplot layout 2,2 title 'MPA residual size against break location (before: nominal; after: body_cm_offset + fuel_asymmetry, held-out)'
+set multiplot layout 2,2 title 'MPA residual size against break location (before: nominal; after: body_products, held-out)'
 set grid
 set logscale y
 set format y '%g'
-set yrange [0.280454:58.1267]
-set ytics ('0.5' 0.5, '1' 1, '2' 2, '5' 5, '10' 10, '20' 20, '50' 50)
+set yrange [0.280454:166.792]
+set ytics ('0.5' 0.5, '1' 1, '2' 2, '5' 5, '10' 10, '20' 20, '50' 50, '100' 100)
 set ylabel 'residual (mdeg)'
 set xlabel 'break location (m from the attachment)'
 set key top left font ',8'

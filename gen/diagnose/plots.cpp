@@ -53,6 +53,20 @@ std::string rows_dat(const Ctx& c) {
   return f.str();
 }
 
+// A square window centred on the origin (where noise alone puts the
+// residuals) holding every row and the noise circle: a narrow cloud no
+// longer squeezes its panel into a strip with crowded tics.
+std::string square_range(const Ctx& c, bool after) {
+  double r = 1.15 * 2 * c.floor_mdeg / std::sqrt(2.0);
+  for (const RowResult& row : c.d.rows) {
+    const auto& v = after ? row.after_deg : row.before_deg;
+    r = std::max({r, 1.1e3 * std::fabs(v.x()), 1.1e3 * std::fabs(v.y())});
+  }
+  std::ostringstream g;
+  g << "set xrange [" << -r << ":" << r << "]\nset yrange [" << -r << ":" << r << "]\n";
+  return g.str();
+}
+
 std::string directions_gp(const Ctx& c, const std::string& dat) {
   std::ostringstream g;
   g << "reset\nset terminal pngcairo size 1100,560 font 'sans,10' noenhanced\n"
@@ -64,12 +78,14 @@ std::string directions_gp(const Ctx& c, const std::string& dat) {
     << "set object 1 circle at 0,0 size " << 2 * c.floor_mdeg / std::sqrt(2.0)
     << " fc rgb 'gray' lw 1.5 dt 2\nset key top left\n"
     << "set title 'before: nominal model'\n"
-    << "plot " << q(dat) << " u ($3==0?$4:1/0):5:1 w p pt 7 ps 1 lc palette t 'intact', '' u "
+    << square_range(c, false) << "plot " << q(dat)
+    << " u ($3==0?$4:1/0):5:1 w p pt 7 ps 1 lc palette t 'intact', '' u "
     << "($3==1?$4:1/0):5:1 w p pt 9 ps 1.2 lc palette t 'broken'\n"
     << "set title " << q("after: " + c.model + " (held-out)") << "\n"
-    << "plot " << q(dat) << " u ($3==0?$7:1/0):8:1 w p pt 7 ps 1 lc palette t 'intact', '' u "
+    << square_range(c, true) << "plot " << q(dat)
+    << " u ($3==0?$7:1/0):8:1 w p pt 7 ps 1 lc palette t 'intact', '' u "
     << "($3==1?$7:1/0):8:1 w p pt 9 ps 1.2 lc palette t 'broken'\n"
-    << "unset multiplot\nunset object 1\n";
+    << "unset multiplot\nunset object 1\nset autoscale x\nset autoscale y\n";
   return g.str();
 }
 

@@ -90,7 +90,7 @@ std::string plots_breaks(const std::string& dir, const std::string& stem, const 
   io::write_file_atomic(dir + "/" + dat, f.str());
   if (!(hi > 0)) lo = hi = floor_mdeg;
   lo = std::max(1e-6, std::min(lo, floor_mdeg) / 2);
-  hi = std::max(hi, floor_mdeg) * 3;
+  hi = std::max(hi, floor_mdeg) * 10;  // the top decade holds the legend and part labels
   const int cols = nb <= 2 ? int(nb) : nb <= 4 ? 2 : 3;
   const int rows = int((nb + cols - 1) / cols);
   std::ostringstream g;
