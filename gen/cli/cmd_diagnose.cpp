@@ -89,7 +89,8 @@ void add_diagnose_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(2, 1 << 30));
   sub->add_option("--threads", a->threads, "Model solves in parallel, 1 .. 4 x hardware threads")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(threads());
   sub->add_option("--max-added", a->max_added, "Effects beyond the first the final model may hold")
       ->capture_default_str()
       ->check(CLI::Range(0, 8));
@@ -111,7 +112,8 @@ void add_validate_command(CLI::App& app) {
                   "Spacecraft description; default: built-in MMS-like");
   val->add_flag("--quick", v->quick, "A small run (a few sets per class)");
   val->add_option("--threads", v->threads, "Data sets diagnosed in parallel, 1 .. 4 x hardware")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(threads());
   val->add_option("--plots", v->plots_dir, "Write the plots of the timing set's diagnosis here");
   val->add_option("--json", v->json_out, "Write per-set results (JSON)");
   val->add_option("--sets", v->sets_dir,
@@ -145,7 +147,9 @@ void add_bench_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   b->add_option("--spacecraft", a->spacecraft, "Spacecraft description; default: built-in");
   b->add_option("--rows", a->rows, "Set sizes")->capture_default_str();
-  b->add_option("--threads", a->threads, "Model solves in parallel")->capture_default_str();
+  b->add_option("--threads", a->threads, "Model solves in parallel")
+      ->capture_default_str()
+      ->check(threads());
   b->add_option("--seed", a->seed, "Seed of the timing sets")->capture_default_str();
   b->callback([a] {
     check_threads(a->threads, "--threads");

@@ -6,12 +6,13 @@
 #include <cstdlib>
 #include <thread>
 
+#include "cli/common.hpp"
 #include "model/spacecraft.hpp"
 
 namespace boomtab::cli {
 
 int hardware_threads() {
-  return int(std::max(1u, std::thread::hardware_concurrency()));
+  return default_threads();
 }
 
 void check_threads(int threads, const std::string& option) {

@@ -101,8 +101,9 @@ ls -A "$H/plots" | grep -q "\.part" && bad "shell-plots: a partial output is lef
 
 "$B" synth --effect none --random 30 --seed 3 --out "$tmp/obs.csv" > /dev/null 2>&1
 accept shell-diagnose "$B" diagnose --obs "$tmp/obs.csv" --plots "$H/diag"
-n=$(count "$H/diag"/diagnosis_vs_fuel.png "$H/diag"/diagnosis_vs_break.png)
-[ "$n" = 2 ] && ok "shell-diagnose: both PNGs are in the hostile directory" || bad "shell-diagnose: $n of 2 PNGs"
+n=$(count "$H/diag"/diagnosis_directions.png "$H/diag"/diagnosis_candidates.png \
+  "$H/diag"/diagnosis_vs_fuel_time.png "$H/diag"/diagnosis_vs_break.png)
+[ "$n" = 4 ] && ok "shell-diagnose: the four PNGs are in the hostile directory" || bad "shell-diagnose: $n of 4 PNGs"
 
 if grep -rnE "\bsystem\(|\bpopen *\(|\bexec[lv]p?e? *\(" "$ROOT/gen" > "$tmp/sys.txt"; then
   bad "shell-source: a shell call in gen/: $(head -3 "$tmp/sys.txt" | tr '\n' '|')"
