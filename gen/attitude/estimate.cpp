@@ -6,17 +6,12 @@
 #include <cstdlib>
 
 #include "attitude/estimate_work.hpp"
+#include "locate/monte_carlo.hpp"
 #include "model/spacecraft.hpp"
 
 namespace boomtab::att {
 
 namespace {
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Windows, the first noise estimate and the nutating windows.
 void look(Work& w) {
@@ -30,7 +25,7 @@ void look(Work& w) {
   w.sigma = noise_from_windows(w.ws);
   if (w.p.sigma_given) {
     std::vector<double> s(w.p.sigma_rad);
-    w.sigma = Eigen::Vector2d::Constant(median_of(s));
+    w.sigma = Eigen::Vector2d::Constant(median(s));
   }
   score_windows(w.ws, w.sigma, w.opt.window_z);
 }

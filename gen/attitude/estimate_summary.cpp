@@ -7,16 +7,11 @@
 #include <cstdlib>
 
 #include "attitude/estimate_work.hpp"
+#include "locate/monte_carlo.hpp"
 
 namespace boomtab::att {
 
 namespace {
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Semi-major axis of the ellipse a cos(phi) + b sin(phi).
 double semi_major(const Eigen::Vector4d& ab) {
@@ -62,12 +57,12 @@ void spin_rate(const Work& w, const std::vector<char>& steady, size_t i0, size_t
     r.push_back(angle / dt);
   }
   if (r.empty()) return;
-  const double med = median_of(r);
+  const double med = median(r);
   std::vector<double> dev;
   for (double x : r) dev.push_back(std::abs(x - med));
   const double rpm = 60 / (2 * kPi);
   s->spin_rate_rpm = med * rpm;
-  s->spin_rate_sigma_rpm = 1.2533 * 1.4826 * median_of(dev) / std::sqrt(r.size()) * rpm;
+  s->spin_rate_sigma_rpm = 1.2533 * 1.4826 * median(dev) / std::sqrt(r.size()) * rpm;
 }
 
 void segments(Work& w, const Residuals& res, std::vector<char>& steady) {
@@ -261,7 +256,7 @@ void gyro(Work& w, const std::vector<char>& steady) {
     for (int a = 0; a < 3; ++a) {
       std::vector<double> v;
       for (const auto& x : d) v.push_back(x(a));
-      const double med = median_of(v);
+      const double med = median(v);
       (a == 0   ? bx
        : a == 1 ? by
                 : bz)
@@ -271,13 +266,13 @@ void gyro(Work& w, const std::vector<char>& steady) {
                       .end(),
                   v.begin(), v.end());
       for (double& x : v) x = std::abs(x - med);
-      const double sd = 1.4826 * median_of(v);
+      const double sd = 1.4826 * median(v);
       var += sd * sd * static_cast<double>(d.size());
       nvar += static_cast<double>(d.size());
     }
   }
   if (nvar == 0) return;
-  g.bias = Eigen::Vector3d(median_of(bx), median_of(by), median_of(bz));
+  g.bias = Eigen::Vector3d(median(bx), median(by), median(bz));
   g.noise_rad_s = std::sqrt(var / nvar);
 }
 
@@ -307,7 +302,7 @@ void summarize(Work& w) {
     std::vector<double> s;
     for (double x : w.d.sigma_arcsec)
       if (!std::isnan(x)) s.push_back(x);
-    o.noise.given_arcsec = median_of(s);
+    o.noise.given_arcsec = median(s);
   }
   const Residuals res = residuals(w.p, w.spec, w.fit);
   std::vector<char> steady;

@@ -4,19 +4,12 @@
 #include <cmath>
 #include <string>
 
+#include "locate/monte_carlo.hpp"
 #include "model/spacecraft.hpp"
 
 namespace boomtab::att {
 
-namespace {
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
-}  // namespace
+namespace {}  // namespace
 
 Prepared prepare(const AttData& d) {
   Prepared p;
@@ -24,7 +17,7 @@ Prepared prepare(const AttData& d) {
   p.n = d.size();
   std::vector<double> dt(p.n - 1);
   for (size_t i = 0; i + 1 < p.n; ++i) dt[i] = d.t[i + 1] - d.t[i];
-  p.median_dt = median_of(dt);
+  p.median_dt = median(dt);
   for (size_t i = 0; i + 1 < p.n; ++i)
     if (dt[i] > kGapFactor * p.median_dt) p.gap_after.push_back(i);
 
@@ -49,13 +42,13 @@ Prepared prepare(const AttData& d) {
   }
   if (rate.size() < 5)
     throw InputError(d.source + ": fewer than 5 pairs of consecutive samples outside gaps");
-  p.spin = median_of(rate);
+  p.spin = median(rate);
   if (d.has_gyro) {
     std::vector<double> g;
     for (const auto& w : d.w)
       if (!std::isnan(w.x())) g.push_back(w.norm());
     if (g.size() >= 5) {
-      p.spin = median_of(g);
+      p.spin = median(g);
       p.gyro_spin = true;
     }
   }
@@ -64,7 +57,7 @@ Prepared prepare(const AttData& d) {
                      ": the attitude does not turn between samples: no spin to "
                      "find the axis of");
   p.spin_period = 2 * kPi / p.spin;
-  p.tf = TangentFrame(Eigen::Vector3d(median_of(ax), median_of(ay), median_of(az)));
+  p.tf = TangentFrame(Eigen::Vector3d(median(ax), median(ay), median(az)));
   if (d.has_sigma) {
     p.sigma_given = true;
     p.sigma_rad.resize(p.n);

@@ -7,19 +7,13 @@
 
 #include "diagnose/regimes.hpp"
 #include "diagnose/report.hpp"
+#include "io/text.hpp"
 
 namespace boomtab::diag {
 
 namespace {
 
-std::string fmt(const char* f, ...) {
-  char b[1024];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(b, sizeof b, f, ap);
-  va_end(ap);
-  return b;
-}
+using io::fmt;
 
 std::string join(const std::vector<std::string>& v, const char* sep = " ") {
   std::string s;

@@ -11,18 +11,13 @@
 #include "diagnose/report.hpp"
 #include "diagnose/validate.hpp"
 
+#include "io/text.hpp"
+
 namespace boomtab::diag {
 
 namespace {
 
-std::string fmt(const char* f, ...) {
-  char b[1024];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(b, sizeof b, f, ap);
-  va_end(ap);
-  return b;
-}
+using io::fmt;
 
 std::string pct(int a, int b) {
   return fmt("%5.1f %% (%d/%d)", b ? 100.0 * a / b : 0.0, a, b);

@@ -1,6 +1,7 @@
 #include "io/text.hpp"
 
 #include <cerrno>
+#include <cstdarg>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -182,6 +183,15 @@ std::string escaped(const std::string& s) {
 
 std::string quoted(const std::string& s) {
   return "\"" + escape(s, true) + "\"";
+}
+
+std::string fmt(const char* format, ...) {
+  char b[1024];
+  va_list ap;
+  va_start(ap, format);
+  std::vsnprintf(b, sizeof b, format, ap);
+  va_end(ap);
+  return b;
 }
 
 }  // namespace boomtab::io

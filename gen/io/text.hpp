@@ -19,6 +19,9 @@ std::string parse_double(const std::string& text, double& v);
 // Parses a decimal integer ([+-]digits) within [lo, hi]; returns "" or why not.
 std::string parse_integer(const std::string& text, long long lo, long long hi, long long& v);
 
+// printf into a std::string (at most 1023 bytes; longer output is cut).
+std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 // Splits a list given as "a,b,c", "a b c" or "a, b, c": commas separate,
 // white space around an item is dropped, white space alone also separates.
 // An empty item (",a", "a,,b", "a,") is kept as "" so the caller refuses it.
