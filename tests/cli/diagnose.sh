@@ -48,8 +48,8 @@ grep -q '^verdict: explained by body_cm_offset' "$tmp/d.txt" && ok "diagnose: te
 line=$(grep -n '^# spacecraft_hash' "$tmp/c.csv" | cut -d: -f1)
 refused "another spacecraft's observations" "c.csv:$line: spacecraft_hash" "$B" diagnose --obs "$tmp/c.csv"
 
-refused "--threads 100000" "--threads 100000: must be in 1.." "$B" diagnose --obs "$O" --threads 100000
-refused "--threads 0" "--threads 0" "$B" diagnose --obs "$O" --threads 0
+refused "--threads 100000" "--threads: \"100000\": must be an integer in 1.." "$B" diagnose --obs "$O" --threads 100000
+refused "--threads 0" "--threads: \"0\": must be an integer in 1.." "$B" diagnose --obs "$O" --threads 0
 refused "--folds 0" "--folds" "$B" diagnose --obs "$O" --folds 0
 refused "--folds above rows" "--folds 31: must be in 2..30" "$B" diagnose --obs "$O" --folds 31
 refused "--effects trailing comma" "--effects" "$B" diagnose --obs "$O" --effects mpa_bias,
@@ -67,7 +67,7 @@ refused "synth --fuel-range trailing comma" "--fuel-range" "$B" synth --effect n
 refused "synth --broken-fraction nan" "--broken-fraction" "$B" synth --effect none --random 5 --broken-fraction nan --out "$tmp/x.csv"
 refused "synth --out unwritable" "$tmp/missing/x.csv" "$B" synth --effect none --random 5 --out "$tmp/missing/x.csv"
 refused "synth --truth unwritable" "$tmp/missing/t.json" "$B" synth --effect none --random 5 --out "$tmp/y.csv" --truth "$tmp/missing/t.json"
-refused "validate --threads 0" "--threads 0" "$B" validate-diagnosis --quick --threads 0
+refused "validate --threads 0" "--threads: \"0\": must be an integer in 1.." "$B" validate-diagnosis --quick --threads 0
 refused "bench --rows trailing comma" "--rows" "$B" bench-diagnose --rows 100,
 
 "$B" validate-diagnosis --quick --only 0 --threads 1 >"$tmp/v.txt" 2>&1 || bad "validate-diagnosis --only 0 failed: $(tail -3 "$tmp/v.txt")"
