@@ -320,15 +320,18 @@ typedef struct bt_eval_result {
  * boom k's curves at X = f L (MPA ~ tau1 u_k + tau2 v_k + z); with two booms
  * i < j short, q_i(X_i) + q_j(X_j) - q_intact plus the interaction term of
  * the pair grid for (i, j, mode_i, mode_j), for CM, inertia and OCS tilt.
- * Principal moments and axes by bt_eigen_sym3.  Three or more booms short
- * are not tabulated.
+ * MPA from the tilt, phi1/phi2 = atan of its components about the
+ * reference boom's u, v.  Principal moments and axes in closed form (the
+ * trigonometric eigenvalue set apart, its vector by two adjugate steps, the
+ * other two by one exact 2x2 rotation): bt_eigen_sym3's contract and
+ * accuracy (agrees with it to a few eps |J|, docs/api.md), without its
+ * sweeps.  Three or more booms short are not tabulated.
  *
  * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_COUNT,
  * BT_E_BOOM_INDEX (reference boom), BT_E_INPUT_NONFINITE, BT_E_FRACTION,
- * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_NO_CONVERGENCE,
- * BT_E_DEGENERATE.
+ * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_DEGENERATE.
  * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 binary
- * searches, one Jacobi solve; stack 992 B / 944 B. */
+ * searches, one closed-form eigen-solve (no loop); stack 992 B / 944 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
 /* bt_eigen_sym3 — eigen-decomposition of a symmetric 3x3 matrix.
@@ -336,7 +339,9 @@ int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
  * Cyclic Jacobi on the upper triangle; values descending, column k of
  * `vectors` the unit eigenvector of values[k], signed so that its
  * largest-magnitude component is positive.  Accurate for nearly equal
- * values (two close transverse moments).
+ * values (two close transverse moments).  bt_eval uses a closed form of
+ * the same contract (3x faster); this is the reference it is tested
+ * against.
  *
  * Returns: BT_OK; BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_NO_CONVERGENCE.
  * Bounds: BT_JACOBI_MAX_SWEEPS sweeps of 3 rotations; stack 352 B / 416 B. */
@@ -441,7 +446,7 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
  * Exactly on a table's fuel, that table's bt_eval result bit for bit.
  *
  * Returns: BT_OK; the codes of bt_fuel_select and of bt_eval.
- * Bounds: bt_fuel_select, <= 4 bt_eval, one Jacobi solve; stack 1584 B /
+ * Bounds: bt_fuel_select, <= 4 bt_eval, one closed-form eigen-solve; stack 1584 B /
  * 1480 B (results are accumulated one bt_eval_result at a time). */
 int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out);

@@ -62,9 +62,17 @@ typedef struct bti_seg {
 /* Segment of x (clamped to [x[0], x[n-1]]) in n >= 2 float64 knots at p. */
 bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x);
 
-/* Cubic Hermite value and d/dx at s for end values/derivatives. */
-void bti_hermite(const bti_seg *s, double y0, double d0, double y1, double d1, double *y,
-                 double *dy);
+/* Cubic Hermite value and d/dx at s for end values/derivatives (inline:
+ * a call per curve costs as much as the cubic). */
+static inline void bti_hermite(const bti_seg *s, double y0, double d0, double y1, double d1,
+                               double *y, double *dy) {
+  double t = s->t, h = s->h, t2 = t * t, t3 = t2 * t;
+  double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
+  double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
+  *y = h00 * y0 + h10 * h * d0 + h01 * y1 + h11 * h * d1;
+  *dy = (6.0 * t2 - 6.0 * t) * (y0 - y1) / h + (3.0 * t2 - 4.0 * t + 1.0) * d0 +
+        (3.0 * t2 - 2.0 * t) * d1;
+}
 
 /* Knot k of boom b (float64 X). */
 static inline double bti_knot(const bt_table *t, const bt_boom_view *b, uint32_t k) {
@@ -77,8 +85,42 @@ static inline uint32_t bti_coef_at(const bt_boom_view *b, uint32_t mode, uint32_
 }
 
 /* Curve (mode, q) of boom b on segment s. */
-void bti_curve_on_seg(const bt_table *t, const bt_boom_view *b, uint32_t mode, uint32_t q,
-                      const bti_seg *s, double *y, double *dy);
+static inline void bti_curve_on_seg(const bt_table *t, const bt_boom_view *b, uint32_t mode,
+                                    uint32_t q, const bti_seg *s, double *y, double *dy) {
+  const unsigned char *c = t->bytes + bti_coef_at(b, mode, q, s->k);
+  bti_hermite(s, bti_rd_f32(c), bti_rd_f32(c + 4), bti_rd_f32(c + 8), bti_rd_f32(c + 12), y, dy);
+}
+
+/* The cubic Hermite value basis on one segment, the slope terms scaled by
+ * h: computed once and shared by every curve evaluated at the same X
+ * (bt_eval takes eleven).  The value, h00 y0 + h10 h d0 + h01 y1 + h11 h d1
+ * in that order, is bit for bit bti_hermite's. */
+typedef struct bti_basis {
+  double h00, h10h, h01, h11h;
+} bti_basis;
+
+static inline bti_basis bti_basis_at(const bti_seg *s) {
+  const double t = s->t, t2 = t * t, t3 = t2 * t;
+  bti_basis b;
+  b.h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+  b.h10h = (t3 - 2.0 * t2 + t) * s->h;
+  b.h01 = -2.0 * t3 + 3.0 * t2;
+  b.h11h = (t3 - t2) * s->h;
+  return b;
+}
+
+/* Value of the curve whose knot-k (y, dy) pair starts at c, on the segment
+ * of basis b: c holds f32 y0, d0, y1, d1. */
+static inline double bti_value(const unsigned char *c, const bti_basis *b) {
+  return b->h00 * bti_rd_f32(c) + b->h10h * bti_rd_f32(c + 4) + b->h01 * bti_rd_f32(c + 8) +
+         b->h11h * bti_rd_f32(c + 12);
+}
+
+/* Closed-form eigen-decomposition (lib/eigen3_closed.c), bt_eval's solver:
+ * the contract of bt_eigen_sym3 (descending values, unit columns with the
+ * largest-magnitude component positive), BT_OK or BT_E_INPUT_NONFINITE; a
+ * fixed count of operations. */
+int bti_eigen_closed(const double a[3][3], double w[3], double vec[3][3]);
 
 /* Checks the monotone rules of FORMAT.md sec. 5 for one curve: the failing
  * knot index, or BT_NO_INDEX if the curve satisfies them. */
@@ -93,26 +135,27 @@ double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const
  * the unit MPA, principal moments and axes, phi1/phi2 (deg) about boom
  * `ref` and n_shortened.  Shared by bt_eval and bt_eval_fuel; inline so it
  * folds into their frames (bt_eval's stack is a flight budget).  Returns
- * BT_OK, BT_E_DEGENERATE (tilt or tensor not finite) or the eigen-solver's
- * code.  The eigen-solve writes into `out` directly (no stack copy), so on
- * its failure the principal fields of `out` are undefined. */
+ * BT_OK or BT_E_DEGENERATE (tilt or tensor not finite).  The eigen-solve
+ * writes into `out` directly (no stack copy), so on its failure the
+ * principal fields of `out` are undefined. */
 static inline int bti_result_from(const double tilt[2], const double cm[3], const double J[3][3],
                                   const bt_boom_view *ref, uint32_t n_shortened,
                                   bt_eval_result *out) {
   const double n = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1] + 1.0);
   const double m[3] = {tilt[0] / n, tilt[1] / n, 1.0 / n};
-  int rc, i, j;
+  int i, j;
   if (!isfinite(n)) return BT_E_DEGENERATE;
   /* straight into the caller's result: no second copy on the stack */
-  if ((rc = bt_eigen_sym3(J, out->principal_moments, out->principal_axes)) != BT_OK)
-    return rc == BT_E_INPUT_NONFINITE ? BT_E_DEGENERATE : rc;
+  if (bti_eigen_closed(J, out->principal_moments, out->principal_axes) != BT_OK)
+    return BT_E_DEGENERATE;
   for (i = 0; i < 3; i++) {
     out->cm_m[i] = cm[i];
     out->mpa[i] = m[i];
     for (j = 0; j < 3; j++) out->inertia[i][j] = J[i][j];
   }
-  out->phi1_deg = BTI_DEG_PER_RAD * atan2(m[0] * ref->u[0] + m[1] * ref->u[1], m[2]);
-  out->phi2_deg = BTI_DEG_PER_RAD * atan2(m[0] * ref->v[0] + m[1] * ref->v[1], m[2]);
+  /* atan2(m . u, m_z) with m = (tilt, 1) / n is atan(tilt . u) */
+  out->phi1_deg = BTI_DEG_PER_RAD * atan(tilt[0] * ref->u[0] + tilt[1] * ref->u[1]);
+  out->phi2_deg = BTI_DEG_PER_RAD * atan(tilt[0] * ref->v[0] + tilt[1] * ref->v[1]);
   out->n_shortened = n_shortened;
   return BT_OK;
 }

@@ -52,14 +52,17 @@ static void intact_values(const bt_table *t, double v[NV]) {
 static void boom_values(const bt_table *t, uint32_t k, uint32_t mode, double x, double v[NV]) {
   const bt_boom_view *b = &t->boom[k];
   const bti_seg s = bti_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
-  double tau1, tau2, d;
+  const bti_basis h = bti_basis_at(&s);
+  /* curve q's pair at knot s.k: stride n_knots pairs between curves */
+  const unsigned char *c = t->bytes + bti_coef_at(b, mode, 0, s.k);
+  const uint32_t stride = BT_KNOT_COEF_BYTES * b->n_knots;
+  const double tau1 = bti_value(c + BT_Q_TAU1 * stride, &h);
+  const double tau2 = bti_value(c + BT_Q_TAU2 * stride, &h);
   uint32_t q;
-  bti_curve_on_seg(t, b, mode, BT_Q_TAU1, &s, &tau1, &d);
-  bti_curve_on_seg(t, b, mode, BT_Q_TAU2, &s, &tau2, &d);
   v[BT_PQ_TX] = tau1 * b->u[0] + tau2 * b->v[0];
   v[BT_PQ_TY] = tau1 * b->u[1] + tau2 * b->v[1];
   for (q = BT_Q_CMX; q < BT_Q_COUNT; q++)
-    bti_curve_on_seg(t, b, mode, q, &s, &v[q - BT_Q_CMX + BT_PQ_CMX], &d);
+    v[q - BT_Q_CMX + BT_PQ_CMX] = bti_value(c + q * stride, &h);
 }
 
 /* The state's rules, and which booms are short (the first two in idx). */

@@ -6,45 +6,29 @@
 
 bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   bti_seg s;
-  uint32_t lo = 0, hi = n - 1u; /* invariant: x[lo] <= x < x[hi] or clamp */
+  uint32_t base = 0, len = n; /* x[base] <= x; the answer is in [base, base + len) */
   int it;
   double x0 = bti_rd_f64(knots), xn = bti_rd_f64(knots + 8u * (n - 1u));
   if (!(x > x0)) x = x0; /* also maps NaN to the first knot */
   if (x > xn) x = xn;
-  /* 32 halvings cover any uint32 count; BT_MAX_KNOTS needs 10, so the
-   * count is a stated bound that never ends the loop (coverage: never
-   * taken). */
-  for (it = 0; it < 32 && hi - lo > 1u; it++) {
-    uint32_t mid = lo + (hi - lo) / 2u;
-    if (bti_rd_f64(knots + 8u * mid) <= x)
-      lo = mid;
-    else
-      hi = mid;
+  /* The last knot <= x, by halving without a data-dependent branch (the
+   * step is a conditional move): the count of halvings depends on n alone,
+   * ceil(log2 n) <= 10 for BT_MAX_KNOTS, so the branch predictor learns
+   * it.  32 halvings cover any uint32 count; the bound never ends the loop
+   * (coverage: never taken). */
+  for (it = 0; it < 32 && len > 1u; it++) {
+    const uint32_t half = len / 2u;
+    base = bti_rd_f64(knots + 8u * (base + half)) <= x ? base + half : base;
+    len -= half;
   }
-  s.k = lo;
-  x0 = bti_rd_f64(knots + 8u * lo);
-  s.h = bti_rd_f64(knots + 8u * (lo + 1u)) - x0;
-  /* x[lo] <= x <= x[lo + 1] (the search ends with hi = lo + 1), and
-   * rounded subtraction is monotone, so 0 <= x - x0 <= h and t is in
-   * [0, 1] exactly: no clamp is needed. */
+  /* x = x[n-1] lands on the last knot: its segment is the one before */
+  s.k = base < n - 1u ? base : n - 2u;
+  x0 = bti_rd_f64(knots + 8u * s.k);
+  s.h = bti_rd_f64(knots + 8u * (s.k + 1u)) - x0;
+  /* x[k] <= x <= x[k + 1], and rounded subtraction is monotone, so
+   * 0 <= x - x0 <= h and t is in [0, 1] exactly: no clamp is needed. */
   s.t = (x - x0) / s.h;
   return s;
-}
-
-void bti_hermite(const bti_seg *s, double y0, double d0, double y1, double d1, double *y,
-                 double *dy) {
-  double t = s->t, h = s->h, t2 = t * t, t3 = t2 * t;
-  double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
-  double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
-  *y = h00 * y0 + h10 * h * d0 + h01 * y1 + h11 * h * d1;
-  *dy = (6.0 * t2 - 6.0 * t) * (y0 - y1) / h + (3.0 * t2 - 4.0 * t + 1.0) * d0 +
-        (3.0 * t2 - 2.0 * t) * d1;
-}
-
-void bti_curve_on_seg(const bt_table *t, const bt_boom_view *b, uint32_t mode, uint32_t q,
-                      const bti_seg *s, double *y, double *dy) {
-  const unsigned char *c = t->bytes + bti_coef_at(b, mode, q, s->k);
-  bti_hermite(s, bti_rd_f32(c), bti_rd_f32(c + 4), bti_rd_f32(c + 8), bti_rd_f32(c + 12), y, dy);
 }
 
 /* The rules, exactly as the writer enforces them (FORMAT.md sec. 5): values
