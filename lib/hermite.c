@@ -31,6 +31,20 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   return s;
 }
 
+/* |d| > 3 |dy / h|, evaluated as the rule states it, 3.0 * (|dy| / h) in
+ * binary64, but without the division where the product |d| h against 3
+ * |dy| decides with a margin of 2^-40 (far beyond the 4 roundings the two
+ * forms differ by; no product can overflow or go subnormal: |d|, |dy| are
+ * float32 values or their differences, h >= BT_MIN_SPACING_M).  The loader
+ * checks every knot of every curve, and a division costs as much as the
+ * rest of the check. */
+static int exceeds(double ad, double ady, double h) {
+  const double m = ad * h, r = 3.0 * ady;
+  if (m <= r * (1.0 - 0x1p-40)) return 0;
+  if (m >= r * (1.0 + 0x1p-40)) return 1;
+  return ad > 3.0 * (ady / h);
+}
+
 /* The rules, exactly as the writer enforces them (FORMAT.md sec. 5): values
  * ordered by `sign`, derivatives of that sign, |dy| <= 3 |secant| of each
  * neighbouring interval (so dy = 0 next to a flat interval).  The secant is
@@ -38,19 +52,21 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
 uint32_t bti_check_monotone(const unsigned char *knots, const unsigned char *coef, uint32_t n,
                             int sign) {
   uint32_t k;
-  double sg = (double)sign, prev_bound = HUGE_VAL;
+  const double sg = (double)sign;
+  double prev_dy = 0.0, prev_h = 1.0;
   for (k = 0; k < n; k++) {
-    double y = bti_rd_f32(coef + 8u * k), d = bti_rd_f32(coef + 8u * k + 4u);
-    double bound = HUGE_VAL;
-    if (k + 1u < n) {
-      double y1 = bti_rd_f32(coef + 8u * (k + 1u));
-      double sec = (y1 - y) / (bti_rd_f64(knots + 8u * (k + 1u)) - bti_rd_f64(knots + 8u * k));
-      if (sg * (y1 - y) < 0.0) return k;
-      bound = 3.0 * fabs(sec);
-    }
+    const double y = bti_rd_f32(coef + 8u * k), d = bti_rd_f32(coef + 8u * k + 4u);
+    const double ad = fabs(d);
     if (sg * d < 0.0) return k;
-    if (fabs(d) > bound || fabs(d) > prev_bound) return k;
-    prev_bound = bound;
+    if (k > 0 && exceeds(ad, prev_dy, prev_h)) return k;
+    if (k + 1u < n) {
+      const double dy = bti_rd_f32(coef + 8u * (k + 1u)) - y;
+      const double h = bti_rd_f64(knots + 8u * (k + 1u)) - bti_rd_f64(knots + 8u * k);
+      if (sg * dy < 0.0) return k;
+      prev_dy = fabs(dy);
+      prev_h = h;
+      if (exceeds(ad, prev_dy, h)) return k;
+    }
   }
   return BT_NO_INDEX;
 }

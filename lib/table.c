@@ -118,12 +118,23 @@ static int check_nodes(bt_table *t, uint32_t off, uint32_t n, double span, where
   return BT_OK;
 }
 
+/* count float32 at off, all finite.  A binary32 is NaN or infinite exactly
+ * when its 8 exponent bits are all ones.  First two at a time on the raw
+ * 64-bit word (no conversion, no branch): adding 2^23 to a 32-bit lane
+ * masked to its exponent sets the lane's top bit exactly when the exponent
+ * is all ones, and cannot carry into the next lane.  Only a table that
+ * fails looks again, one float at a time, for the offset to report. */
 static int check_floats(bt_table *t, uint32_t off, uint32_t count, where w) {
+  const unsigned char *p = t->bytes + off;
+  const uint64_t exp2 = 0x7F8000007F800000u, one2 = 0x0080000000800000u;
+  uint64_t bad = 0;
   uint32_t i;
+  for (i = 0; i + 2u <= count; i += 2u) bad |= ((bti_rd_u64(p + 4u * i) & exp2) + one2);
+  if (i < count) bad |= ((uint64_t)(bti_rd_u32(p + 4u * i) & 0x7F800000u) + 0x00800000u);
+  if ((bad & 0x8000000080000000u) == 0u) return BT_OK;
   for (i = 0; i < count; i++)
-    if (!isfinite(bti_rd_f32(t->bytes + off + 4u * i)))
-      return fail_in(t, BT_E_NONFINITE, off + 4u * i, w);
-  return BT_OK;
+    if ((bti_rd_u32(p + 4u * i) & 0x7F800000u) == 0x7F800000u) break;
+  return fail_in(t, BT_E_NONFINITE, off + 4u * i, w);
 }
 
 /* The fixed part of boom section i: counts against the section size,

@@ -4,7 +4,42 @@
 #include <stddef.h>
 #include <cmocka.h>
 
+#include <stdint.h>
+#include <stdlib.h>
+
 #include "boomtab.h"
+
+/* The definition, one bit at a time: the reference for the sliced loop. */
+static uint32_t crc_bitwise(uint32_t crc, const unsigned char *p, size_t n) {
+  size_t i;
+  int k;
+  crc = ~crc;
+  for (i = 0; i < n; i++) {
+    crc ^= p[i];
+    for (k = 0; k < 8; k++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+static unsigned char rnd[1 << 20];
+
+/* Every entry of the eight tables is used hundreds of times by 1 MiB of
+ * random bytes; every length and alignment up to 64 takes each tail path. */
+static void sliced_equals_bitwise(void **state) {
+  uint64_t s = 12345;
+  size_t i, off, n;
+  (void)state;
+  for (i = 0; i < sizeof rnd; i++) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    rnd[i] = (unsigned char)(s >> 56);
+  }
+  assert_int_equal(bt_crc32(0, rnd, sizeof rnd), crc_bitwise(0, rnd, sizeof rnd));
+  for (off = 0; off < 8; off++)
+    for (n = 0; n <= 64; n++) {
+      assert_int_equal(bt_crc32(0, rnd + off, n), crc_bitwise(0, rnd + off, n));
+      assert_int_equal(bt_crc32(0xDEADBEEFu, rnd + off, n), crc_bitwise(0xDEADBEEFu, rnd + off, n));
+    }
+}
 
 static void check_value(void **state) {
   (void)state;
@@ -28,6 +63,7 @@ static void incremental_equals_whole(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(sliced_equals_bitwise),
       cmocka_unit_test(check_value),
       cmocka_unit_test(empty_and_null),
       cmocka_unit_test(incremental_equals_whole),
