@@ -70,7 +70,8 @@ static inline void bti_hermite(const bti_seg *s, double y0, double d0, double y1
   double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
   double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
   *y = h00 * y0 + h10 * h * d0 + h01 * y1 + h11 * h * d1;
-  *dy = (6.0 * t2 - 6.0 * t) * (y0 - y1) / h + (3.0 * t2 - 4.0 * t + 1.0) * d0 +
+  /* the secant's division waits on nothing: it runs beside t's */
+  *dy = (6.0 * t2 - 6.0 * t) * ((y0 - y1) / h) + (3.0 * t2 - 4.0 * t + 1.0) * d0 +
         (3.0 * t2 - 2.0 * t) * d1;
 }
 

@@ -4,6 +4,9 @@
 
 #include "bt_internal.h"
 
+/* Up to this many knots the segment search counts instead of halving. */
+#define BTI_LINEAR_KNOTS 40u
+
 bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   bti_seg s;
   uint32_t base = 0, len = n; /* x[base] <= x; the answer is in [base, base + len) */
@@ -11,15 +14,22 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   double x0 = bti_rd_f64(knots), xn = bti_rd_f64(knots + 8u * (n - 1u));
   if (!(x > x0)) x = x0; /* also maps NaN to the first knot */
   if (x > xn) x = xn;
-  /* The last knot <= x, by halving without a data-dependent branch (the
-   * step is a conditional move): the count of halvings depends on n alone,
-   * ceil(log2 n) <= 10 for BT_MAX_KNOTS, so the branch predictor learns
-   * it.  32 halvings cover any uint32 count; the bound never ends the loop
-   * (coverage: never taken). */
-  for (it = 0; it < 32 && len > 1u; it++) {
-    const uint32_t half = len / 2u;
-    base = bti_rd_f64(knots + 8u * (base + half)) <= x ? base + half : base;
-    len -= half;
+  if (n <= BTI_LINEAR_KNOTS) {
+    /* Few knots (the shipped tables have 19 to 27 a boom): count the inner
+     * knots <= x.  The compares are independent of one another, where a
+     * binary search chains a load and a compare per step. */
+    uint32_t k;
+    for (k = 1; k + 1u < n; k++) base += bti_rd_f64(knots + 8u * k) <= x;
+  } else {
+    /* The last knot <= x, by halving without a data-dependent branch (the
+     * step is a conditional move): the count of halvings depends on n
+     * alone, ceil(log2 n) <= 10 for BT_MAX_KNOTS.  32 halvings cover any
+     * uint32 count; the bound never ends the loop (coverage: never taken). */
+    for (it = 0; it < 32 && len > 1u; it++) {
+      const uint32_t half = len / 2u;
+      base = bti_rd_f64(knots + 8u * (base + half)) <= x ? base + half : base;
+      len -= half;
+    }
   }
   /* x = x[n-1] lands on the last knot: its segment is the one before */
   s.k = base < n - 1u ? base : n - 2u;
