@@ -1,12 +1,14 @@
 /* CRC-32 (IEEE, reflected polynomial 0xEDB88320, as zlib), slice-by-8
  * (Intel's method): eight table look-ups per 8 bytes instead of one per
- * byte, 9x the throughput of the former 4-bit loop on the host (docs/api.md)
- * for 8 KiB of const tables (flash, no RAM: no global mutable state).
- * Table k maps a byte to its CRC after k further zero bytes:
+ * byte, for 8 KiB of const tables (flash, no RAM: no global mutable
+ * state).  Table k maps a byte to its CRC after k further zero bytes:
  * T[0][b] is the byte-wise table, T[k][b] = (T[k-1][b] >> 8) ^
- * T[0][T[k-1][b] & 0xFF]; tests/lib/test_crc compares against the bit-wise
- * definition on 1 MiB of random bytes, which uses every entry hundreds of
- * times, at every length and alignment up to 64.  Words are assembled byte by byte, so the
+ * T[0][T[k-1][b] & 0xFF].  From 2 KiB on, the two halves of the buffer run
+ * as two independent registers and are joined by zlib's crc32_combine
+ * algebra (multiplication by x^(8 n) mod P).  tests/lib/test_crc compares
+ * against the bit-wise definition on 1 MiB of random bytes (every table
+ * entry used hundreds of times), at every length and alignment up to 64
+ * and around the 2 KiB split.  Words are assembled byte by byte, so the
  * result does not depend on the host's endianness or alignment. */
 #include "boomtab.h"
 
@@ -325,22 +327,74 @@ static const uint32_t crc_table[8][256] = {
     },
 };
 
+/* x^(2^k) mod P, k = 0 .. 31 (bit 31 is x^0, reflected as the CRC), for
+ * shifting a CRC over n zero bytes as zlib's crc32_combine does. */
+static const uint32_t x2n_table[32] = {
+    0x40000000u, 0x20000000u, 0x08000000u, 0x00800000u, 0x00008000u, 0xEDB88320u, 0xB1E6B092u,
+    0xA06A2517u, 0xED627DAEu, 0x88D14467u, 0xD7BBFE6Au, 0xEC447F11u, 0x8E7EA170u, 0x6427800Eu,
+    0x4D47BAE0u, 0x09FE548Fu, 0x83852D0Fu, 0x30362F1Au, 0x7B5A9CC3u, 0x31FEC169u, 0x9FEC022Au,
+    0x6C8DEDC4u, 0x15D6874Du, 0x5FDE7A4Eu, 0xBAD90E37u, 0x2E4E5EEFu, 0x4EABA214u, 0xA8A472C0u,
+    0x429A969Eu, 0x148D302Au, 0xC40BA6D0u, 0xC4E22C3Cu};
+
 /* Little-endian 32-bit word at p (compilers merge it into one load). */
 static uint32_t word_le(const unsigned char *p) {
   return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
+/* One slice-by-8 step of the (inverted) register c over 8 bytes at p. */
+static uint32_t step8(uint32_t c, const unsigned char *p) {
+  const uint32_t lo = c ^ word_le(p), hi = word_le(p + 4);
+  return crc_table[7][lo & 0xFFu] ^ crc_table[6][(lo >> 8) & 0xFFu] ^
+         crc_table[5][(lo >> 16) & 0xFFu] ^ crc_table[4][lo >> 24] ^ crc_table[3][hi & 0xFFu] ^
+         crc_table[2][(hi >> 8) & 0xFFu] ^ crc_table[1][(hi >> 16) & 0xFFu] ^
+         crc_table[0][hi >> 24];
+}
+
+/* a b mod P (polynomials over GF(2), reflected): 32 steps. */
+static uint32_t multmodp(uint32_t a, uint32_t b) {
+  uint32_t p = 0;
+  int i;
+  for (i = 31; i >= 0; i--) {
+    if (a & (1u << i)) p ^= b;
+    b = (b & 1u) ? (b >> 1) ^ 0xEDB88320u : b >> 1;
+  }
+  return p;
+}
+
+/* x^(8 n) mod P: the factor that moves a CRC past n bytes, n < 2^29 (the
+ * table's 32 powers less the 3 of the byte). */
+static uint32_t x8nmodp(uint32_t n) {
+  uint32_t p = 1u << 31; /* x^0 */
+  int k;
+  for (k = 3; k < 32 && n != 0u; k++, n >>= 1)
+    if (n & 1u) p = multmodp(x2n_table[k], p);
+  return p;
+}
+
+/* Below this length one stream; above it the table is cut in two halves
+ * whose CRCs run side by side and are joined as zlib's crc32_combine:
+ * the step chains a load and four XORs on the register, so two
+ * independent registers keep the core busy (the join costs about 40
+ * multmodp steps, nothing against 2 KiB). */
+#define CRC_TWO_STREAMS 2048u
+
 uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len) {
   const unsigned char *p = (const unsigned char *)buf;
   if (p == NULL) return crc;
-  crc = ~crc;
-  for (; len >= 8u; len -= 8u, p += 8) {
-    const uint32_t lo = crc ^ word_le(p), hi = word_le(p + 4);
-    crc = crc_table[7][lo & 0xFFu] ^ crc_table[6][(lo >> 8) & 0xFFu] ^
-          crc_table[5][(lo >> 16) & 0xFFu] ^ crc_table[4][lo >> 24] ^ crc_table[3][hi & 0xFFu] ^
-          crc_table[2][(hi >> 8) & 0xFFu] ^ crc_table[1][(hi >> 16) & 0xFFu] ^
-          crc_table[0][hi >> 24];
+  if (len >= CRC_TWO_STREAMS && len / 16u < (1u << 25)) { /* half < 2^28: x8nmodp's range */
+    const size_t half = (len / 16u) * 8u;
+    uint32_t a = ~crc, b = 0xFFFFFFFFu;
+    size_t i;
+    for (i = 0; i < half; i += 8u) {
+      a = step8(a, p + i);
+      b = step8(b, p + half + i);
+    }
+    crc = multmodp(x8nmodp((uint32_t)half), ~a) ^ ~b; /* CRC of both halves */
+    p += 2u * half;
+    len -= 2u * half;
   }
+  crc = ~crc;
+  for (; len >= 8u; len -= 8u, p += 8) crc = step8(crc, p);
   for (; len > 0u; len--, p++) crc = (crc >> 8) ^ crc_table[0][(crc ^ *p) & 0xFFu];
   return ~crc;
 }

@@ -24,7 +24,8 @@ static uint32_t crc_bitwise(uint32_t crc, const unsigned char *p, size_t n) {
 static unsigned char rnd[1 << 20];
 
 /* Every entry of the eight tables is used hundreds of times by 1 MiB of
- * random bytes; every length and alignment up to 64 takes each tail path. */
+ * random bytes; every length and alignment up to 64 takes each tail path,
+ * lengths around 2048 both sides of the two-stream split. */
 static void sliced_equals_bitwise(void **state) {
   uint64_t s = 12345;
   size_t i, off, n;
@@ -34,6 +35,15 @@ static void sliced_equals_bitwise(void **state) {
     rnd[i] = (unsigned char)(s >> 56);
   }
   assert_int_equal(bt_crc32(0, rnd, sizeof rnd), crc_bitwise(0, rnd, sizeof rnd));
+  /* around the two-stream threshold (2048), at every alignment and start */
+  for (off = 0; off < 8; off++)
+    for (n = 2000; n <= 2100; n++) {
+      assert_int_equal(bt_crc32(0, rnd + off, n), crc_bitwise(0, rnd + off, n));
+      assert_int_equal(bt_crc32(0x9E3779B9u, rnd + off, n), crc_bitwise(0x9E3779B9u, rnd + off, n));
+    }
+  for (n = 16000; n < 16400; n += 7)
+    assert_int_equal(bt_crc32(bt_crc32(0, rnd, 5000), rnd + 5000, n),
+                     crc_bitwise(0, rnd, 5000 + n));
   for (off = 0; off < 8; off++)
     for (n = 0; n <= 64; n++) {
       assert_int_equal(bt_crc32(0, rnd + off, n), crc_bitwise(0, rnd + off, n));
