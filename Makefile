@@ -203,6 +203,7 @@ tables: gen
 bench: deps
 	@$(MAKE) --no-print-directory gen
 	$(BOOMTAB) bench
+	@$(MAKE) --no-print-directory bench-compare
 	@$(MAKE) --no-print-directory bench-python
 
 plots: deps

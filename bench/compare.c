@@ -11,7 +11,7 @@
  *   - one monotone curve, PHI of boom 1 (severed): bt_curve_eval (cubic
  *     Hermite with the stored, fitted slopes) against gsl_interp_steffen
  *     through the stored knot values (slopes derived by Steffen's rule);
- *   - the full one-boom state: bt_eval (11 curves, tilt -> MPA, Jacobi)
+ *   - the full one-boom state: bt_eval (11 curves, tilt -> MPA, eigen-solve)
  *     against 11 Steffen interpolants + the same MPA formula (no eigen-solve:
  *     the GSL side does less work, which favours it in ns/op).
  * Timing: each measurement loops over the points many times; 7 runs, the
@@ -195,6 +195,13 @@ int main(int argc, char **argv) {
     sink += s;
   }
   {
+    double r1[RUNS], r11[RUNS], q1, q11;
+    for (run = 0; run < RUNS; run++) { /* ratios per run: load changes hit both sides */
+      r1[run] = t_curve[run] / t_gsl1[run];
+      r11[run] = t_eval[run] / t_gsl11[run];
+    }
+    q1 = median(r1, RUNS);
+    q11 = median(r11, RUNS);
     double c = median(t_curve, RUNS), g1 = median(t_gsl1, RUNS), e = median(t_eval, RUNS),
            g11 = median(t_gsl11, RUNS);
     size_t curve_bytes = (size_t)n * 8u + (size_t)n * 8u; /* knots f64 + (y, dy) f32 */
@@ -216,7 +223,8 @@ int main(int argc, char **argv) {
         "arrays) |\n",
         err_gsl * rad2deg, g1, g1 / c, gsl_curve, gsl_bytes);
     printf(
-        "| `bt_eval` one boom (11 curves + Jacobi), MPA | %.3e deg | %.1f | %.2f | %zu (whole "
+        "| `bt_eval` one boom (11 curves + closed-form eigen-solve), MPA | %.3e deg | %.1f | %.2f "
+        "| %zu (whole "
         "table) |\n",
         err_lib_mpa * rad2deg, e, e / c, t.size);
     printf(
@@ -224,7 +232,11 @@ int main(int argc, char **argv) {
         "y) + x) |\n",
         err_gsl_mpa * rad2deg, g11, g11 / c, NQ * (gsl_bytes + (size_t)n * 8u) + (size_t)n * 8u);
     printf(
-        "\nlibrary ns/op for side-by-side with `boomtab bench` (full-model solve): bt_curve_eval "
+        "\nratios (issue 15 goals; medians of the per-run ratios): bt_curve_eval / steffen %.2f "
+        "(goal <= 1), bt_eval / (steffen x 11 + MPA) %.2f (goal <= 1.5)\n",
+        q1, q11);
+    printf(
+        "library ns/op for side-by-side with `boomtab bench` (full-model solve): bt_curve_eval "
         "%.1f, bt_eval %.1f\n",
         c, e);
   }

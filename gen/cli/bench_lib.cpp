@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -32,6 +33,35 @@ double median_ns_per_op(F&& f, int ops, int runs = 7) {
   return t[t.size() / 2];
 }
 volatile double g_sink;
+
+// Medians of ns per operation, and of each operation's ratio to the last
+// one, over `runs` rounds in which every operation runs once; and the
+// fastest round of each.
+struct Rounds {
+  double ns[4], ratio[4], best[4];  // best: the fastest round (least disturbed)
+};
+Rounds interleaved_rounds(const std::function<void()> ops[], const int per_op[], int k, int runs) {
+  std::vector<std::vector<double>> t(k), q(k);
+  for (int r = 0; r < runs; ++r) {
+    std::vector<double> now(k);
+    for (int i = 0; i < k; ++i) {
+      const auto t0 = Clock::now();
+      ops[i]();
+      now[i] = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / per_op[i];
+      t[i].push_back(now[i]);
+    }
+    for (int i = 0; i < k; ++i) q[i].push_back(now[i] / now[k - 1]);
+  }
+  Rounds out{};
+  for (int i = 0; i < k; ++i) {
+    std::sort(t[i].begin(), t[i].end());
+    std::sort(q[i].begin(), q[i].end());
+    out.ns[i] = t[i][t[i].size() / 2];
+    out.best[i] = t[i].front();
+    out.ratio[i] = q[i][q[i].size() / 2];
+  }
+  return out;
+}
 }  // namespace
 
 void bench_library(const Spacecraft& sc, const std::string& table_path) {
@@ -63,37 +93,37 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   }
   bt_eval_result r;
   bt_invert_result ir;
-  const double eval_ns = median_ns_per_op(
-      [&] {
-        for (int i = 0; i < n; ++i) {
-          bt_eval(&t, &states[i], &r);
-          g_sink = r.mpa[0];
-        }
-      },
-      n);
   const double sigma = 2 * 0.003 / 3 * M_PI / 180;
-  const double inv_ns = median_ns_per_op(
-      [&] {
-        for (int i = 0; i < n; ++i) {
-          bt_invert(&t, 0, BT_MODE_SEVERED, phis[i], sigma, &ir);
-          g_sink = ir.x_m;
-        }
-      },
-      n);
-  const double load_ns = median_ns_per_op(
-      [&] {
-        for (int i = 0; i < 50; ++i) {
-          bt_table tt;
-          g_sink = bt_table_load(&tt, bytes.data(), bytes.size());
-        }
-      },
-      50);
   const int m = 300;
-  const double solve_ns = median_ns_per_op(
-      [&] {
-        for (int i = 0; i < m; ++i) g_sink = solve(sc, model_states[i]).mpa[0];
-      },
-      m, 5);
+  // The fast operations and the solve are timed in interleaved rounds, so a
+  // change of load on the shared machine hits all of them alike; each
+  // ratio is the median of the per-round ratios.
+  const std::function<void()> ops[4] = {[&] {
+                                          for (int i = 0; i < n; ++i) {
+                                            bt_eval(&t, &states[i], &r);
+                                            g_sink = r.mpa[0];
+                                          }
+                                        },
+                                        [&] {
+                                          for (int i = 0; i < n; ++i) {
+                                            bt_invert(&t, 0, BT_MODE_SEVERED, phis[i], sigma, &ir);
+                                            g_sink = ir.x_m;
+                                          }
+                                        },
+                                        [&] {
+                                          for (int i = 0; i < 50; ++i) {
+                                            bt_table tt;
+                                            g_sink = bt_table_load(&tt, bytes.data(), bytes.size());
+                                          }
+                                        },
+                                        [&] {
+                                          for (int i = 0; i < m; ++i)
+                                            g_sink = solve(sc, model_states[i]).mpa[0];
+                                        }};
+  const int per_op[4] = {n, n, 50, m};
+  const Rounds rounds = interleaved_rounds(ops, per_op, 4, 9);
+  const double eval_ns = rounds.ns[0], inv_ns = rounds.ns[1], load_ns = rounds.ns[2];
+  const double solve_ns = rounds.ns[3];
   // break location: one bt_locate call (16 hypotheses scanned) on a
   // mid-boom break, and one two-boom hypothesis on the full model
   const State st0 = intact_state(sc, t.fuel_fraction);
@@ -131,13 +161,15 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   const double gen_s = std::chrono::duration<double>(Clock::now() - g0).count();
 
   std::printf("\nC library on %s (%zu bytes), same run:\n", table_path.c_str(), bytes.size());
-  std::printf("  %-34s %10s %14s\n", "operation", "ns/op", "ratio to solve");
-  std::printf("  %-34s %10.0f %14.4f\n", "bt_eval (one boom shortened)", eval_ns,
-              eval_ns / solve_ns);
-  std::printf("  %-34s %10.0f %14.4f\n", "bt_invert (PHI -> X, interval)", inv_ns,
-              inv_ns / solve_ns);
-  std::printf("  %-34s %10.0f %14.4f\n", "bt_table_load (validate, CRC)", load_ns,
-              load_ns / solve_ns);
+  std::printf("  %-34s %10s %14s  %s\n", "operation", "ns/op", "ratio to solve", "goal (issue 15)");
+  std::printf("  %-34s %10.0f %14.4f  <= 1/80 = 0.0125 of a solve, <= 100 ns (best round %.0f)\n",
+              "bt_eval (one boom shortened)", eval_ns, rounds.ratio[0], rounds.best[0]);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_invert (PHI -> X, interval)", inv_ns, rounds.ratio[1]);
+  std::printf("  %-34s %10.0f %14.4f\n", "bt_table_load (validate, CRC)", load_ns, rounds.ratio[2]);
+  std::printf("  %-34s %10.0f %14.4f  <= 10 us (best round %.0f)\n", "bt_table_load per 16 KiB",
+              load_ns * 16384.0 / double(bytes.size()),
+              rounds.ratio[2] * 16384.0 / double(bytes.size()),
+              rounds.best[2] * 16384.0 / double(bytes.size()));
   std::printf("  %-34s %10.0f %14.4f\n", "bt_locate (16 hypotheses, 1 table)", loc_ns,
               loc_ns / solve_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "two-boom, one pair+modes (model)", pair_ns,
