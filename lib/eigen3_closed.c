@@ -163,7 +163,7 @@ static void sorted_out(const double lam[3], const vec3 v[3], double w[3], double
 int bti_eigen_closed(const double m[3][3], double w[3], double vec[3][3]) {
   sym3 a, b;
   vec3 v[3];
-  double lam[3], mx, q, p2, ip;
+  double lam[3], mx, q, p2;
   int e = 0;
   a.xx = m[0][0], a.yy = m[1][1], a.zz = m[2][2], a.xy = m[0][1], a.xz = m[0][2], a.yz = m[1][2];
   if (!(isfinite(a.xx) && isfinite(a.yy) && isfinite(a.zz) && isfinite(a.xy) && isfinite(a.xz) &&
@@ -189,7 +189,7 @@ int bti_eigen_closed(const double m[3][3], double w[3], double vec[3][3]) {
     v[2].x = 0.0, v[2].y = 0.0, v[2].z = 1.0;
     lam[0] = lam[1] = lam[2] = q;
   } else {
-    ip = 1.0 / sqrt(p2);
+    const double ip = 1.0 / sqrt(p2);
     b.xx *= ip, b.yy *= ip, b.zz *= ip, b.xy = a.xy * ip, b.xz = a.xz * ip, b.yz = a.yz * ip;
     eigen_vectors(&b, isolated_vector(&b), lam + 1, v);
     lam[1] = q + lam[1] * (p2 * ip), lam[2] = q + lam[2] * (p2 * ip); /* p = p2 / sqrt(p2) */

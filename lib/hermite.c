@@ -10,7 +10,6 @@
 bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   bti_seg s;
   uint32_t base = 0, len = n; /* x[base] <= x; the answer is in [base, base + len) */
-  int it;
   double x0 = bti_rd_f64(knots), xn = bti_rd_f64(knots + 8u * (n - 1u));
   if (!(x > x0)) x = x0; /* also maps NaN to the first knot */
   if (x > xn) x = xn;
@@ -25,6 +24,7 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
      * step is a conditional move): the count of halvings depends on n
      * alone, ceil(log2 n) <= 10 for BT_MAX_KNOTS.  32 halvings cover any
      * uint32 count; the bound never ends the loop (coverage: never taken). */
+    int it;
     for (it = 0; it < 32 && len > 1u; it++) {
       const uint32_t half = len / 2u;
       base = bti_rd_f64(knots + 8u * (base + half)) <= x ? base + half : base;
