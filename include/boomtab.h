@@ -188,7 +188,8 @@ const char *bt_strerror(int status);
  * Returns: the CRC.
  * Bounds: 8 table look-ups per 8 bytes (slice-by-8, 8 KiB of const tables;
  * from 2 KiB two interleaved halves joined by <= 30 steps of 32); stack
- * 64 B / 44 B. */
+ * 64 B / 44 B.  Built with -DBT_CRC_SMALL: one look-up per byte, 1 KiB of
+ * tables, same values; stack 0 B on the Cortex-M4. */
 uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len);
 
 /* ------------------------------------------------------------ table view

@@ -1,4 +1,6 @@
-/* CRC-32 must be zlib's: the standard check value and known strings. */
+/* CRC-32 must be zlib's: the standard check value and known strings.  Built twice
+ * (Makefile): on the library (slice-by-8) and as test_crc_small on
+ * lib/crc32.c with -DBT_CRC_SMALL (byte-wise), so both paths are checked. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
