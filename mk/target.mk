@@ -62,7 +62,10 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 	$(TGT_MKTABLE) fixture_table > $@
 
 # ---- Cortex-M4: the library with its own flags, frames and call graph.
-$(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
+# The flight-like target, where flash is the constraint: the byte-wise CRC
+# (BT_CRC_SMALL, lib/crc32.c) keeps the library under 32 KiB of .text.
+ARM_LIB_DEFS := -DBT_CRC_SMALL
+$(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) $$(ARM_LIB_DEFS) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
 
 $(ARM_ELF): target/vectors.c $(TGT)/table.stamp target/startup.c target/mps2-an386.ld $(TARGET_TABLE_C) $(ARM_LIB_A)
 	@mkdir -p $(@D)
