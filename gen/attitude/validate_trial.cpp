@@ -194,10 +194,10 @@ void check_locate(const TrialSpec& t, const Estimate& e, TableCache& tables, Tri
   for (uint32_t c = 0; c < lr.n_candidates; ++c)
     pb[lr.candidate[c].boom] += lr.candidate[c].probability;
   int best = 0;
-  for (int k = 1; k < BT_MAX_BOOMS; ++k)
+  for (int k = 1; k < static_cast<int>(BT_MAX_BOOMS); ++k)
     if (pb[k] > pb[best]) best = k;
   r->boom_right = best == t.boom && pb[best] > lr.no_break_probability;
-  const int mode = t.mode == BoomMode::Severed ? BT_MODE_SEVERED : BT_MODE_UNDEPLOYED;
+  const uint32_t mode = t.mode == BoomMode::Severed ? BT_MODE_SEVERED : BT_MODE_UNDEPLOYED;
   for (uint32_t c = 0; c < lr.n_candidates; ++c) {
     const auto& cd = lr.candidate[c];
     if (static_cast<int>(cd.boom) != t.boom || cd.mode != mode) continue;

@@ -62,51 +62,55 @@ Rounds interleaved_rounds(const std::function<void()> ops[], const int per_op[],
   }
   return out;
 }
-}  // namespace
+// The inputs of the fast operations: n one-boom states (library and model
+// form) and PHI values to invert, drawn with a fixed seed.
+struct Inputs {
+  std::vector<bt_state> states;
+  std::vector<State> model_states;
+  std::vector<double> phis;
+};
 
-void bench_library(const Spacecraft& sc, const std::string& table_path) {
-  std::vector<unsigned char> bytes;
-  bt_table t;
-  try {
-    load_table_file("library bench", table_path, bytes, &t);
-  } catch (const std::exception& e) {
-    std::printf("%s\n", e.what());
-    return;
-  }
-  const int n = 2000;
+Inputs make_inputs(const Spacecraft& sc, const bt_table& t, int n) {
+  Inputs in;
+  in.states.resize(n);
+  in.model_states.resize(n);
+  in.phis.resize(n);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
-  std::vector<bt_state> states(n);
-  std::vector<State> model_states(n);
-  std::vector<double> phis(n);
   for (int i = 0; i < n; ++i) {
-    bt_state_init(&states[i], t.boom_count);
+    bt_state& s = in.states[i];
+    bt_state_init(&s, t.boom_count);
     const unsigned k = unsigned(i % t.boom_count);
-    states[i].boom[k].fraction = u(rng);
-    states[i].boom[k].mode = (i / 4) % 2;
-    model_states[i] = intact_state(sc, t.fuel_fraction);
-    model_states[i].booms[k] = {states[i].boom[k].fraction,
-                                states[i].boom[k].mode ? BoomMode::Undeployed : BoomMode::Severed};
-    double y = 0, dy = 0;
-    bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, u(rng) * t.boom[0].length_m, &y, &dy);
-    phis[i] = y;
+    s.boom[k].fraction = u(rng);
+    s.boom[k].mode = (i / 4) % 2;
+    in.model_states[i] = intact_state(sc, t.fuel_fraction);
+    in.model_states[i].booms[k] = {s.boom[k].fraction,
+                                   s.boom[k].mode ? BoomMode::Undeployed : BoomMode::Severed};
+    double dy = 0;
+    bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, u(rng) * t.boom[0].length_m, &in.phis[i], &dy);
   }
+  return in;
+}
+
+// bt_eval, bt_invert, bt_table_load and the full solve, timed in
+// interleaved rounds so a change of load on the shared machine hits all of
+// them alike; each ratio is the median of the per-round ratios.
+Rounds time_fast_ops(const Spacecraft& sc, const bt_table& t,
+                     const std::vector<unsigned char>& bytes, const Inputs& in) {
+  const int n = int(in.states.size()), m = 300;
+  const double sigma = 2 * 0.003 / 3 * M_PI / 180;
   bt_eval_result r;
   bt_invert_result ir;
-  const double sigma = 2 * 0.003 / 3 * M_PI / 180;
-  const int m = 300;
-  // The fast operations and the solve are timed in interleaved rounds, so a
-  // change of load on the shared machine hits all of them alike; each
-  // ratio is the median of the per-round ratios.
   const std::function<void()> ops[4] = {[&] {
                                           for (int i = 0; i < n; ++i) {
-                                            bt_eval(&t, &states[i], &r);
+                                            bt_eval(&t, &in.states[i], &r);
                                             g_sink = r.mpa[0];
                                           }
                                         },
                                         [&] {
                                           for (int i = 0; i < n; ++i) {
-                                            bt_invert(&t, 0, BT_MODE_SEVERED, phis[i], sigma, &ir);
+                                            bt_invert(&t, 0, BT_MODE_SEVERED, in.phis[i], sigma,
+                                                      &ir);
                                             g_sink = ir.x_m;
                                           }
                                         },
@@ -118,14 +122,15 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
                                         },
                                         [&] {
                                           for (int i = 0; i < m; ++i)
-                                            g_sink = solve(sc, model_states[i]).mpa[0];
+                                            g_sink = solve(sc, in.model_states[i]).mpa[0];
                                         }};
   const int per_op[4] = {n, n, 50, m};
-  const Rounds rounds = interleaved_rounds(ops, per_op, 4, 9);
-  const double eval_ns = rounds.ns[0], inv_ns = rounds.ns[1], load_ns = rounds.ns[2];
-  const double solve_ns = rounds.ns[3];
-  // break location: one bt_locate call (16 hypotheses scanned) on a
-  // mid-boom break, and one two-boom hypothesis on the full model
+  return interleaved_rounds(ops, per_op, 4, 9);
+}
+
+// Break location: one bt_locate call (16 hypotheses scanned) on a mid-boom
+// break, and one two-boom hypothesis on the full model; ns each.
+std::pair<double, double> time_locate(const Spacecraft& sc, const bt_table& t) {
   const State st0 = intact_state(sc, t.fuel_fraction);
   State st1 = st0;
   st1.booms[0].fraction = 0.5;
@@ -155,10 +160,26 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
         g_sink = locate_pair(sc, obs, to, {0, 2, BoomMode::Severed, BoomMode::Severed}).x_m(0);
       },
       1, 3);
+  return {loc_ns, pair_ns};
+}
+
+}  // namespace
+
+// A table that cannot be read is an error of the command (the top-level
+// handler reports it), not a benchmark that quietly prints nothing.
+void bench_library(const Spacecraft& sc, const std::string& table_path) {
+  std::vector<unsigned char> bytes;
+  bt_table t;
+  load_table_file("library bench", table_path, bytes, &t);
+  const Rounds rounds = time_fast_ops(sc, t, bytes, make_inputs(sc, t, 2000));
+  const double eval_ns = rounds.ns[0], inv_ns = rounds.ns[1], load_ns = rounds.ns[2];
+  const double solve_ns = rounds.ns[3];
+  const auto [loc_ns, pair_ns] = time_locate(sc, t);
   const auto g0 = Clock::now();
   GenReport rep;
   build_table(sc, t.fuel_fraction, GenOptions{}, &rep);
   const double gen_s = std::chrono::duration<double>(Clock::now() - g0).count();
+  const double per16k = 16384.0 / double(bytes.size());
 
   std::printf("\nC library on %s (%zu bytes), same run:\n", table_path.c_str(), bytes.size());
   std::printf("  %-34s %10s %14s  %s\n", "operation", "ns/op", "ratio to solve", "goal (issue 15)");
@@ -167,9 +188,7 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   std::printf("  %-34s %10.0f %14.4f\n", "bt_invert (PHI -> X, interval)", inv_ns, rounds.ratio[1]);
   std::printf("  %-34s %10.0f %14.4f\n", "bt_table_load (validate, CRC)", load_ns, rounds.ratio[2]);
   std::printf("  %-34s %10.0f %14.4f  <= 10 us (best round %.0f)\n", "bt_table_load per 16 KiB",
-              load_ns * 16384.0 / double(bytes.size()),
-              rounds.ratio[2] * 16384.0 / double(bytes.size()),
-              rounds.best[2] * 16384.0 / double(bytes.size()));
+              load_ns * per16k, rounds.ratio[2] * per16k, rounds.best[2] * per16k);
   std::printf("  %-34s %10.0f %14.4f\n", "bt_locate (16 hypotheses, 1 table)", loc_ns,
               loc_ns / solve_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "two-boom, one pair+modes (model)", pair_ns,

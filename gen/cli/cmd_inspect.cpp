@@ -16,8 +16,6 @@ namespace boomtab::cli {
 namespace {
 
 const char* kModeName[2] = {"severed", "undeployed"};
-const char* kQName[BT_Q_COUNT] = {"TAU1", "TAU2", "PHI", "CMX", "CMY", "CMZ",
-                                  "JXX",  "JYY",  "JZZ", "JXY", "JXZ", "JYZ"};
 constexpr std::size_t kSingleBreakGoal = 16384;  // the shipped spacecraft's single-break section
 
 // Each budget the table carries against the project's goal for it.
