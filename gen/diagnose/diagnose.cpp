@@ -279,6 +279,9 @@ void outlook(const FitData& d, const Selection& S, double floor_deg, Diagnosis& 
   }
   try {
     const ProbeSet P = make_probes(d, D.domain, S.point, cols, floor_deg / kRadDeg);
+    if (P.unsolved > 0)
+      D.domain.warnings.push_back(std::to_string(P.unsolved) +
+                                  " probe state(s) left out: the model does not solve there");
     D.next = next_observation(S, P);
     extrapolate(S, P, floor_deg, D.domain);
   } catch (const ConvergenceError& e) {

@@ -93,7 +93,8 @@ ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_poi
   // The final model's and the nominal model's MPA at every probe.
   const Applied fin = apply_effects(sc, model_effects(sc, final_point.model, final_point.u));
   const Applied nom = apply_effects(sc, {});
-  // A probe either model cannot solve is left out.
+  // A probe either model cannot solve is left out, and counted (the
+  // diagnosis says how many in its domain warnings).
   std::vector<ObsState> states;
   std::vector<Vector3d> mf, mn;
   for (const ObsState& s : all) {
@@ -104,6 +105,7 @@ ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_poi
       mf.push_back(a);
       mn.push_back(b);
     } catch (const std::runtime_error&) {
+      ++P.unsolved;
     }
   }
   d.solves += long(2 * all.size());

@@ -25,6 +25,7 @@ struct ProbeSet {
   std::unique_ptr<FitData> data;   // probe states; "observed" = the final model's MPA
   Linearization L;                 // at the final model, columns of `effects`
   std::vector<double> change_deg;  // final against nominal MPA at each probe
+  int unsolved = 0;                // probe states either model could not solve (left out)
 };
 
 // The data's domain (fuel range, boom states, time span).
