@@ -13,28 +13,14 @@ namespace boomtab::diag {
 
 namespace {
 
-const char* part_name(PartKind k, int rods) {
-  switch (k) {
-    case PartKind::Rod:
-      return rods == 1 ? "main wire" : "thin wire";
-    case PartKind::Cylinder:
-      return "preamplifier";
-    case PartKind::Sphere:
-      return "sphere";
-  }
-  return "";
-}
-
 std::string boundaries_gp(const BoomParts& bp) {
   std::ostringstream g;
-  int rods = bp.parts.empty() ? 0 : bp.parts[0].kind == PartKind::Rod;
   for (size_t i = 1; i < bp.parts.size(); ++i) {
-    rods += bp.parts[i].kind == PartKind::Rod;
-    const double x = bp.part_start(i);
+    const double x = bp.part_start(i);  // region_name(x): the part that starts here
     // Labels at alternating heights: tip parts can be centimetres apart.
     g << "set arrow from " << x << ", graph 0 to " << x << ", graph 1 nohead dt 3 lc rgb 'gray40'\n"
-      << "set label " << q(std::string(part_name(bp.parts[i].kind, rods)) + " >") << " at " << x
-      << ", graph " << 0.97 - 0.07 * ((i - 1) % 3) << " right font ',8' tc rgb 'gray30'\n";
+      << "set label " << q(bp.region_name(x) + " >") << " at " << x << ", graph "
+      << 0.97 - 0.07 * ((i - 1) % 3) << " right font ',8' tc rgb 'gray30'\n";
   }
   return g.str();
 }
