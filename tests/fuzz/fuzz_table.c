@@ -254,8 +254,11 @@ static void exercise_set(const bt_table *t, const uint8_t *d, size_t n) {
     check_fuel(fs.set, N_SET, fuel, &s);
     check_fuel(fs.set, N_SET, fs.tab[2].fuel_fraction, &s);
     check_fuel(fs.set, N_SET, hi + 1e-3 * (1.0 + pick(d, n, 45)), &s);
-    /* ~1 ms a locate: on a quarter of the tables, chosen by the CRC's last byte */
-    if (n > 0 && d[n - 1] < 64u)
+    /* A locate costs about 4.5 ms under the fuzzer's instrumentation, all
+     * the rest of one input about 60 us: run it on one input in 32, chosen
+     * by the CRC's last byte, so that the fuzzer's time is not spent on
+     * locate alone (10^7 inputs then make about 3 x 10^5 locates). */
+    if (n > 0 && d[n - 1] < 8u)
       check_locate(fs.set, d[n - 1] & 1u ? N_SET : 1u, d[n - 1] & 1u ? fuel : t->fuel_fraction, d,
                    n);
   }
