@@ -91,7 +91,8 @@ int bt_eigen_sym3(const double m[3][3], double w[3], double vec[3][3]) {
     }
   /* Cyclic Jacobi converges quadratically: a 3x3 takes a handful of sweeps,
    * so the bound and BT_E_NO_CONVERGENCE below are a stated limit that no
-   * input met (tests, fuzzing; coverage: never taken). */
+   * input met (tests, fuzzing).  tests/lib/test_eigen_bound.c compiles this
+   * file with a bound of one sweep to drive the failure path. */
   for (sweep = 0; sweep < BT_JACOBI_MAX_SWEEPS; sweep++) {
     const double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
     const double diag = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);

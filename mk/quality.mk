@@ -64,6 +64,6 @@ coverage: $(COV_TEST_BIN) $(COV_REPLAY)
 	@for t in $(COV_TEST_BIN); do $$t > $(COV_DIR)/$$(basename $$t).log 2>&1 || \
 	  { echo "coverage: $$t failed"; tail -5 $(COV_DIR)/$$(basename $$t).log; exit 1; }; done
 	@$(COV_REPLAY) $(FUZZ_CORPUS) $(BUILD)/fuzz/corpus
-	@gcovr --root . --filter 'lib/' $(COV_DIR)/lib > $(COV_DIR)/coverage.txt
-	@gcovr --root . --filter 'lib/' --branches $(COV_DIR)/lib >> $(COV_DIR)/coverage.txt
-	@gcovr --root . --filter 'lib/' --print-summary $(COV_DIR)/lib -o /dev/null | tee -a $(COV_DIR)/coverage.txt
+	@gcovr --root . --filter 'lib/' $(COV_DIR)/lib $(COV_DIR)/tests/lib > $(COV_DIR)/coverage.txt
+	@gcovr --root . --filter 'lib/' --branches $(COV_DIR)/lib $(COV_DIR)/tests/lib >> $(COV_DIR)/coverage.txt
+	@gcovr --root . --filter 'lib/' --print-summary $(COV_DIR)/lib $(COV_DIR)/tests/lib -o /dev/null | tee -a $(COV_DIR)/coverage.txt
