@@ -102,6 +102,12 @@ class SignalHold {
 };
 
 // ---------------------------------------------------------------- reading
+// "a table", "an attitude telemetry": the kind of file, for messages.
+std::string with_article(const std::string& what) {
+  if (what.empty()) return "a file";
+  return (std::string("aeiou").find(what.front()) == std::string::npos ? "a " : "an ") + what;
+}
+
 // Opens `path` for reading and checks it is a regular file within the limit.
 // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused next).
 int open_bounded(const std::string& path, std::uint64_t max_bytes, const std::string& what,
@@ -118,7 +124,7 @@ int open_bounded(const std::string& path, std::uint64_t max_bytes, const std::st
     ::close(fd);
     fail(path, std::string("not a regular file (") +
                    (S_ISDIR(st.st_mode) ? "a directory" : "a device, pipe or socket") +
-                   "), expected a " + what);
+                   "), expected " + with_article(what));
   }
   size = static_cast<std::uint64_t>(st.st_size);
   if (size > max_bytes) {

@@ -277,6 +277,8 @@ refuse reads-missing "no-such.btab: cannot open the table" "$B" inspect "$tmp/no
 refuse reads-sc-zero "/dev/zero: not a regular file" "$B" solve --fuel 0.3 --spacecraft /dev/zero
 refuse reads-sc-dir "$tmp: not a regular file (a directory)" "$B" gen --fuel 0.3 --spacecraft "$tmp" --out "$tmp/r/"
 refuse reads-sc-fifo "fifo: not a regular file" "$B" solve --fuel 0.3 --spacecraft "$tmp/fifo"
+refuse reads-att-dir "$tmp: not a regular file (a directory), expected an attitude telemetry" "$B" attitude --att "$tmp"
+refuse reads-att-zero "/dev/zero: not a regular file (a device, pipe or socket), expected an attitude telemetry" "$B" attitude --att /dev/zero
 refuse reads-sc-huge "larger than the limit of 1048576 bytes" "$B" solve --fuel 0.3 --spacecraft "$tmp/huge.json"
 head -c 400 "$T" > "$tmp/trunc.btab"
 refuse reads-truncated "trunc.btab: " "$B" eval --table "$tmp/trunc.btab"
