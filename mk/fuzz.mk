@@ -1,6 +1,9 @@
 # Fuzzing the table loader and evaluators (libFuzzer, clang).
 #   make fuzz            FUZZ_SECONDS (default 60) over tests/fuzz/corpus
 #   make fuzz-short      20 s, for CI
+#   make fuzz-replay     every input of tests/fuzz/corpus once through the
+#                        harness built with gcc and ASan/UBSan, bt_locate on
+#                        each (the regression inputs), for CI
 #   make fuzz-long       FUZZ_RUNS (default 1e7) executions, for a release
 #                        (the result is in docs/api.md, "Coverage and fuzzing")
 #   make fuzz-corpus     rewrite the seed tables from tests/lib/fixture.h
@@ -16,7 +19,7 @@ FUZZ_CORPUS  := tests/fuzz/corpus
 
 FUZZ_RUNS    ?= 10000000
 
-.PHONY: fuzz fuzz-short fuzz-long fuzz-corpus
+.PHONY: fuzz fuzz-short fuzz-long fuzz-corpus fuzz-replay
 
 # One clang command over the harness and every library source (-MMD would
 # write one dependency file per input, so the headers are listed instead).
@@ -31,6 +34,18 @@ fuzz: $(FUZZ_BIN)
 
 fuzz-short:
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
+
+# The harness without libFuzzer (tests/fuzz/replay.c), under the sanitizers
+# of the test build: the regression inputs run deterministically, each with
+# its locate, whatever libFuzzer's sampling would have done.
+FUZZ_REPLAY := $(BUILD)/san/fuzz/replay
+$(FUZZ_REPLAY): tests/fuzz/fuzz_table.c tests/fuzz/replay.c $(SAN_A)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -Iinclude $(SAN_FLAGS) tests/fuzz/fuzz_table.c \
+	  tests/fuzz/replay.c $(SAN_A) -lm -o $@
+
+fuzz-replay: $(FUZZ_REPLAY)
+	@$(FUZZ_REPLAY) $(FUZZ_CORPUS)
 
 # One process per core (-fork), until FUZZ_RUNS inputs in all; the log keeps
 # libFuzzer's final statistics.

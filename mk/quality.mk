@@ -4,6 +4,7 @@
 #   make quality-valgrind the C library tests, built again without
 #                         sanitizers into build/vg/, under valgrind memcheck
 #   make fuzz-short       (mk/fuzz.mk) a 20 s libFuzzer run of the loader
+#   make fuzz-replay      (mk/fuzz.mk) the corpus once, under ASan/UBSan
 #   make api-check        every API function is defined and in docs/api.md, every
 #                         other global symbol is an internal bti_ one, and the
 #                         shared library exports the API functions only
@@ -36,7 +37,7 @@ api-check: $(LIB_A) $(LIB_SO)
 # Steps one after another (so the timings mean something), all of them
 # even after a failure; the last line says which failed (mk/quality.sh).
 quality:
-	@bash mk/quality.sh "$(MAKE) --no-print-directory -s" $(BUILD) quality-cppcheck quality-valgrind fuzz-short api-check
+	@bash mk/quality.sh "$(MAKE) --no-print-directory -s" $(BUILD) quality-cppcheck quality-valgrind fuzz-short fuzz-replay api-check
 
 # ---------------------------------------------------------------- coverage
 #   make coverage   lib/ line and branch coverage (gcov, summarised by gcovr)

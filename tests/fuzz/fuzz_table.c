@@ -33,6 +33,19 @@ static double pick(const uint8_t *d, size_t n, size_t i) {
   return n ? (double)d[i % n] / 255.0 : 0.5;
 }
 
+/* 1: bt_locate on every input.  replay.c sets it, because a replay of the
+ * corpus (make coverage, make fuzz-replay) must run the locate of every
+ * regression input; under libFuzzer it stays 0 (one input in 64, below). */
+int fuzz_every_locate = 0;
+
+/* FNV-1a over the whole input: changes with every mutation. */
+static uint32_t fnv1a(const uint8_t *d, size_t n) {
+  uint32_t h = 2166136261u;
+  size_t i;
+  for (i = 0; i < n; i++) h = (h ^ d[i]) * 16777619u;
+  return h;
+}
+
 static void put_u64(uint8_t *p, uint64_t v) {
   int i;
   for (i = 0; i < 8; i++) p[i] = (uint8_t)(v >> (8 * i));
@@ -255,11 +268,13 @@ static void exercise_set(const bt_table *t, const uint8_t *d, size_t n) {
     check_fuel(fs.set, N_SET, fs.tab[2].fuel_fraction, &s);
     check_fuel(fs.set, N_SET, hi + 1e-3 * (1.0 + pick(d, n, 45)), &s);
     /* A locate costs about 4.5 ms under the fuzzer's instrumentation, all
-     * the rest of one input about 60 us: run it on one input in 32, chosen
-     * by the CRC's last byte, so that the fuzzer's time is not spent on
-     * locate alone (10^7 inputs then make about 3 x 10^5 locates). */
-    if (n > 0 && d[n - 1] < 8u)
-      check_locate(fs.set, d[n - 1] & 1u ? N_SET : 1u, d[n - 1] & 1u ? fuel : t->fuel_fraction, d,
+     * the rest of one input about 60 us: run it on one input in 64, chosen
+     * by a hash of the whole input.  (A single byte would not do: every
+     * input that runs locate finds new edges and joins the corpus, its
+     * mutations keep that byte, and locate soon runs on most inputs.)
+     * 10^7 inputs make about 1.6 x 10^5 locates. */
+    if (n > 0 && (fuzz_every_locate || (fnv1a(d, n) & 63u) == 0u))
+      check_locate(fs.set, d[n / 2] & 1u ? N_SET : 1u, d[n / 2] & 1u ? fuel : t->fuel_fraction, d,
                    n);
   }
   for (i = 0; i < N_SET - 1; i++) free(fs.copy[i]);

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+extern int fuzz_every_locate; /* fuzz_table.c: 1 runs bt_locate on every input */
 
 #define MAX_INPUT (1u << 20)
 
@@ -32,6 +33,7 @@ static int run_file(const char *path) {
 int main(int argc, char **argv) {
   unsigned long runs = 0;
   int i;
+  fuzz_every_locate = 1;
   for (i = 1; i < argc; i++) {
     struct stat st;
     DIR *d;
