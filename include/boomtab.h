@@ -160,7 +160,8 @@ enum bt_mode {
   X(BT_E_PRIOR, 55, "no-break prior outside (0, 1)")                                              \
   X(BT_E_NO_FIT, 56, "the MPA shift lies outside every boom's curve (no hypothesis fits)")        \
   X(BT_E_NO_CONVERGENCE, 80, "eigen-solve did not converge within its sweep bound")               \
-  X(BT_E_DEGENERATE, 81, "result undefined (degenerate tilt, non-finite tensor or likelihood)")   \
+  X(BT_E_DEGENERATE, 81,                                                                          \
+    "result undefined (degenerate tilt, non-finite CM, tensor or likelihood)")                    \
   X(BT_E_SET_COUNT, 100, "table set: no tables, or more than BT_MAX_TABLES")                      \
   X(BT_E_SET_SPACECRAFT, 101, "table set: tables of different spacecraft (hash differs)")         \
   X(BT_E_SET_GEOMETRY, 102, "table set: tables differ in boom count, length or attachment")       \

@@ -136,7 +136,7 @@ double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const
  * the unit MPA, principal moments and axes, phi1/phi2 (deg) about boom
  * `ref` and n_shortened.  Shared by bt_eval and bt_eval_fuel; inline so it
  * folds into their frames (bt_eval's stack is a flight budget).  Returns
- * BT_OK or BT_E_DEGENERATE (tilt or tensor not finite).  The eigen-solve
+ * BT_OK or BT_E_DEGENERATE (tilt, CM or tensor not finite).  The eigen-solve
  * writes into `out` directly (no stack copy), so on its failure the
  * principal fields of `out` are undefined. */
 static inline int bti_result_from(const double tilt[2], const double cm[3], const double J[3][3],
@@ -145,7 +145,11 @@ static inline int bti_result_from(const double tilt[2], const double cm[3], cons
   const double n = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1] + 1.0);
   const double m[3] = {tilt[0] / n, tilt[1] / n, 1.0 / n};
   int i, j;
-  if (!isfinite(n)) return BT_E_DEGENERATE;
+  /* A fuel interpolation weights its tables by up to about 2 in size, and
+   * a pair adds three boom values: CM values near the float64 limit can
+   * overflow there although every table value is finite. */
+  if (!isfinite(n) || !isfinite(cm[0]) || !isfinite(cm[1]) || !isfinite(cm[2]))
+    return BT_E_DEGENERATE;
   /* straight into the caller's result: no second copy on the stack */
   if (bti_eigen_closed(J, out->principal_moments, out->principal_axes) != BT_OK)
     return BT_E_DEGENERATE;
