@@ -6,6 +6,7 @@
 
 #include "diagnose/regimes.hpp"
 #include "diagnose/stats.hpp"
+#include "diagnose/structure.hpp"
 
 namespace boomtab::diag {
 
@@ -113,6 +114,19 @@ void test_stability(Adequacy& a, double level, std::vector<std::string>& why) {
   why.push_back(b);
 }
 
+void test_structure(Adequacy& a, double level, std::vector<std::string>& why) {
+  const StructureScan& s = a.structure;
+  if (s.worst < 0 || !(s.p_value < level)) return;
+  const StructureTest& t = s.tests[size_t(s.worst)];
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "the residuals follow %s (chi2 %.1f for %d dof; %s over %zu structure tests, "
+                "from %d simulated noise draws)",
+                t.axis.c_str(), t.chi2, t.dof, pct(s.p_value).c_str(), s.tests.size(),
+                s.simulations);
+  why.push_back(b);
+}
+
 }  // namespace
 
 double hidden_gap_95(double x, double dof) {
@@ -173,23 +187,26 @@ Adequacy assess(const AdequacyInput& in, std::vector<double>& row_chi2, std::vec
   a.fuel_change = model_change(in, fuel, all_rows);
   cut_axis(d, cut, cut_rows);
   a.cut_change = model_change(in, cut, cut_rows);
-  // Three families at alpha / 3 each: all rows, the regimes, the structure
-  // (time, and the parameters' stability along fuel and break location).
+  StructureInput si{&d, in.L, in.fit, in.t, in.spin, in.has_time, in.has_spin};
+  a.structure = structure_scan(si);
+  // The families' shares of alpha (Bonferroni; they sum to 1): all rows
+  // 1/3, the regimes 1/6, time 1/8, stability 1/8, structure 1/4.
   const double level = in.alpha / 3;
   std::vector<std::string> why;
   if (a.p_value < level)
     why.push_back("the held-out residuals exceed the noise (chi2 " +
                   std::to_string(int(std::lround(a.heldout_chi2))) + " for " +
                   std::to_string(int(std::lround(a.dof))) + " dof, " + pct(a.p_value) + ")");
-  if (a.regime_p < level && !a.remaining_by_regime.empty()) {
+  if (a.regime_p < in.alpha / 6 && !a.remaining_by_regime.empty()) {
     const RegimeStat* worst = &a.remaining_by_regime[0];
     for (const auto& r : a.remaining_by_regime)
       if (r.dof > 0 && r.p_value < worst->p_value) worst = &r;
     why.push_back("a gap remains in " + worst->regime + " (" + pct(a.regime_p) +
                   " over all regimes)");
   }
-  test_time(a, level / 2, why);
-  test_stability(a, level / 2, why);
+  test_time(a, in.alpha / 8, why);
+  test_stability(a, in.alpha / 8, why);
+  test_structure(a, in.alpha / 4, why);
   a.explained = why.empty();
   for (size_t k = 0; k < why.size(); ++k) a.reason += (k ? "; " : "") + why[k];
   const double excess = in.nominal_chi2 - 2.0 * n;

@@ -1,9 +1,12 @@
 // Explained or not: are the final model's held-out residuals consistent with
-// noise? Three families of tests at a family-wise level alpha (a third
-// each): all rows together; each regime (Bonferroni over the regimes); the
-// structure -- time (trend, step, change in size, the parameters before and
-// after an epoch) and the stability of the fitted parameters along fuel and
-// along the break location (Chow tests on the linear model). Each held-out
+// noise? Five families of tests at a family-wise level alpha together
+// (Bonferroni over the families: alpha / 3 for all held-out rows together,
+// alpha / 6 for each regime (Bonferroni over the regimes), alpha / 8 for
+// time (trend, step, change in size, the parameters before and after an
+// epoch), alpha / 8 for the stability of the fitted parameters along fuel
+// and along the break location (Chow tests on the linear model) and
+// alpha / 4 for the residuals' structure along the regime axes
+// (structure.hpp, corrected for its many tests by simulation). Each held-out
 // residual is weighted by its predictive covariance, noise plus the fold
 // fit's parameter uncertainty (exact for a linear Gaussian model: pure noise
 // gives chi2 with the rows' dof), and a direction a fold leaves
@@ -24,6 +27,8 @@ struct AdequacyInput {
   std::vector<std::string> ids;
   std::vector<double> t;
   std::vector<bool> has_time;
+  std::vector<double> spin;  // rpm, where has_spin
+  std::vector<bool> has_spin;
   bool iso = false;
   double nominal_chi2 = 0;
   double alpha = 0.01;

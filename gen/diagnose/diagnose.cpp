@@ -83,6 +83,8 @@ std::vector<std::vector<int>> make_folds(const Spacecraft& sc, const FitData& d,
 struct Timing {
   std::vector<double> t;
   std::vector<bool> has;
+  std::vector<double> spin;
+  std::vector<bool> has_spin;
   bool iso = false;
 };
 
@@ -92,6 +94,8 @@ Timing timing(const ObsSet& obs) {
   for (const auto& r : obs.rows) {
     tm.t.push_back(r.t);
     tm.has.push_back(!r.time.empty());
+    tm.spin.push_back(r.spin_rate_rpm);
+    tm.has_spin.push_back(r.has_spin);
   }
   return tm;
 }
@@ -315,7 +319,8 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   D.gap = nominal_where(d, S.nominal.rstar, tm);
   D.effects = S.effects;
   const std::vector<Vector2d> h = heldout_exact(d, S);
-  AdequacyInput ai{&d, &S.at, &S.fit, h, {}, tm.t, tm.has, tm.iso, D.gap.chi2, opt.alpha};
+  AdequacyInput ai{&d,     &S.at,   &S.fit,      h,      {},         tm.t,
+                   tm.has, tm.spin, tm.has_spin, tm.iso, D.gap.chi2, opt.alpha};
   for (const auto& r : obs.rows) ai.ids.push_back(r.id);
   std::vector<double> c2;
   std::vector<int> dof;

@@ -87,6 +87,23 @@ struct Member {
   std::vector<std::string> confused_with;
 };
 
+// One test of the final model's residuals against smooth functions of one
+// regime axis (a score test: the chi2 the functions would remove).
+struct StructureTest {
+  std::string axis;  // "fuel, degree <= 3", "boom 2 cut", "the model x time" ...
+  int dof = 0;
+  double chi2 = 0, p_value = 1;  // p: this test alone
+};
+
+// All structure tests together; p_value is the family-wise p of the
+// smallest one, from simulated noise through the same tests.
+struct StructureScan {
+  std::vector<StructureTest> tests;
+  int worst = -1;  // index of the smallest p, -1 when no test ran
+  double p_value = 1;
+  int simulations = 0;
+};
+
 // Are the remaining held-out residuals consistent with noise?
 struct Adequacy {
   bool explained = true;
@@ -101,7 +118,8 @@ struct Adequacy {
   // the final model's parameters fitted apart below and above a fuel
   // fraction, and a boom fraction of the cut (a Chow test along each axis)
   ChangePoint fuel_change, cut_change;
-  double alpha = 0.01;        // family-wise level of the three tests
+  StructureScan structure;    // residuals against smooth functions of the regime axes
+  double alpha = 0.01;        // family-wise level of all the tests together
   double gap_removed = 0;     // fraction of the nominal excess chi2 gone on held-out rows
   double hidden_chi2_95 = 0;  // a gap this large could still hide in the rows (95 %)
   std::vector<std::string> untested_rows;  // ids whose held-out prediction is unconstrained

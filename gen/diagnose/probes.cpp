@@ -12,7 +12,8 @@ namespace {
 
 // A probe's fuel counts as observed within this margin of the data's range.
 constexpr double kFuelMargin = 0.025;
-constexpr int kMaxStates = 8;  // the most frequent boom states of the data
+constexpr int kMaxStates = 8;   // the most frequent boom states of the data
+constexpr double kInner = 0.1;  // multi-boom probes: cut this far along the innermost part
 
 std::vector<ObsState> probe_states(const FitData& d, const Domain& dom) {
   const Spacecraft& sc = *d.sc;
@@ -42,6 +43,30 @@ std::vector<ObsState> probe_states(const FitData& d, const Domain& dom) {
       if (!seen.count(state_class(sc, s))) shapes.push_back(s);
     }
   }
+  // Several booms cut half way along their innermost part: each pair, and
+  // all of them. Cutting booms together changes the spin-axis inertia with
+  // little tilt of its own, so an effect that scales with the inertia
+  // (a product of inertia, a CM offset) parts from a constant tilt there.
+  const size_t nb = sc.booms.size();
+  auto inner = [&](size_t b) {
+    const BoomParts& bp = sc.booms[b].parts;
+    return bp.length() > 0 && !bp.parts.empty() ? kInner * bp.parts[0].length_m / bp.length()
+                                                : -1.0;
+  };
+  ObsState every = intact;
+  bool all_cut = nb > 2;
+  for (size_t a = 0; a < nb; ++a) {
+    all_cut = all_cut && inner(a) > 0;
+    if (inner(a) > 0) every.f[a] = inner(a);
+    for (size_t b = a + 1; b < nb; ++b) {
+      if (!(inner(a) > 0 && inner(b) > 0)) continue;
+      ObsState s = intact;
+      s.f[a] = inner(a);
+      s.f[b] = inner(b);
+      if (!seen.count(state_class(sc, s))) shapes.push_back(s);
+    }
+  }
+  if (all_cut && !seen.count(state_class(sc, every))) shapes.push_back(every);
   (void)dom;
   std::vector<ObsState> out;
   for (const ObsState& shape : shapes)

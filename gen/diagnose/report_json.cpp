@@ -105,6 +105,17 @@ json change_json(const ChangePoint& c) {
           {"chi2", num(c.chi2)},   {"dof", c.dof},          {"p_value", num(c.p_value)}};
 }
 
+json structure_json(const StructureScan& s) {
+  json tests = json::array();
+  for (const auto& t : s.tests)
+    tests.push_back(
+        {{"axis", t.axis}, {"dof", t.dof}, {"chi2", num(t.chi2)}, {"p_value", num(t.p_value)}});
+  return {{"tests", tests},
+          {"worst", s.worst >= 0 ? json(s.tests[size_t(s.worst)].axis) : json(nullptr)},
+          {"p_value", num(s.p_value)},
+          {"simulations", s.simulations}};
+}
+
 json adequacy_json(const Adequacy& a) {
   return {{"heldout_chi2", num(a.heldout_chi2)},
           {"dof", num(a.dof)},
@@ -117,6 +128,7 @@ json adequacy_json(const Adequacy& a) {
           {"time", time_json(a.remaining_time)},
           {"fuel_stability", change_json(a.fuel_change)},
           {"cut_stability", change_json(a.cut_change)},
+          {"structure", structure_json(a.structure)},
           {"alpha", a.alpha},
           {"reason", a.reason},
           {"hidden_gap_chi2_95", num(a.hidden_chi2_95)},

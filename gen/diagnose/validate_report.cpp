@@ -113,7 +113,9 @@ void detection(std::string& out, const ValidationResult& res) {
 
 void oov_table(std::string& out, const ValidationResult& res) {
   std::map<std::string, std::array<int, 4>> t;  // n >= 300, flagged; n < 300, flagged
-  std::array<int, 6> part{};  // beyond the vocabulary: < 30, 30-100, >= 100 (n, flagged)
+  // beyond the vocabulary: < 10, 10-30, 30-100, >= 100 (n, flagged); all
+  // sets, then those at gap chi2 >= 300 (the goal's population)
+  std::array<int, 8> part{}, part300{};
   int epoch_n = 0, epoch_in = 0, quiet_n = 0, quiet_bound = 0;
   for (const auto& r : res.sets) {
     if (r.kind != "oov") continue;
@@ -125,9 +127,14 @@ void oov_table(std::string& out, const ValidationResult& res) {
     const int big = r.gap >= 300 ? 0 : 2;
     s[big]++;
     s[big + 1] += flagged(r);
-    const int b = r.beyond_vocab < 30 ? 0 : r.beyond_vocab < 100 ? 2 : 4;
+    const double bv = r.beyond_vocab;
+    const int b = bv < 10 ? 0 : bv < 30 ? 2 : bv < 100 ? 4 : 6;
     part[b]++;
     part[b + 1] += flagged(r);
+    if (r.gap >= 300) {
+      part300[b]++;
+      part300[b + 1] += flagged(r);
+    }
     if (r.truth.oov == "late_cm_shift" && r.ok && r.gap >= 300) {
       // the nominal gap's change in size: when the offset appeared
       const ChangePoint& c = r.d.gap.time.size;
@@ -141,11 +148,14 @@ void oov_table(std::string& out, const ValidationResult& res) {
   for (const auto& [k, s] : t)
     out += fmt("  %-20s %-20s %-20s  %s\n", k.c_str(), pct(s[1], s[0]).c_str(),
                pct(s[3], s[2]).c_str(), oov_effect(k).what.c_str());
+  auto bins = [&](const std::array<int, 8>& p) {
+    return "< 10 " + pct(p[1], p[0]) + ", 10-30 " + pct(p[3], p[2]) + ", 30-100 " +
+           pct(p[5], p[4]) + ", >= 100 " + pct(p[7], p[6]);
+  };
   out +=
       "  by the part of the gap beyond the vocabulary (noise-free chi2 of the truth against the\n"
-      "  closest vocabulary model): < 30 " +
-      pct(part[1], part[0]) + ", 30-100 " + pct(part[3], part[2]) + ", >= 100 " +
-      pct(part[5], part[4]) + "\n";
+      "  closest vocabulary model):\n    all sets      " +
+      bins(part) + "\n    gap >= 300    " + bins(part300) + "\n";
   out +=
       fmt("  explained: the hidden-gap bound (95 %%) at least the part beyond the vocabulary %s\n",
           pct(quiet_bound, quiet_n).c_str());
@@ -155,12 +165,15 @@ void oov_table(std::string& out, const ValidationResult& res) {
 
 void next_table(std::string& out, const ValidationResult& res) {
   // [0]: every confused set; [1] / [2]: plans that reach / do not reach an
-  // expected |dBIC| of kPlanBic against every alternative within 500 rows.
-  int tried[3] = {0, 0, 0}, sep[3] = {0, 0, 0}, ex = 0, rows = 0;
+  // expected |dBIC| of kPlanBic against every alternative within
+  // kMaxFurtherRows rows; [3] .. [5]: the same at gap chi2 >= 30 (the goal's
+  // population).
+  int tried[6] = {}, sep[6] = {}, ex = 0, rows = 0;
   for (const auto& r : res.sets)
     if (r.next_tried) {
       const int k = r.d.next.separates_all ? 1 : 2;
-      for (int i : {0, k}) {
+      for (int i : {0, k, 3, 3 + k}) {
+        if (i >= 3 && !(r.gap >= 30)) continue;
         ++tried[i];
         sep[i] += r.next_separated;
       }
@@ -168,13 +181,15 @@ void next_table(std::string& out, const ValidationResult& res) {
       rows += r.next_rows;
     }
   if (!tried[0]) return;
-  out +=
-      fmt("\nwhat to observe next (confused in-vocabulary sets, the recommended rows added): "
-          "separated %s, then exact %s, %.1f rows added on average\n"
-          "  plans that reach an expected |dBIC| of %.0f: separated %s; plans out of reach "
-          "(500 rows): %s\n",
-          pct(sep[0], tried[0]).c_str(), pct(ex, tried[0]).c_str(), double(rows) / tried[0],
-          kPlanBic, pct(sep[1], tried[1]).c_str(), pct(sep[2], tried[2]).c_str());
+  out += fmt(
+      "\nwhat to observe next (confused in-vocabulary sets, the recommended rows added): "
+      "separated %s, then exact %s, %.1f rows added on average\n"
+      "  plans that reach an expected |dBIC| of %.0f: separated %s; plans out of reach "
+      "(%d rows): %s\n"
+      "  gap chi2 >= 30: separated %s; plans that reach %s; out of reach %s\n",
+      pct(sep[0], tried[0]).c_str(), pct(ex, tried[0]).c_str(), double(rows) / tried[0], kPlanBic,
+      pct(sep[1], tried[1]).c_str(), kMaxFurtherRows, pct(sep[2], tried[2]).c_str(),
+      pct(sep[3], tried[3]).c_str(), pct(sep[4], tried[4]).c_str(), pct(sep[5], tried[5]).c_str());
 }
 
 bool failed(const SetResult& r) {
