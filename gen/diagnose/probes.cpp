@@ -43,7 +43,7 @@ std::vector<ObsState> probe_states(const FitData& d, const Domain& dom) {
       if (!seen.count(state_class(sc, s))) shapes.push_back(s);
     }
   }
-  // Several booms cut half way along their innermost part: each pair, and
+  // Several booms cut near the root (kInner of the innermost part): each pair, and
   // all of them. Cutting booms together changes the spin-axis inertia with
   // little tilt of its own, so an effect that scales with the inertia
   // (a product of inertia, a CM offset) parts from a constant tilt there.

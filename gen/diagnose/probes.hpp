@@ -1,7 +1,7 @@
 // States one could observe next, and where a fitted correction is known:
 // a grid of fuel fractions (0.05 to 0.95) times the boom states of the data,
 // intact, each boom cut half way along each of its parts, each pair of
-// booms and all booms cut half way along their innermost part (positions
+// booms and all booms cut a tenth of the way along their innermost part (positions
 // from each boom's own parts). The model is linearised at the final fit there,
 // so the design of further observations (next_obs.hpp) and the domain of
 // validity (domain.hpp) cost a few solves per probe, not a fit.
