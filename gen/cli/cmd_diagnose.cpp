@@ -22,7 +22,7 @@ namespace {
 struct DiagnoseArgs {
   std::string spacecraft, obs, effects, json, plots;
   bool skip = false, bench = false, brief = false;
-  int folds = 10, threads = hardware_threads(), max_added = 2;
+  int folds = 10, threads = default_threads(), max_added = 2;
 };
 
 Spacecraft load_or_default(const std::string& path) {
@@ -31,7 +31,6 @@ Spacecraft load_or_default(const std::string& path) {
 
 void run_diagnose(const DiagnoseArgs& a) {
   using namespace diag;
-  check_threads(a.threads, "--threads");
   const Spacecraft sc = load_or_default(a.spacecraft);
   if (!a.json.empty()) check_output_file("--json", a.json);
   std::unique_ptr<OutputDir> plot_dir;  // created and locked before the work
@@ -104,7 +103,7 @@ void add_validate_command(CLI::App& app) {
   auto* val = app.add_subcommand("validate-diagnosis",
                                  "Blind validation of diagnose on synthetic data sets");
   auto v = std::make_shared<diag::ValidateOptions>();
-  v->threads = hardware_threads();
+  v->threads = default_threads();
   val->add_option("--seed", v->seed,
                   "Seed of the validation stream (kept apart from development seeds)")
       ->capture_default_str();
@@ -123,7 +122,6 @@ void add_validate_command(CLI::App& app) {
   val->add_option("--dump", v->dump_dir,
                   "Write every generated set here (set_NNN.csv + set_NNN.truth.json)");
   val->callback([v] {
-    check_threads(v->threads, "--threads");
     v->tool_version = kGeneratorVersion;
     const Spacecraft sc = load_or_default(v->spacecraft_path);
     const diag::ValidationResult r = diag::run_validation(*v);
@@ -141,7 +139,7 @@ void add_bench_command(CLI::App& app) {
       app.add_subcommand("bench-diagnose", "Diagnosis time against the number of rows (ratios)");
   struct Args {
     std::string spacecraft, rows = "100,1000,10000";
-    int threads = hardware_threads();
+    int threads = default_threads();
     uint64_t seed = 12;
   };
   auto a = std::make_shared<Args>();
@@ -152,7 +150,6 @@ void add_bench_command(CLI::App& app) {
       ->check(threads());
   b->add_option("--seed", a->seed, "Seed of the timing sets")->capture_default_str();
   b->callback([a] {
-    check_threads(a->threads, "--threads");
     const std::vector<int> sizes = count_list(a->rows, "--rows");
     const Spacecraft sc = load_or_default(a->spacecraft);
     std::printf("%s",

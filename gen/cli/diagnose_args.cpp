@@ -4,24 +4,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <thread>
 
 #include "cli/common.hpp"
 #include "model/spacecraft.hpp"
 
 namespace boomtab::cli {
-
-int hardware_threads() {
-  return default_threads();
-}
-
-void check_threads(int threads, const std::string& option) {
-  const int hi = 4 * hardware_threads();
-  if (threads < 1 || threads > hi)
-    throw InputError(option + " " + std::to_string(threads) + ": must be in 1.." +
-                     std::to_string(hi) + " (4 x the " + std::to_string(hardware_threads()) +
-                     " hardware threads)");
-}
 
 void check_finite(double v, const std::string& option) {
   if (!std::isfinite(v)) throw InputError(option + ": must be a finite number");

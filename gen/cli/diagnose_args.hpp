@@ -8,9 +8,6 @@
 
 namespace boomtab::cli {
 
-// 1 .. 4 x hardware concurrency (the default is the hardware concurrency).
-int hardware_threads();
-void check_threads(int threads, const std::string& option);
 // A finite number (CLI11 takes "nan" and "inf" for a double).
 void check_finite(double v, const std::string& option);
 void check_range(double v, double lo, double hi, const std::string& option);
