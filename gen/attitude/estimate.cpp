@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "attitude/estimate_work.hpp"
+#include "attitude/event_time.hpp"
 #include "locate/monte_carlo.hpp"
 #include "model/spacecraft.hpp"
 
@@ -249,6 +250,57 @@ bool add_residual_onsets(Work& w) {
   return w.onsets.size() > before;
 }
 
+// How far either side of a boundary the event-time scan looks: the step
+// scan's placement can be off by several spin periods (its windows skip
+// the ones near other onsets and those with a large fitted nutation).
+constexpr double kEventScanPeriods = 60;
+
+// Moves the boundary between blocks bi - 1 and bi to sample k.
+void move_boundary(ModelSpec& s, size_t bi, size_t k, const std::vector<double>& t) {
+  const size_t k0 = s.blocks[bi].i0;
+  s.blocks[bi - 1].i1 = k;
+  s.blocks[bi].i0 = k;
+  for (auto& n : s.nut) {
+    if (n.i_start == k0 && k0 > 0) n.i_start = k, n.onset = t[k];
+    if (n.i_end == k0) n.i_end = k;
+  }
+}
+
+// Every onset's time from the likelihood scan over its split with the
+// fitted models on both sides (event_time.hpp); the blocks follow the
+// posterior median's split and the model is refitted, twice at most.
+void time_onsets(Work& w) {
+  const double scale = w.p.sigma_given ? std::max(1.0, w.out.noise.chi2_per_dof) : 1.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    bool moved = false;
+    for (size_t bi = 1; bi < w.spec.blocks.size(); ++bi) {
+      const Block &A = w.spec.blocks[bi - 1], &B = w.spec.blocks[bi];
+      const size_t k0 = B.i0, lo_min = A.i0 + (A.i1 - A.i0) / 4 + 1,
+                   hi_max = B.i1 - (B.i1 - B.i0) / 4 - 1;
+      const double reach = kEventScanPeriods * w.p.spin_period;
+      size_t lo = k0, hi = k0;
+      while (lo > lo_min && w.d.t[k0] - w.d.t[lo - 1] < reach) --lo;
+      while (hi + 1 < hi_max && w.d.t[hi + 1] - w.d.t[k0] < reach) ++hi;
+      const EventTime et = scan_event_time(w.p, w.spec, w.fit, w.nm, bi, lo, hi, scale);
+      if (!et.ok) continue;
+      Onset& o = w.onsets[bi - 1];
+      o.t = et.t;
+      o.sigma_t = et.sigma;
+      o.lo = et.lo;
+      o.hi = et.hi;
+      o.lo3 = et.lo3;
+      o.hi3 = et.hi3;
+      if (et.k != k0) {
+        o.k = et.k;
+        move_boundary(w.spec, bi, et.k, w.d.t);
+        moved = true;
+      }
+    }
+    if (!moved) return;
+    global_fit(w);
+  }
+}
+
 }  // namespace
 
 static bool dbg() {
@@ -289,6 +341,7 @@ Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
   merge_segments(w);
   update_noise(w);
   global_fit(w);
+  time_onsets(w);
   summarize(w);
   return w.out;
 }

@@ -37,6 +37,7 @@
 // adds the star tracker's alignment floor in quadrature.
 #pragma once
 #include <Eigen/Dense>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct EstimateOptions {
   double step_chi2 = 25.0;               // ... for a step found by scanning (look-elsewhere)
   double window_z = 6.0;                 // excess-scatter z of a window to call it nutating
   size_t max_nonlinear_samples = 20000;  // per nutation fit (every k-th sample beyond)
+  // When set (a validation knowing the truth): each segment's Cramer-Rao
+  // bound of the MPA at this noise per axis, all fitted parameters unknown.
+  double crb_noise_arcsec = NAN;
 };
 
 struct Nutation {
@@ -77,13 +81,17 @@ struct Segment {
   double sigma_random_deg[2] = {0, 0};             // per transverse axis (e1, e2)
   double sigma_deg[2] = {0, 0};                    // with the alignment floor
   double correlation = 0;
+  double crb_deg[2] = {NAN, NAN};  // Cramer-Rao bound per axis (EstimateOptions::crb_noise_arcsec)
   double spin_rate_rpm = 0, spin_rate_sigma_rpm = 0;  // settled (last steady samples)
   double fuel = NAN;                                  // mean fuel_fraction of the file's rows
   std::vector<int> nutations;                         // indices into Estimate::nutations
 };
 
 struct Event {
+  // The posterior median of the event time, its standard deviation and its
+  // central 68.27 % and 99.73 % intervals (event_time.hpp).
   double time_s = 0, time_sigma_s = 0, time_lo_s = 0, time_hi_s = 0;
+  double time_lo3_s = 0, time_hi3_s = 0;
   double shift_deg = 0, shift_sigma_deg = 0, chi2 = 0;
   int nutation = -1;       // index of the nutation it started (-1: none seen)
   bool from_scan = false;  // found as a step, not by its nutation

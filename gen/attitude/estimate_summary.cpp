@@ -70,6 +70,17 @@ void segments(Work& w, const Residuals& res, std::vector<char>& steady) {
   const double floor = w.sigma.maxCoeff();
   steady.assign(w.p.n, 0);
   for (size_t i = 0; i < w.p.n; ++i) steady[i] = res.nut[i].norm() < floor;
+  // The MPA covariance with every other fitted parameter unknown, the
+  // nonlinear ones of the nutations included (the linear fit's own
+  // covariance holds them fixed, which understates it where a segment
+  // nutates for most of its length).
+  const Eigen::MatrixXd C = bound_covariance(fisher_information(w.p, w.spec, w.fit, w.nm));
+  Eigen::MatrixXd C_ref;
+  if (std::isfinite(w.opt.crb_noise_arcsec)) {
+    NoiseModel truth;
+    truth.sigma_axis = Eigen::Vector2d::Constant(w.opt.crb_noise_arcsec / kArcsecPerRad);
+    C_ref = bound_covariance(fisher_information(w.p, w.spec, w.fit, truth));
+  }
   for (int m = 0; m < w.spec.n_mu; ++m) {
     Segment s;
     bool first = true;
@@ -83,7 +94,9 @@ void segments(Work& w, const Residuals& res, std::vector<char>& steady) {
     }
     const int k = w.fit.mu_index(m);
     s.mu = w.fit.theta.segment<2>(k);
-    s.cov = sc * w.fit.cov.block<2, 2>(k, k);
+    s.cov = sc * C.block<2, 2>(k, k);
+    if (C_ref.size())
+      for (int a = 0; a < 2; ++a) s.crb_deg[a] = std::sqrt(C_ref(k + a, k + a)) * kDegPerRad;
     const TangentFrame& fr = mu_frame(w.spec, m);
     s.ref = fr.ref;
     s.e1 = fr.e1;
@@ -182,6 +195,8 @@ void events(Work& w) {
     e.time_sigma_s = on.sigma_t;
     e.time_lo_s = on.lo;
     e.time_hi_s = on.hi;
+    e.time_lo3_s = std::isnan(on.lo3) ? on.lo : on.lo3;
+    e.time_hi3_s = std::isnan(on.hi3) ? on.hi : on.hi3;
     e.from_scan = on.from_scan;
     e.nutation = nutation_index_of_onset(w, o);
     const Segment& a = w.out.segments[before];

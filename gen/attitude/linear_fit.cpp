@@ -23,11 +23,7 @@ struct Local {
 };
 
 Eigen::Vector2d weights_of(const Prepared& p, const NoiseModel& nm, size_t i) {
-  if (nm.use_given && p.sigma_given) {
-    const double w = 1.0 / (p.sigma_rad[i] * p.sigma_rad[i]);
-    return Eigen::Vector2d(w, w);
-  }
-  return nm.sigma_axis.cwiseProduct(nm.sigma_axis).cwiseInverse();
+  return sample_weights(p, nm, i);
 }
 
 // Design of sample i in block b (block index bi): y and the local columns.
@@ -63,6 +59,14 @@ void design(const Prepared& p, const ModelSpec& s, const LinearFit& f, int bi, s
 
 }  // namespace
 
+Eigen::Vector2d sample_weights(const Prepared& p, const NoiseModel& nm, size_t i) {
+  if (nm.use_given && p.sigma_given) {
+    const double w = 1.0 / (p.sigma_rad[i] * p.sigma_rad[i]);
+    return Eigen::Vector2d(w, w);
+  }
+  return nm.sigma_axis.cwiseProduct(nm.sigma_axis).cwiseInverse();
+}
+
 void h_basis(const Eigen::Vector3d& H, Eigen::Vector3d* f1, Eigen::Vector3d* f2) {
   const TangentFrame t(H);
   *f1 = t.e1;
@@ -71,8 +75,11 @@ void h_basis(const Eigen::Vector3d& H, Eigen::Vector3d* f1, Eigen::Vector3d* f2)
 
 void sample_track(const Prepared& p, const Block& b, size_t i, Eigen::Vector2d* y,
                   Eigen::Matrix2d* G) {
-  Eigen::Vector3d f1, f2;
-  h_basis(b.H, &f1, &f2);
+  if (!(b.basis_of == b.H)) {
+    h_basis(b.H, &b.f1, &b.f2);
+    b.basis_of = b.H;
+  }
+  const Eigen::Vector3d &f1 = b.f1, &f2 = b.f2;
   const double dt = p.d->t[i] - b.t_ref;
   const Eigen::Vector3d Ht = (b.H + dt * (b.Hdot(0) * f1 + b.Hdot(1) * f2)).normalized();
   const Quaterniond qc = p.d->q[i].conjugate();
@@ -240,6 +247,66 @@ void mu_difference(const ModelSpec& s, const LinearFit& f, int a, int b, Eigen::
   const Eigen::Matrix2d Caa = f.cov.block<2, 2>(ia, ia), Cbb = f.cov.block<2, 2>(ib, ib),
                         Cab = f.cov.block<2, 2>(ia, ib);
   *C = Caa + J * Cbb * J.transpose() - Cab * J.transpose() - J * Cab.transpose();
+}
+
+}  // namespace boomtab::att
+
+namespace boomtab::att {
+
+namespace {
+
+// Columns of one enabled nutation's nonlinear parameters at sample i, in the
+// scaled parameters (lambda tau, ln tau, kappa): the derivative of
+// e (cos phi a + sin phi b), e = exp(-dt / tau), phi = lambda dt + kappa (1 - exp(-2 dt / tau)).
+void nonlinear_columns(const NutationTerm& n, double t, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b, Eigen::Vector2d col[3]) {
+  const double dt = t - n.onset, e = std::exp(-dt / n.tau), e2 = std::exp(-2 * dt / n.tau);
+  const double ph = n.lambda * dt + n.kappa * (1 - e2);
+  const Eigen::Vector2d v = e * (std::cos(ph) * a + std::sin(ph) * b);
+  const Eigen::Vector2d dv = e * (-std::sin(ph) * a + std::cos(ph) * b);  // d v / d phi
+  col[0] = dv * (dt / n.tau);                                             // d / d (lambda tau)
+  col[1] = v * (dt / n.tau) + dv * (n.kappa * (-2 * dt / n.tau) * e2);    // d / d ln tau
+  col[2] = dv * (1 - e2);                                                 // d / d kappa
+}
+
+}  // namespace
+
+Eigen::MatrixXd fisher_information(const Prepared& p, const ModelSpec& s, const LinearFit& f,
+                                   const NoiseModel& nm) {
+  const int P = f.n_par, J = static_cast<int>(s.nut.size());
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(P + 3 * J, P + 3 * J);
+  Eigen::Vector2d y;
+  Local L;
+  std::vector<int> idx;
+  std::vector<Eigen::Vector2d> col;
+  for (int bi = 0; bi < static_cast<int>(s.blocks.size()); ++bi) {
+    for (size_t i = s.blocks[bi].i0; i < s.blocks[bi].i1; ++i) {
+      design(p, s, f, bi, i, &y, &L);
+      idx.assign(L.idx, L.idx + L.m);
+      col.assign(L.col, L.col + L.m);
+      const double t = p.d->t[i];
+      for (int j = 0; j < J; ++j) {
+        const NutationTerm& n = s.nut[j];
+        if (!active(n, i, t)) continue;
+        const int k = f.nut_index(s, j);
+        Eigen::Vector2d c[3];
+        nonlinear_columns(n, t, f.theta.segment<2>(k), f.theta.segment<2>(k + 2), c);
+        for (int q = 0; q < 3; ++q) idx.push_back(P + 3 * j + q), col.push_back(c[q]);
+      }
+      const Eigen::Vector2d w = sample_weights(p, nm, i);
+      for (size_t a = 0; a < idx.size(); ++a) {
+        const Eigen::Vector2d wa = w.cwiseProduct(col[a]);
+        for (size_t c = 0; c < idx.size(); ++c) F(idx[a], idx[c]) += wa.dot(col[c]);
+      }
+    }
+  }
+  // A nutation the fit leaves out (disabled) has no information: its rows
+  // stay zero and the pseudo-inverse leaves them out.
+  return F;
+}
+
+Eigen::MatrixXd bound_covariance(const Eigen::MatrixXd& F) {
+  return F.completeOrthogonalDecomposition().pseudoInverse();
 }
 
 }  // namespace boomtab::att

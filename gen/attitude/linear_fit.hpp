@@ -34,6 +34,9 @@ struct Block {            // samples between two disturbances, one H
   Eigen::Vector3d H = Eigen::Vector3d::UnitZ();    // inertial, current linearisation point
   Eigen::Vector2d Hdot = Eigen::Vector2d::Zero();  // drift in H's tangent basis, rad/s
   double t_ref = 0;
+  // h_basis(H), kept for the H it was made from (sample_track needs it for
+  // every sample; H changes only between passes).
+  mutable Eigen::Vector3d basis_of = Eigen::Vector3d::Constant(NAN), f1, f2;
 };
 
 struct ModelSpec {
@@ -70,6 +73,9 @@ struct NoiseModel {
   bool use_given = false;
 };
 
+// Weights (1 / sigma^2 per tangent axis) of sample i.
+Eigen::Vector2d sample_weights(const Prepared& p, const NoiseModel& nm, size_t i);
+
 // Updates spec.blocks[].H, Hdot and frame in place: H by Gauss-Newton until
 // its step is below 1e-11 rad, then every MPA's frame is re-centred on its
 // estimate and the fit repeated while a centre moves more than 1e-7 rad.
@@ -83,6 +89,18 @@ void mu_difference(const ModelSpec& s, const LinearFit& f, int a, int b, Eigen::
 
 // The frame of MPA parameter m (of its first block).
 const TangentFrame& mu_frame(const ModelSpec& s, int m);
+
+// Fisher information of every parameter the estimator fits, at the fitted
+// values and noise `nm`: the linear ones of LinearFit::theta (in its order)
+// and then, per nutation term, its nonlinear lambda tau, ln tau and kappa
+// (scaled so that the matrix is well conditioned; the MPA block of the
+// inverse does not depend on the scaling).  The nutation onset is left out:
+// its effect is the coefficients' (free a, b).
+Eigen::MatrixXd fisher_information(const Prepared& p, const ModelSpec& s, const LinearFit& f,
+                                   const NoiseModel& nm);
+// F's pseudo-inverse: the Cramer-Rao bound of all the parameters (the MPA
+// blocks are those of LinearFit::mu_index).
+Eigen::MatrixXd bound_covariance(const Eigen::MatrixXd& F);
 
 // Residuals y - model (rad, 2 per sample) and the nutation part of the
 // model, for a fitted spec (no relinearisation).

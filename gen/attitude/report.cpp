@@ -102,6 +102,7 @@ nlohmann::json estimate_json(const Estimate& e) {
          {"time_s", v.time_s},
          {"time_sigma_s", v.time_sigma_s},
          {"time_interval_s", {v.time_lo_s, v.time_hi_s}},
+         {"time_interval_997_s", {v.time_lo3_s, v.time_hi3_s}},
          {"mpa_shift_deg", v.shift_deg},
          {"mpa_shift_sigma_deg", v.shift_sigma_deg},
          {"chi2", v.chi2},

@@ -4,6 +4,7 @@
 // from the windowed means of the model's residuals (binary segmentation
 // with a scan threshold that pays for looking everywhere).
 #pragma once
+#include <cmath>
 #include <vector>
 
 #include "attitude/changepoint.hpp"
@@ -15,7 +16,8 @@ struct Onset {
   size_t w_first = 0;  // first window that shows it
   size_t k = 0;        // first sample after the onset
   double t = 0, sigma_t = 0, lo = 0, hi = 0;
-  bool from_scan = false;  // a step without a visible nutation
+  double lo3 = NAN, hi3 = NAN;  // 99.73 % interval (from the final scan; NaN before it)
+  bool from_scan = false;       // a step without a visible nutation
   bool has_nut = true;
   double tau = 0, lambda = 0, kappa = 0;  // nutation parameters (guesses, then fitted)
 };

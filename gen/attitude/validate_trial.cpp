@@ -156,9 +156,7 @@ void check_segments(const TrialSpec& t, const SimResult& sim, const Estimate& e,
     for (int a = 0; a < 2; ++a) {
       c.z_total[a] = dt(a) / (s.sigma_deg[a] / kDegPerRad);
       c.z_random[a] = dr(a) / (s.sigma_random_deg[a] / kDegPerRad);
-      if (r->segmented_right)
-        c.crb_ratio[a] = s.sigma_random_deg[a] / kDegPerRad /
-                         (t.sim.sigma_arcsec / kArcsecPerRad / std::sqrt(double(s.n_samples)));
+      if (r->segmented_right) c.crb_ratio[a] = s.sigma_random_deg[a] / s.crb_deg[a];
     }
     r->seg.push_back(c);
   }
@@ -223,14 +221,20 @@ TrialResult run_trial(const TrialSpec& t, TableCache& tables) {
     const AttData d = read_att_text(sim_att_text(sim, t.sim), "trial");
     EstimateOptions eo;
     eo.alignment_sigma_deg = t.sim.misalign_arcsec / 3600;
+    eo.crb_noise_arcsec = t.sim.sigma_arcsec;
     const Estimate e = estimate_attitude(d, eo);
     r.samples = e.n_samples;
     const double offset = d.epoch - (t.sim.iso_time ? t.sim.epoch : 0);
     r.events = static_cast<int>(e.events.size());
     if (t.kind == TrialKind::Break && r.events > 0) {
       double best = INFINITY;
-      for (const auto& v : e.events)
-        best = std::min(best, std::abs(v.time_s + offset - t.sim.event_time_s));
+      for (const auto& v : e.events) {
+        const double tt = t.sim.event_time_s - offset;
+        if (std::abs(v.time_s - tt) >= best) continue;
+        best = std::abs(v.time_s - tt);
+        r.time_in68 = v.time_lo_s <= tt && tt <= v.time_hi_s;
+        r.time_in997 = v.time_lo3_s <= tt && tt <= v.time_hi3_s;
+      }
       r.time_error_s = best;
     }
     check_segments(t, sim, e, offset, &r);

@@ -31,7 +31,7 @@ struct TrialSpec {
 struct SegmentCheck {
   double z_total[2] = {NAN, NAN};    // error / reported sigma, per axis
   double z_random[2] = {NAN, NAN};   // error against the misaligned truth / random sigma
-  double crb_ratio[2] = {NAN, NAN};  // random sigma / (true noise / sqrt(samples used))
+  double crb_ratio[2] = {NAN, NAN};  // random sigma / Cramer-Rao bound at the true noise
 };
 
 struct TrialResult {
@@ -39,6 +39,8 @@ struct TrialResult {
   std::string error;
   int events = 0;
   double time_error_s = NAN, spin_period_s = 0;
+  // The event nearest the truth: its reported intervals hold the true time.
+  bool time_in68 = false, time_in997 = false;
   std::vector<SegmentCheck> seg;  // one per truth phase
   bool segmented_right = false;   // as many segments as phases
   bool located = false, boom_right = false, covered = false, beyond_tip = false;
