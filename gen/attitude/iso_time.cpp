@@ -80,7 +80,18 @@ bool parse_iso8601(const std::string& s, double* seconds, std::string* why) {
     return bad("expected hh:mm:ss after 'T'");
   if (mo < 1 || mo > 12 || d < 1 || d > static_cast<long>(days_in_month(y, mo)))
     return bad("no such date");
-  if (h > 23 || mi > 59 || se > 60) return bad("hour, minute or second out of range");
+  if (h > 23 || mi > 59 || se > 59) {
+    // A leap second (23:59:60 UTC) has no place on the estimator's time
+    // scale, which counts 86400 s a day: read as second 0 of the next
+    // minute it would repeat a second already taken and put every later
+    // sample one second early.  Refused, with the remedy.
+    if (se == 60 && mi == 59)
+      return bad(
+          "second 60, a leap second: boomtab.att/1 ISO times are read on a scale of "
+          "86400 s a day; give the time column in seconds of a continuous scale (TAI, "
+          "GPS) for a file across a leap second");
+    return bad("hour, minute or second out of range");
+  }
   double frac = 0;
   if (i < s.size() && (s[i] == '.' || s[i] == ',')) {
     ++i;

@@ -1,7 +1,5 @@
 #include "attitude/plots.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -66,13 +64,14 @@ std::string markers(const Estimate& e, const TimeAxis& ta) {
   return s;
 }
 
-void spin_axis_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
+void spin_axis_plot(const std::string& dir, const Estimate& e, const TimeAxis& ta,
+                    std::string* gp) {
   std::string tr = "# t tilt_x_deg tilt_y_deg (body-frame direction of H)\n";
   for (const auto& p : e.track) {
     const Eigen::Vector2d a = tilt_of(p.dir);
     tr += num(p.t / ta.scale) + " " + num(a.x()) + " " + num(a.y()) + "\n";
   }
-  io::write_file_atomic("attitude_track.dat", tr);
+  io::write_file_atomic(dir + "/attitude_track.dat", tr);
   std::string wd = "# t axis_tilt_x_deg axis_tilt_y_deg nutation_deg fitted_deg floor_deg\n";
   for (const auto& w : e.windows) {
     if (!w.usable) continue;
@@ -80,7 +79,7 @@ void spin_axis_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
     wd += num(w.t / ta.scale) + " " + num(a.x()) + " " + num(a.y()) + " " + num(w.nutation_deg) +
           " " + num(w.fitted_deg) + " " + num(w.floor_deg) + "\n";
   }
-  io::write_file_atomic("attitude_windows.dat", wd);
+  io::write_file_atomic(dir + "/attitude_windows.dat", wd);
   std::string sg = "# t tilt_x_deg tilt_y_deg three_sigma_x_deg three_sigma_y_deg\n";
   for (const auto& s : e.segments) {
     const Eigen::Vector2d a = tilt_of(s.mpa);
@@ -89,7 +88,7 @@ void spin_axis_plot(const Estimate& e, const TimeAxis& ta, std::string* gp) {
             num(3 * s.sigma_deg[0]) + " " + num(3 * s.sigma_deg[1]) + "\n";
     sg += "\n\n";
   }
-  io::write_file_atomic("attitude_segments.dat", sg);
+  io::write_file_atomic(dir + "/attitude_segments.dat", sg);
   *gp += io::gnuplot_set_output("attitude_spin_axis.png") + "set multiplot layout 2,1 title '" +
          std::string("spin axis in the body frame (direction of the angular momentum), ") +
          "segments and events (red: event, orange dashed: nutation without an MPA change)'\n" +
@@ -147,7 +146,8 @@ std::string ellipse(const Eigen::Matrix2d& C) {
   return s + "\n\n";
 }
 
-void mpa_plot(const Estimate& e, const std::vector<Eigen::Vector3d>& truth, std::string* gp) {
+void mpa_plot(const std::string& dir, const Estimate& e, const std::vector<Eigen::Vector3d>& truth,
+              std::string* gp) {
   const size_t n = std::min<size_t>(e.segments.size(), 4);
   *gp += "unset arrow\n" + io::gnuplot_set_output("attitude_mpa.png") +
          "set size ratio -1\n"
@@ -175,7 +175,7 @@ void mpa_plot(const Estimate& e, const std::vector<Eigen::Vector3d>& truth, std:
       const Eigen::Vector2d d = (tilt_of(truth[k]) - tilt_of(s.mpa)) / kDegPerRad * kArcsecPerRad;
       data += num(d.x()) + " " + num(d.y()) + "\n";
     }
-    io::write_file_atomic(f, data);
+    io::write_file_atomic(dir + "/" + f, data);
     const Eigen::Vector2d a = tilt_of(s.mpa);
     char t[200];
     std::snprintf(t, sizeof t, "segment %zu: tilt (%.5f, %.5f) deg", k + 1, a.x(), a.y());
@@ -189,40 +189,26 @@ void mpa_plot(const Estimate& e, const std::vector<Eigen::Vector3d>& truth, std:
   *gp += "unset multiplot\nset size noratio\n";
 }
 
-// Restores the working directory on the way out.
-struct InDir {
-  std::string old;
-  explicit InDir(const std::string& dir) {
-    char* c = getcwd(nullptr, 0);
-    old = c ? c : ".";
-    std::free(c);
-    if (chdir(dir.c_str()) != 0) throw std::runtime_error("attitude --plots: cannot enter " + dir);
-  }
-  ~InDir() {
-    if (chdir(old.c_str()) != 0) std::perror("attitude --plots: cannot return to the directory");
-  }
-};
-
 }  // namespace
 
 std::vector<std::string> write_attitude_plots(const Estimate& e, const std::string& dir,
                                               const std::vector<Eigen::Vector3d>& truth) {
   std::filesystem::create_directories(dir);
   {
-    InDir in(dir);
+    // The data files and the script go into `dir` by the names the script
+    // uses; gnuplot runs there (io/gnuplot.hpp), this process never moves.
     const TimeAxis ta = time_axis(e);
     std::string gp = std::string(io::kGnuplotPrologue) +
                      "set terminal pngcairo size 1100,700 font 'sans,10' noenhanced\nset grid\n"
                      "set datafile missing 'NaN'\nset key top right\n";
-    spin_axis_plot(e, ta, &gp);
+    spin_axis_plot(dir, e, ta, &gp);
     nutation_plot(e, ta, &gp);
     gp += "set terminal pngcairo size " +
           std::to_string(380 * std::min<size_t>(4, std::max<size_t>(1, e.segments.size())) + 120) +
           ",520 font 'sans,10' noenhanced\n";
-    mpa_plot(e, truth, &gp);
-    io::write_file_atomic("attitude_plots.gp", gp);
-    // gnuplot runs here (".", the plot directory) on the relative names.
-    io::run_gnuplot("attitude --plots", ".", "attitude_plots.gp",
+    mpa_plot(dir, e, truth, &gp);
+    io::write_file_atomic(dir + "/attitude_plots.gp", gp);
+    io::run_gnuplot("attitude --plots", dir, "attitude_plots.gp",
                     {"attitude_spin_axis.png", "attitude_nutation.png", "attitude_mpa.png"});
   }
   return {dir + "/attitude_spin_axis.png", dir + "/attitude_nutation.png",

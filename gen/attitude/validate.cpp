@@ -30,7 +30,8 @@ void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
                const std::vector<TrialResult>& res) {
   std::ostringstream f;
   f << "kind,sc,boom,region,x_m,mode,fuel,rate_hz,sigma_arcsec,gyro,tau_s,spin_rpm,kick_deg,gaps,"
-       "ok,events,time_error_s,spin_period_s,z_total,z_random,crb_ratio,located,boom_right,"
+       "ok,events,time_error_s,time_in68,time_in997,spin_period_s,z_total,z_random,crb_ratio,"
+       "located,boom_right,"
        "covered,beyond_tip,x_ml,shift_deg,shift_z,samples,seconds,error\n";
   for (size_t i = 0; i < specs.size(); ++i) {
     const TrialSpec& t = specs[i];
@@ -46,10 +47,11 @@ void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
       << "," << (t.mode == BoomMode::Severed ? "severed" : "undeployed") << "," << t.sim.fuel << ","
       << t.sim.rate_hz << "," << t.sim.sigma_arcsec << "," << t.sim.gyro << "," << t.sim.tau_s
       << "," << t.sim.spin_rpm << "," << t.sim.kick_deg << "," << t.sim.gaps.size() << "," << r.ok
-      << "," << r.events << "," << r.time_error_s << "," << r.spin_period_s << "," << zt << ","
-      << zr << "," << cr << "," << r.located << "," << r.boom_right << "," << r.covered << ","
-      << r.beyond_tip << "," << r.x_ml << "," << r.shift_deg << "," << r.shift_z << "," << r.samples
-      << "," << r.seconds << ",\"" << r.error << "\"\n";
+      << "," << r.events << "," << r.time_error_s << "," << r.time_in68 << "," << r.time_in997
+      << "," << r.spin_period_s << "," << zt << "," << zr << "," << cr << "," << r.located << ","
+      << r.boom_right << "," << r.covered << "," << r.beyond_tip << "," << r.x_ml << ","
+      << r.shift_deg << "," << r.shift_z << "," << r.samples << "," << r.seconds << ",\"" << r.error
+      << "\"\n";
   }
   io::write_file_atomic(path, f.str());
 }
@@ -57,6 +59,7 @@ void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
 struct Summary {
   Tally z3_total, z3_random, crb_ok, time_ok, quiet_false, kick_false, boom_named, covered, ran;
   Tally time_ok_det, covered_det;  // breaks whose shift is detectable (kDetectableZ)
+  Tally time_in68, time_in997;     // found breaks: the reported intervals hold the true time
   std::vector<double> crb;
   std::map<std::string, Tally> r_found, r_time, r_boom, r_cover;
   std::vector<std::string> errors;
@@ -92,6 +95,7 @@ Summary summarise(const std::vector<TrialSpec>& specs, const std::vector<TrialRe
     const bool found = r.ok && r.events == 1;
     const bool tok = found && r.time_error_s <= r.spin_period_s;
     s.time_ok.add(tok);
+    if (found) s.time_in68.add(r.time_in68), s.time_in997.add(r.time_in997);
     s.covered.add(r.ok && r.covered);
     if (!(r.shift_z < kDetectableZ)) {  // a trial without the number counts here too
       s.time_ok_det.add(tok);
@@ -140,6 +144,14 @@ bool report(const ValidateOptions& o, const std::vector<Spacecraft>& sc, const S
       "  breaks with the true MPA shift >= %.0f sigma of the shift (detectable): %ld of %ld\n",
       kDetectableZ, s.time_ok_det.n, s.time_ok.n);
   line("  event time within one spin period, detectable breaks", s.time_ok_det, "-", true);
+  // Binomial spread of a 68.27 % rate over n trials: 2 standard deviations.
+  const double sd68 = 100 * std::sqrt(0.6827 * 0.3173 / std::max<long>(1, s.time_in68.n));
+  char g68[64];
+  std::snprintf(g68, sizeof g68, "68.27 +- %.1f", 2 * sd68);
+  all &= line("event time inside its 68.27 % interval (found breaks)", s.time_in68, g68,
+              std::abs(s.time_in68.pct() - 68.27) <= 2 * sd68);
+  all &= line("event time inside its 99.73 % interval (found breaks)", s.time_in997, ">= 99",
+              s.time_in997.pct() >= 99);
   all &= line("false events, files without an event", s.quiet_false, "<= 0.5",
               s.quiet_false.pct() <= 0.5);
   all &= line("false events, files with a pulse, no inertia change", s.kick_false, "<= 1",
@@ -223,7 +235,12 @@ bool dump(const ValidateOptions& o, const std::vector<Spacecraft>& sc) {
 }  // namespace
 
 bool validate_attitude(const ValidateOptions& o) {
-  std::vector<Spacecraft> sc{default_spacecraft(), load_spacecraft(o.other_spacecraft)};
+  if (o.other_spacecraft.empty() && o.other_every > 0 && !o.short_run)
+    throw InputError("validate-attitude: --other-every " + std::to_string(o.other_every) +
+                     " needs a second spacecraft (--other-spacecraft)");
+  std::vector<Spacecraft> sc{default_spacecraft(), o.other_spacecraft.empty()
+                                                       ? default_spacecraft()
+                                                       : load_spacecraft(o.other_spacecraft)};
   if (!o.dump_trial.empty()) return dump(o, sc);
   std::vector<TrialSpec> specs;
   ValidateOptions oo = o;

@@ -21,8 +21,8 @@ namespace boomtab::att {
 
 struct ValidateOptions {
   int breaks = 240, quiet = 60, kicks = 60;
-  int other_every = 4;  // every other_every-th trial on the second spacecraft (0: never)
-  std::string other_spacecraft = "tests/data/spacecraft/cluster-like.json";
+  int other_every = 4;           // every other_every-th trial on the second spacecraft (0: never)
+  std::string other_spacecraft;  // path; empty: the default spacecraft (with other_every 0)
   unsigned long long seed = 20260301;
   int threads = 2;
   bool short_run = false;  // a few short files: the check `make test` runs

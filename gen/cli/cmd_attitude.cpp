@@ -5,6 +5,9 @@
 // check of simulator, estimator and break location together.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "attitude/estimate.hpp"
 #include "attitude/plots.hpp"
@@ -12,6 +15,7 @@
 #include "attitude/validate.hpp"
 #include "cli/common.hpp"
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 #include "io/files.hpp"
 
 namespace boomtab::cli {
@@ -37,6 +41,31 @@ State state_from(const Spacecraft& sc, double fuel, const std::string& booms,
   } catch (const InputError& e) {
     throw InputError(option + ": " + e.what());
   }
+}
+
+// The second spacecraft of validate-attitude when none is given: the
+// project's Cluster-like test spacecraft, found like the tool's other data
+// (never relative to the current directory): cluster-like.json in the data
+// directory, then the source tree's tests/data/spacecraft beside the build.
+std::string other_spacecraft_default() {
+  std::error_code ec;
+  std::vector<std::string> looked;
+  try {
+    looked.push_back(data_dir("validate-attitude") + "/cluster-like.json");
+  } catch (const std::exception&) {
+  }
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    looked.push_back(
+        (exe.parent_path() / ".." / "tests/data/spacecraft/cluster-like.json").lexically_normal());
+  std::string list;
+  for (const auto& p : looked) {
+    if (std::filesystem::is_regular_file(p, ec)) return p;
+    list += (list.empty() ? "" : ", ") + p;
+  }
+  throw InputError("validate-attitude: no second spacecraft (looked at " +
+                   (list.empty() ? std::string("nothing") : list) +
+                   "): pass --other-spacecraft FILE, or --other-every 0");
 }
 
 void run(const Args& a) {
@@ -137,9 +166,10 @@ void add_attitude(CLI::App& app) {
     sub->add_option("--kicks", o->kicks, "files with a thruster pulse and no inertia change")
         ->capture_default_str()
         ->check(integer_in(0, 1000000));
+    o->other_spacecraft.clear();
     sub->add_option("--other-spacecraft", o->other_spacecraft,
-                    "second spacecraft (every --other-every-th trial)")
-        ->capture_default_str();
+                    "second spacecraft (every --other-every-th trial); default: cluster-like.json "
+                    "of the data directory or of the source tree's tests/data/spacecraft");
     sub->add_option("--other-every", o->other_every, "0: never")->capture_default_str();
     sub->add_option("--seed", o->seed, "random seed")->capture_default_str();
     sub->add_option("--threads", o->threads, "worker threads")
@@ -152,6 +182,8 @@ void add_attitude(CLI::App& app) {
     sub->add_flag("--short", o->short_run,
                   "a few short files, each checked (the version `make test` runs)");
     sub->callback([o] {
+      if (o->other_spacecraft.empty() && o->other_every > 0 && !o->short_run)
+        o->other_spacecraft = other_spacecraft_default();
       if (!att::validate_attitude(*o)) throw std::runtime_error("validate-attitude: goals missed");
     });
   }

@@ -5,6 +5,7 @@
 // read back to the same samples.
 // C++ headers first: cmocka's macros (fail, ...) clash with libstdc++.
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,11 @@ static void iso_times(void** state) {
   assert_false(parse_iso8601("2026-03-01T12:00:00", &s, &why));   // no zone: refused
   assert_false(parse_iso8601("2026-02-29T12:00:00Z", &s, &why));  // not a leap year
   assert_true(parse_iso8601("2028-02-29T12:00:00Z", &s, &why));
+  // A leap second is refused with its reason, not read as the next day's first second.
+  assert_false(parse_iso8601("2016-12-31T23:59:60.500Z", &s, &why));
+  assert_non_null(strstr(why.c_str(), "leap second"));
+  assert_false(parse_iso8601("2016-12-31T12:00:60Z", &s, &why));
+  assert_non_null(strstr(why.c_str(), "out of range"));
   assert_string_equal(format_iso8601(1772366400.25).c_str(), "2026-03-01T12:00:00.250000Z");
   std::string t = "time,q_w,q_x,q_y,q_z\n";
   for (int k = 0; k < 12; ++k)
