@@ -5,10 +5,12 @@
 # diagnose, locate --att, bad rows, validate-attitude --short.
 #   make validate-attitude [ATT_BREAKS=240 ATT_QUIET=60 ATT_KICKS=60]
 #   make attitude-plots    (docs/plots/attitude_*.png from a simulated break)
+#   make bench-attitude    (10^6 rows through read, parse and estimate, as ratios
+#                           against reading the file's bytes; the file is made once)
 ATT_BREAKS ?= 240
 ATT_QUIET  ?= 60
 ATT_KICKS  ?= 60
-.PHONY: validate-attitude attitude-plots attitude-cli-check
+.PHONY: validate-attitude attitude-plots attitude-cli-check bench-attitude
 validate-attitude: gen
 	@mkdir -p docs/plots
 	nice $(BOOMTAB) validate-attitude --breaks $(ATT_BREAKS) --quiet $(ATT_QUIET) --kicks $(ATT_KICKS) \
@@ -23,3 +25,12 @@ attitude-plots: gen
 
 attitude-cli-check: $(BOOMTAB)
 	@bash tests/cli/attitude.sh $(BOOMTAB)
+
+# 10 Hz for 100 000 s with gyro and ISO 8601 times, one event: 10^6 rows, ~143 MB.
+ATT_BENCH_FILE := $(BUILD)/attitude/bench-1e6.csv
+$(ATT_BENCH_FILE): $(BOOMTAB)
+	@mkdir -p $(@D)
+	$(BOOMTAB) simulate-attitude --fuel 0.4 --event 30000 --booms 1,0.6,1,1 --duration 99999.95 \
+	  --rate-hz 10 --gyro --iso-time --sigma-arcsec 10 --out $@
+bench-attitude: $(ATT_BENCH_FILE)
+	$(BOOMTAB) bench-attitude --att $(ATT_BENCH_FILE)

@@ -21,6 +21,7 @@ void add_locate_plots(CLI::App& app);  // cmd_locate_plots.cpp likelihood and tw
 void add_synth(CLI::App& app);         // cmd_synth.cpp     synthetic observations
 void add_diagnose(CLI::App& app);      // cmd_diagnose.cpp  sim-to-real gap diagnosis
 void add_simulate_attitude(CLI::App& app);  // cmd_simulate_attitude.cpp telemetry with a damper
+void add_bench_attitude(CLI::App& app);     // cmd_bench_attitude.cpp the telemetry path, timed
 void add_attitude(CLI::App& app);  // cmd_attitude.cpp  MPA, events from telemetry; validation
 
 }  // namespace boomtab::cli

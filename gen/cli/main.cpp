@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   boomtab::cli::add_diagnose(app);
   boomtab::cli::add_simulate_attitude(app);
   boomtab::cli::add_attitude(app);
+  boomtab::cli::add_bench_attitude(app);
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     // The command's name is known before its callback runs.
     sub->preparse_callback([sub](std::size_t) { g_command = sub->get_name(); });
