@@ -138,11 +138,40 @@ static void quiet_file_given_sigma(void** state) {
   assert_rel_near(e.segments[0].spin_rate_rpm, o.spin_rpm, 1e-4, 1);
 }
 
+// The Cramer-Rao bound from the full Fisher information on a case with a
+// known answer: a steady file, where the H corrections average out over
+// many spins and the bound of the MPA is sigma / sqrt(n) per axis; and on
+// a nutating one, where not knowing the nutation's frequency, decay and
+// drift can only raise it above that.
+static void cramer_rao_known_answer(void** state) {
+  (void)state;
+  SimOptions o = base();
+  o.rate_hz = 0.5;
+  const SimResult sim = simulate(default_spacecraft(), o);
+  EstimateOptions eo;
+  eo.crb_noise_arcsec = o.sigma_arcsec;
+  const Estimate e = estimate_attitude(read_att_text(sim_att_text(sim, o), "sim.csv"), eo);
+  assert_int_equal(e.segments.size(), 1);
+  const double ref = o.sigma_arcsec / 3600 / std::sqrt(double(e.segments[0].n_samples));
+  for (int a = 0; a < 2; ++a) assert_rel_near(e.segments[0].crb_deg[a], ref, 0.02, 0);
+  o.initial_nutation_deg = 0.5;
+  const SimResult sn = simulate(default_spacecraft(), o);
+  const Estimate en = estimate_attitude(read_att_text(sim_att_text(sn, o), "sim.csv"), eo);
+  const double refn = o.sigma_arcsec / 3600 / std::sqrt(double(en.segments[0].n_samples));
+  for (int a = 0; a < 2; ++a) {
+    assert_true(en.segments[0].crb_deg[a] >= refn * 0.999);
+    // The estimate's own sigma is the same bound at the estimated noise.
+    assert_rel_near(en.segments[0].sigma_random_deg[a] / en.segments[0].crb_deg[a],
+                    en.noise.sigma_arcsec[a] / o.sigma_arcsec, 0.05, 0);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(break_found_and_both_mpas_right),
       cmocka_unit_test(pulse_is_not_a_break),
       cmocka_unit_test(quiet_file_given_sigma),
+      cmocka_unit_test(cramer_rao_known_answer),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
