@@ -57,6 +57,7 @@ typedef struct bti_seg {
   uint32_t k; /* segment index, 0 .. n-2 */
   double t;   /* (x - x[k]) / h, in [0, 1] */
   double h;   /* x[k+1] - x[k] > 0 */
+  double ih;  /* 1 / h: the one division of a look-up (bti_find_seg sets it) */
 } bti_seg;
 
 /* Segment of x (clamped to [x[0], x[n-1]]) in n >= 2 float64 knots at p. */
@@ -75,6 +76,18 @@ static inline void bti_hermite(const bti_seg *s, double y0, double d0, double y1
         (3.0 * t2 - 2.0 * t) * d1;
 }
 
+/* bti_hermite for a segment from bti_find_seg: the secant multiplies by
+ * the reciprocal the search computed, so a look-up divides once. */
+static inline void bti_hermite_seg(const bti_seg *s, double y0, double d0, double y1, double d1,
+                                   double *y, double *dy) {
+  const double t = s->t, h = s->h, t2 = t * t, t3 = t2 * t;
+  const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
+  const double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
+  *y = h00 * y0 + h10 * h * d0 + h01 * y1 + h11 * h * d1;
+  *dy = (6.0 * t2 - 6.0 * t) * ((y0 - y1) * s->ih) + (3.0 * t2 - 4.0 * t + 1.0) * d0 +
+        (3.0 * t2 - 2.0 * t) * d1;
+}
+
 /* Knot k of boom b (float64 X). */
 static inline double bti_knot(const bt_table *t, const bt_boom_view *b, uint32_t k) {
   return bti_rd_f64(t->bytes + b->knots_offset + 8u * k);
@@ -89,7 +102,8 @@ static inline uint32_t bti_coef_at(const bt_boom_view *b, uint32_t mode, uint32_
 static inline void bti_curve_on_seg(const bt_table *t, const bt_boom_view *b, uint32_t mode,
                                     uint32_t q, const bti_seg *s, double *y, double *dy) {
   const unsigned char *c = t->bytes + bti_coef_at(b, mode, q, s->k);
-  bti_hermite(s, bti_rd_f32(c), bti_rd_f32(c + 4), bti_rd_f32(c + 8), bti_rd_f32(c + 12), y, dy);
+  bti_hermite_seg(s, bti_rd_f32(c), bti_rd_f32(c + 4), bti_rd_f32(c + 8), bti_rd_f32(c + 12), y,
+                  dy);
 }
 
 /* The cubic Hermite value basis on one segment, the slope terms scaled by
@@ -132,38 +146,20 @@ uint32_t bti_check_monotone(const unsigned char *knots, const unsigned char *coe
 double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const bti_seg *si,
                      const bti_seg *sj);
 
-/* Fills `out` from an OCS tilt (m_x/m_z, m_y/m_z), CM and inertia tensor:
- * the unit MPA, principal moments and axes, phi1/phi2 (deg) about boom
- * `ref` and n_shortened.  Shared by bt_eval and bt_eval_fuel; inline so it
- * folds into their frames (bt_eval's stack is a flight budget).  Returns
- * BT_OK or BT_E_DEGENERATE (tilt, CM or tensor not finite).  The eigen-solve
- * writes into `out` directly (no stack copy), so on its failure the
- * principal fields of `out` are undefined. */
-static inline int bti_result_from(const double tilt[2], const double cm[3], const double J[3][3],
-                                  const bt_boom_view *ref, uint32_t n_shortened,
-                                  bt_eval_result *out) {
-  const double n = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1] + 1.0);
-  const double m[3] = {tilt[0] / n, tilt[1] / n, 1.0 / n};
-  int i, j;
-  /* A fuel interpolation weights its tables by up to about 2 in size, and
-   * a pair adds three boom values: CM values near the float64 limit can
-   * overflow there although every table value is finite. */
-  if (!isfinite(n) || !isfinite(cm[0]) || !isfinite(cm[1]) || !isfinite(cm[2]))
-    return BT_E_DEGENERATE;
-  /* straight into the caller's result: no second copy on the stack */
-  if (bti_eigen_closed(J, out->principal_moments, out->principal_axes) != BT_OK)
-    return BT_E_DEGENERATE;
-  for (i = 0; i < 3; i++) {
-    out->cm_m[i] = cm[i];
-    out->mpa[i] = m[i];
-    for (j = 0; j < 3; j++) out->inertia[i][j] = J[i][j];
-  }
-  /* atan2(m . u, m_z) with m = (tilt, 1) / n is atan(tilt . u) */
-  out->phi1_deg = BTI_DEG_PER_RAD * atan(tilt[0] * ref->u[0] + tilt[1] * ref->u[1]);
-  out->phi2_deg = BTI_DEG_PER_RAD * atan(tilt[0] * ref->v[0] + tilt[1] * ref->v[1]);
-  out->n_shortened = n_shortened;
-  return BT_OK;
-}
+/* The tabulated quantities of state s in pair-grid order (enum
+ * bt_pair_quantity: OCS tilt, CM, inertia xx yy zz xy xz yz) and how many
+ * booms are short: bt_eval less the principal axes.  BT_OK, or the codes
+ * of bt_eval's table and state checks (not BT_E_NULL: callers check). */
+int bti_eval_values(const bt_table *t, const bt_state *s, double v[BT_PQ_COUNT], uint32_t *n_short);
+
+/* Fills `out` from the quantities v of bti_eval_values: the unit MPA from
+ * the OCS tilt, principal moments and axes (closed form), phi1/phi2 (deg)
+ * about boom `ref` and n_shortened.  Shared by bt_eval and bt_eval_fuel.
+ * Returns BT_OK or BT_E_DEGENERATE (tilt, CM or tensor not finite); the
+ * eigen-solve writes into `out` directly (no stack copy), so on its
+ * failure the principal fields of `out` are undefined. */
+int bti_result_from(const double v[BT_PQ_COUNT], const bt_boom_view *ref, uint32_t n_shortened,
+                    bt_eval_result *out);
 
 /* Index of the table whose fuel fraction is the largest below x (above = 0)
  * or the smallest above x (above = 1), strictly; BT_NO_INDEX if none. */

@@ -105,7 +105,7 @@ static vec3 isolated_vector(const sym3 *b) {
 static void eigen_vectors(const sym3 *b, vec3 y, double mu[2], vec3 v[3]) {
   const double y2 = dot3(y, y), sy = 1.0 / sqrt(y2);
   vec3 u, x, bu, bx;
-  double pp, pq, qq, h, rho, g, u2, s;
+  double pp, pq, qq, h, rho, g, u2, s, iyu;
   if (fabs(y.x) > fabs(y.y)) /* u = y x e_y or y x e_x: |u|^2 >= y2 / 2 */
     u.x = -y.z, u.y = 0.0, u.z = y.x;
   else
@@ -127,8 +127,9 @@ static void eigen_vectors(const sym3 *b, vec3 y, double mu[2], vec3 v[3]) {
   if (g == 0.0) g = 1.0; /* the 2x2 is a multiple of I: u and x as they are */
   if (h < 0.0) pq = -pq;
   s = 1.0 / sqrt(u2 * (g * g + y2 * (pq * pq)));
-  mu[0] = (0.5 * (pp + qq) - (h >= 0.0 ? rho : -rho)) / (y2 * u2);
-  mu[1] = (0.5 * (pp + qq) + (h >= 0.0 ? rho : -rho)) / (y2 * u2);
+  iyu = 1.0 / (y2 * u2); /* one division for both */
+  mu[0] = (0.5 * (pp + qq) - (h >= 0.0 ? rho : -rho)) * iyu;
+  mu[1] = (0.5 * (pp + qq) + (h >= 0.0 ? rho : -rho)) * iyu;
   v[0].x = y.x * sy, v[0].y = y.y * sy, v[0].z = y.z * sy;
   v[1].x = (g * u.x - pq * x.x) * s, v[1].y = (g * u.y - pq * x.y) * s;
   v[1].z = (g * u.z - pq * x.z) * s;
@@ -160,29 +161,55 @@ static void sorted_out(const double lam[3], const vec3 v[3], double w[3], double
   put_column(vec, 2, v[i2]);
 }
 
-int bti_eigen_closed(const double m[3][3], double w[3], double vec[3][3]) {
-  sym3 a, b;
-  vec3 v[3];
-  double lam[3], mx, q, p2;
-  int e = 0;
-  a.xx = m[0][0], a.yy = m[1][1], a.zz = m[2][2], a.xy = m[0][1], a.xz = m[0][2], a.yz = m[1][2];
-  if (!(isfinite(a.xx) && isfinite(a.yy) && isfinite(a.zz) && isfinite(a.xy) && isfinite(a.xz) &&
-        isfinite(a.yz)))
+/* The entries, checked and scaled: BT_OK with *e the power of two taken
+ * out (0 unless the largest entry is outside (2^-300, 2^300)), or
+ * BT_E_INPUT_NONFINITE. */
+static int checked_scaled(const double m[3][3], sym3 *a, int *e) {
+  double mx;
+  a->xx = m[0][0], a->yy = m[1][1], a->zz = m[2][2], a->xy = m[0][1], a->xz = m[0][2],
+  a->yz = m[1][2];
+  *e = 0;
+  if (!(isfinite(a->xx) && isfinite(a->yy) && isfinite(a->zz) && isfinite(a->xy) &&
+        isfinite(a->xz) && isfinite(a->yz)))
     return BT_E_INPUT_NONFINITE;
-  mx = max2(max2(max2(fabs(a.xx), fabs(a.yy)), max2(fabs(a.zz), fabs(a.xy))),
-            max2(fabs(a.xz), fabs(a.yz)));
+  mx = max2(max2(max2(fabs(a->xx), fabs(a->yy)), max2(fabs(a->zz), fabs(a->xy))),
+            max2(fabs(a->xz), fabs(a->yz)));
   /* Far from 1, scale by a power of two (exact): no square below can
    * overflow or sink into subnormals.  Inertia in kg m^2 never takes
    * this path. */
   if (mx != 0.0 && !(mx > 0x1p-300 && mx < 0x1p300)) {
-    (void)frexp(mx, &e);
-    a.xx = ldexp(a.xx, -e), a.yy = ldexp(a.yy, -e), a.zz = ldexp(a.zz, -e);
-    a.xy = ldexp(a.xy, -e), a.xz = ldexp(a.xz, -e), a.yz = ldexp(a.yz, -e);
+    (void)frexp(mx, e);
+    a->xx = ldexp(a->xx, -*e), a->yy = ldexp(a->yy, -*e), a->zz = ldexp(a->zz, -*e);
+    a->xy = ldexp(a->xy, -*e), a->xz = ldexp(a->xz, -*e), a->yz = ldexp(a->yz, -*e);
   }
-  q = (a.xx + a.yy + a.zz) * (1.0 / 3.0);
-  b.xx = a.xx - q, b.yy = a.yy - q, b.zz = a.zz - q;
-  p2 = (b.xx * b.xx + b.yy * b.yy + b.zz * b.zz + 2.0 * (a.xy * a.xy + a.xz * a.xz + a.yz * a.yz)) *
-       (1.0 / 6.0);
+  return BT_OK;
+}
+
+/* q = tr(A)/3, B = A - qI on the diagonal, p2 = tr(B^2)/6. */
+static double shifted(const sym3 *a, sym3 *b, double *q) {
+  *q = (a->xx + a->yy + a->zz) * (1.0 / 3.0);
+  b->xx = a->xx - *q, b->yy = a->yy - *q, b->zz = a->zz - *q;
+  return (b->xx * b->xx + b->yy * b->yy + b->zz * b->zz +
+          2.0 * (a->xy * a->xy + a->xz * a->xz + a->yz * a->yz)) *
+         (1.0 / 6.0);
+}
+
+int bti_eigen_closed(const double m[3][3], double w[3], double vec[3][3]) {
+  sym3 a, b;
+  vec3 v[3];
+  double lam[3], q, p2, fro;
+  int e = 0;
+  a.xx = m[0][0], a.yy = m[1][1], a.zz = m[2][2], a.xy = m[0][1], a.xz = m[0][2], a.yz = m[1][2];
+  p2 = shifted(&a, &b, &q);
+  /* 6 p2 + 3 q^2 is the sum of the squared entries: inside (2^-600,
+   * 2^600) every entry is finite and below 2^300 and the matrix is not
+   * zero, so the checks and the scaling have nothing to do.  Anything
+   * else (NaN, inf, extreme scales, zero) takes them. */
+  fro = 6.0 * p2 + 3.0 * (q * q);
+  if (!(fro > 0x1p-600 && fro < 0x1p600)) {
+    if (checked_scaled(m, &a, &e) != BT_OK) return BT_E_INPUT_NONFINITE;
+    p2 = shifted(&a, &b, &q);
+  }
   if (p2 == 0.0) { /* A = qI (or zero): every vector is a vector */
     v[0].x = 1.0, v[0].y = 0.0, v[0].z = 0.0;
     v[1].x = 0.0, v[1].y = 1.0, v[1].z = 0.0;

@@ -72,8 +72,9 @@ static int check_state(const bt_table *t, const bt_state *s, uint32_t idx[2], ui
   if (s->ref_boom >= t->boom_count) return BT_E_BOOM_INDEX;
   for (k = 0; k < t->boom_count; k++) {
     const double f = s->boom[k].fraction;
-    if (!isfinite(f)) return BT_E_INPUT_NONFINITE;
-    if (f < 0.0 || f > 1.0) return BT_E_FRACTION;
+    /* one test passes every valid fraction (NaN fails it too); only a
+     * failure asks which rule was broken */
+    if (!(f >= 0.0 && f <= 1.0)) return isfinite(f) ? BT_E_FRACTION : BT_E_INPUT_NONFINITE;
     if (!bti_mode_ok(s->boom[k].mode)) return BT_E_MODE;
     if (f < 1.0 && n < 2) idx[n] = k;
     if (f < 1.0) n++;
@@ -111,27 +112,27 @@ static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx
   return BT_OK;
 }
 
-int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out) {
-  double v[NV], J[3][3];
-  uint32_t idx[2] = {0, 0}, n_short = 0;
+int bti_eval_values(const bt_table *t, const bt_state *s, double v[BT_PQ_COUNT],
+                    uint32_t *n_short) {
+  uint32_t idx[2] = {0, 0};
   int rc;
-  if (!t || !s || !out) return BT_E_NULL;
   if (!bti_loaded(t)) return BT_E_NOT_LOADED;
-  if ((rc = check_state(t, s, idx, &n_short)) != BT_OK) return rc;
-  if (n_short == 0)
+  if ((rc = check_state(t, s, idx, n_short)) != BT_OK) return rc;
+  if (*n_short == 0)
     intact_values(t, v);
-  else if (n_short == 1)
+  else if (*n_short == 1)
     boom_values(t, idx[0], s->boom[idx[0]].mode,
                 s->boom[idx[0]].fraction * t->boom[idx[0]].length_m, v);
-  else if ((rc = combine_pair(t, s, idx, v)) != BT_OK)
-    return rc;
+  else
+    return combine_pair(t, s, idx, v);
+  return BT_OK;
+}
 
-  J[0][0] = v[BT_PQ_JXX];
-  J[1][1] = v[BT_PQ_JYY];
-  J[2][2] = v[BT_PQ_JZZ];
-  J[0][1] = J[1][0] = v[BT_PQ_JXY];
-  J[0][2] = J[2][0] = v[BT_PQ_JXZ];
-  J[1][2] = J[2][1] = v[BT_PQ_JYZ];
-  return bti_result_from(v + BT_PQ_TX, v + BT_PQ_CMX, (const double(*)[3])J, &t->boom[s->ref_boom],
-                         n_short, out);
+int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out) {
+  double v[NV];
+  uint32_t n_short = 0;
+  int rc;
+  if (!t || !s || !out) return BT_E_NULL;
+  if ((rc = bti_eval_values(t, s, v, &n_short)) != BT_OK) return rc;
+  return bti_result_from(v, &t->boom[s->ref_boom], n_short, out);
 }

@@ -79,29 +79,18 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
 
 int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out) {
-  uint32_t idx[BT_FUEL_MAX_NODES], n = 0, i;
-  double w[BT_FUEL_MAX_NODES], cm[3] = {0, 0, 0}, J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  double tilt[2] = {0, 0};
-  bt_eval_result e;
-  uint32_t n_short = 0;
-  int rc, a, b;
+  uint32_t idx[BT_FUEL_MAX_NODES], n = 0, i, q, n_short = 0;
+  double w[BT_FUEL_MAX_NODES], sum[BT_PQ_COUNT], v[BT_PQ_COUNT];
+  int rc;
   if (!tables || !s || !out) return BT_E_NULL;
   if ((rc = bt_fuel_select(tables, n_tables, fuel, idx, w, &n)) != BT_OK) return rc;
+  /* The tabulated quantities of each table, weighted; the result once, from
+   * the sum (no per-table eigen-solve, no per-table result on the stack).
+   * On a table (one node, weight 1) the sum is that table's quantities
+   * exactly, so the result is bt_eval's bit for bit. */
   for (i = 0; i < n; i++) {
-    if ((rc = bt_eval(tables[idx[i]], s, &e)) != BT_OK) return rc;
-    /* bt_eval guarantees mpa[2] > 0, so the tilt is recovered exactly. */
-    tilt[0] += w[i] * (e.mpa[0] / e.mpa[2]);
-    tilt[1] += w[i] * (e.mpa[1] / e.mpa[2]);
-    for (a = 0; a < 3; a++) {
-      cm[a] += w[i] * e.cm_m[a];
-      for (b = 0; b < 3; b++) J[a][b] += w[i] * e.inertia[a][b];
-    }
-    n_short = e.n_shortened;
+    if ((rc = bti_eval_values(tables[idx[i]], s, v, &n_short)) != BT_OK) return rc;
+    for (q = 0; q < BT_PQ_COUNT; q++) sum[q] = i == 0 ? w[i] * v[q] : sum[q] + w[i] * v[q];
   }
-  if (n == 1u) { /* exactly on a table: its own result, bit for bit */
-    *out = e;
-    return BT_OK;
-  }
-  return bti_result_from(tilt, cm, (const double(*)[3])J, &tables[idx[0]]->boom[s->ref_boom],
-                         n_short, out);
+  return bti_result_from(sum, &tables[idx[0]]->boom[s->ref_boom], n_short, out);
 }

@@ -17,8 +17,14 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
     /* Few knots (the shipped tables have 19 to 27 a boom): count the inner
      * knots <= x.  The compares are independent of one another, where a
      * binary search chains a load and a compare per step. */
-    uint32_t k;
-    for (k = 1; k + 1u < n; k++) base += bti_rd_f64(knots + 8u * k) <= x;
+    uint32_t k, other = 0;
+    /* two counts: two compare chains run side by side */
+    for (k = 1; k + 2u < n; k += 2u) {
+      base += bti_rd_f64(knots + 8u * k) <= x;
+      other += bti_rd_f64(knots + 8u * (k + 1u)) <= x;
+    }
+    if (k + 1u < n) base += bti_rd_f64(knots + 8u * k) <= x;
+    base += other;
   } else {
     /* The last knot <= x, by halving without a data-dependent branch (the
      * step is a conditional move): the count of halvings depends on n
@@ -35,9 +41,12 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   s.k = base < n - 1u ? base : n - 2u;
   x0 = bti_rd_f64(knots + 8u * s.k);
   s.h = bti_rd_f64(knots + 8u * (s.k + 1u)) - x0;
+  s.ih = 1.0 / s.h;
   /* x[k] <= x <= x[k + 1], and rounded subtraction is monotone, so
-   * 0 <= x - x0 <= h and t is in [0, 1] exactly: no clamp is needed. */
-  s.t = (x - x0) / s.h;
+   * 0 <= x - x0 <= h; the rounded reciprocal may put the product an ulp
+   * above 1, which the clamp takes back (t stays in [0, 1] exactly). */
+  s.t = (x - x0) * s.ih;
+  if (s.t > 1.0) s.t = 1.0;
   return s;
 }
 
