@@ -9,13 +9,21 @@
  * errors compared here).  Accuracy is measured at points between the knots
  * (1/4, 1/2, 3/4 of every segment).  What is compared:
  *   - one monotone curve, PHI of boom 1 (severed): bt_curve_eval (cubic
- *     Hermite with the stored, fitted slopes) against gsl_interp_steffen
- *     through the stored knot values (slopes derived by Steffen's rule);
- *   - the full one-boom state: bt_eval (11 curves, tilt -> MPA, eigen-solve)
- *     against 11 Steffen interpolants + the same MPA formula (no eigen-solve:
- *     the GSL side does less work, which favours it in ns/op).
- * Timing: each measurement loops over the points many times; 7 runs, the
- * median, ns per call; ratios are to bt_curve_eval in the same run.
+ *     Hermite with the stored, fitted slopes: value and slope) against
+ *     gsl_interp_eval of gsl_interp_steffen through the stored knot values
+ *     (value only; slopes derived by Steffen's rule);
+ *   - the full one-boom state: bt_eval (11 curves, tilt -> MPA, principal
+ *     moments and axes) against 11 Steffen evaluations on the same knots
+ *     (issue 15's baseline: the GSL side does no MPA and no eigen-solve),
+ *     and against the 11 plus the MPA formula (the baseline of 0.2.0's
+ *     figures).
+ * Timing: every operation runs over the same sequence of X: NPT points
+ * drawn uniformly on [0, L] in random order (what a flight computer sees:
+ * one state after another, unrelated; GSL's interval cache rarely hits),
+ * and, for comparison, the same points sorted (the cache nearly always
+ * hits).  ROUNDS interleaved rounds, each timing every operation once;
+ * printed are medians of ns per call and of the per-round ratios (a change
+ * of load on the shared machine hits a whole round).
  * Memory: bytes the table holds vs bytes GSL allocates (mallinfo2 around
  * gsl_interp_alloc/init) plus the knot/value arrays it needs. */
 #define _GNU_SOURCE
@@ -32,7 +40,9 @@
 
 #define MAXK BT_MAX_KNOTS
 #define NQ 11 /* tau1, tau2, cm x3, J x6 */
-#define RUNS 7
+#define ROUNDS 21
+#define NPT 4096
+#define REPS 20 /* passes over the NPT points per timing */
 static const double rad2deg = 57.295779513082320876798154814105;
 
 static unsigned char buf_t[1 << 22], buf_r[1 << 22];
@@ -64,9 +74,11 @@ static int cmp_d(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
 }
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp_d);
-  return v[n / 2];
+static double median(const double *v, int n) {
+  double s[ROUNDS];
+  memcpy(s, v, sizeof(double) * (size_t)n);
+  qsort(s, (size_t)n, sizeof *s, cmp_d);
+  return s[n / 2];
 }
 
 static const int qs[NQ] = {BT_Q_TAU1, BT_Q_TAU2, BT_Q_CMX, BT_Q_CMY, BT_Q_CMZ, BT_Q_JXX,
@@ -86,20 +98,135 @@ static double angle(const double a[3], const double b[3]) {
   return p;
 }
 
+/* ---------------------------------------------------------------- timing */
+
+typedef struct timing_ctx {
+  const bt_table *t;
+  const double *x, (*y)[MAXK], *yphi; /* knots, the 11 curves', PHI's values */
+  gsl_interp **gi, *gphi;
+  gsl_interp_accel *acc;
+  const double *pts; /* NPT X values, in the order timed */
+  double sink;
+} timing_ctx;
+
+enum { OP_CURVE, OP_STEFFEN1, OP_EVAL, OP_STEFFEN11, OP_STEFFEN11_MPA, OP_COUNT };
+static const char *op_name[OP_COUNT] = {"`bt_curve_eval` PHI (value and slope)",
+                                        "GSL steffen PHI (value)",
+                                        "`bt_eval` one boom (11 curves, MPA, moments, axes)",
+                                        "GSL steffen x 11", "GSL steffen x 11 + MPA formula"};
+
+/* ns per call of operation `op` over c->pts, REPS passes. */
+static double time_op(timing_ctx *c, int op) {
+  const bt_boom_view *b = &c->t->boom[0];
+  const double L = b->length_m;
+  double s = 0, t0 = now_ns();
+  int rep, i, q;
+  bt_state st;
+  bt_eval_result er;
+  bt_state_init(&st, c->t->boom_count);
+  for (rep = 0; rep < REPS; rep++)
+    for (i = 0; i < NPT; i++) {
+      const double xx = c->pts[i];
+      double yy, dy, v[NQ], m[3];
+      switch (op) {
+        case OP_CURVE:
+          bt_curve_eval(c->t, 0, BT_MODE_SEVERED, BT_Q_PHI, xx, &yy, &dy);
+          s += yy + dy;
+          break;
+        case OP_STEFFEN1:
+          s += gsl_interp_eval(c->gphi, c->x, c->yphi, xx, c->acc);
+          break;
+        case OP_EVAL:
+          st.boom[0].fraction = xx / L;
+          bt_eval(c->t, &st, &er);
+          s += er.mpa[0] + er.principal_moments[0];
+          break;
+        default:
+          for (q = 0; q < NQ; q++) v[q] = gsl_interp_eval(c->gi[q], c->x, c->y[q], xx, c->acc);
+          s += v[5];
+          if (op == OP_STEFFEN11_MPA) {
+            mpa_from_tau(b, v[0], v[1], m);
+            s += m[0];
+          }
+      }
+    }
+  c->sink += s;
+  /* bt_eval's fraction = X / L costs a division the others do not make;
+   * it is part of what a caller with X in metres pays, so it stays in. */
+  return (now_ns() - t0) / ((double)REPS * NPT);
+}
+
+/* Every operation once per round on each point order; per-round ns. */
+static void rounds(timing_ctx *c, const double *rnd, const double *seq,
+                   double ns_r[OP_COUNT][ROUNDS], double ns_s[OP_COUNT][ROUNDS]) {
+  int r, op;
+  for (r = 0; r < ROUNDS; r++)
+    for (op = 0; op < OP_COUNT; op++) {
+      c->pts = rnd;
+      ns_r[op][r] = time_op(c, op);
+      c->pts = seq;
+      ns_s[op][r] = time_op(c, op);
+    }
+}
+
+static double ratio_median(const double *a, const double *b, double scale) {
+  double q[ROUNDS];
+  int r;
+  for (r = 0; r < ROUNDS; r++) q[r] = a[r] / (scale * b[r]);
+  return median(q, ROUNDS);
+}
+
+static void time_all(timing_ctx *c) {
+  static double rnd[NPT], seq[NPT], ns_r[OP_COUNT][ROUNDS], ns_s[OP_COUNT][ROUNDS];
+  const double L = c->t->boom[0].length_m;
+  unsigned long long s = 12345;
+  double best;
+  int i, op;
+  for (i = 0; i < NPT; i++) { /* a fixed LCG: the same points on every run */
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    rnd[i] = L * (double)(s >> 11) * (1.0 / 9007199254740992.0);
+  }
+  memcpy(seq, rnd, sizeof seq);
+  qsort(seq, NPT, sizeof *seq, cmp_d);
+  rounds(c, rnd, seq, ns_r, ns_s);
+  printf(
+      "\ntiming: %d X uniform on [0, L] of boom 1, %d interleaved rounds of %d passes; medians\n",
+      NPT, ROUNDS, REPS);
+  printf("| operation | ns/call, random order | ns/call, sorted order |\n|---|---:|---:|\n");
+  for (op = 0; op < OP_COUNT; op++)
+    printf("| %s | %.1f | %.1f |\n", op_name[op], median(ns_r[op], ROUNDS),
+           median(ns_s[op], ROUNDS));
+  printf(
+      "\nratios (issue 15 goals; medians of the per-round ratios; random order, sorted in ()):\n");
+  printf("  bt_curve_eval / steffen                  %.2f (%.2f)   goal <= 1\n",
+         ratio_median(ns_r[OP_CURVE], ns_r[OP_STEFFEN1], 1),
+         ratio_median(ns_s[OP_CURVE], ns_s[OP_STEFFEN1], 1));
+  printf("  bt_eval / (11 steffen)                   %.2f (%.2f)   goal <= 1.5\n",
+         ratio_median(ns_r[OP_EVAL], ns_r[OP_STEFFEN11], 1),
+         ratio_median(ns_s[OP_EVAL], ns_s[OP_STEFFEN11], 1));
+  printf("  bt_eval / (11 steffen + MPA formula)     %.2f (%.2f)   (0.2.0's baseline)\n",
+         ratio_median(ns_r[OP_EVAL], ns_r[OP_STEFFEN11_MPA], 1),
+         ratio_median(ns_s[OP_EVAL], ns_s[OP_STEFFEN11_MPA], 1));
+  for (i = 1, best = ns_r[OP_EVAL][0]; i < ROUNDS; i++)
+    if (ns_r[OP_EVAL][i] < best) best = ns_r[OP_EVAL][i];
+  printf("  bt_eval ns, random order: median %.1f, best round %.1f   goal <= 100\n",
+         median(ns_r[OP_EVAL], ROUNDS), best);
+}
+
+/* ---------------------------------------------------------------- accuracy */
+
 int main(int argc, char **argv) {
   static bt_table t, r;
-  static double x[MAXK], y[NQ][MAXK], pts[4 * MAXK];
-  gsl_interp *gi[NQ];
+  static double x[MAXK], y[NQ][MAXK], yphi[MAXK], pts[4 * MAXK];
+  gsl_interp *gi[NQ], *gphi;
   gsl_interp_accel *acc;
   const bt_boom_view *b;
   unsigned n, k, np = 0, i, q;
   double err_lib = 0, err_gsl = 0, err_lib_mpa = 0, err_gsl_mpa = 0, d;
-  double t_curve[RUNS], t_gsl1[RUNS], t_eval[RUNS], t_gsl11[RUNS];
-  volatile double sink = 0;
   size_t gsl_bytes, before;
-  int run, reps;
   bt_state st;
   bt_eval_result er;
+  timing_ctx c;
   if (argc != 3) {
     fprintf(stderr, "usage: compare TABLE.btab DENSE_REF.btab\n");
     return 2;
@@ -113,24 +240,16 @@ int main(int argc, char **argv) {
   b = &t.boom[0];
   n = b->n_knots;
   for (k = 0; k < n; k++) {
-    memcpy(&x[k], t.bytes + b->knots_offset + 8u * k, 8); /* f64 LE; bench hosts are LE */
-    for (q = 0; q < NQ; q++) {
-      double dy;
-      bt_curve_eval(&t, 0, BT_MODE_SEVERED, qs[q], x[k], &y[q][k], &dy);
-    }
-  }
-  /* PHI as the monotone curve: replace slot 0's values by PHI for the
-   * single-curve comparison, kept separately. */
-  static double yphi[MAXK];
-  for (k = 0; k < n; k++) {
     double dy;
+    memcpy(&x[k], t.bytes + b->knots_offset + 8u * k, 8); /* f64 LE; bench hosts are LE */
+    for (q = 0; q < NQ; q++) bt_curve_eval(&t, 0, BT_MODE_SEVERED, qs[q], x[k], &y[q][k], &dy);
     bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, x[k], &yphi[k], &dy);
   }
   for (k = 0; k + 1 < n; k++)
     for (i = 1; i <= 3; i++) pts[np++] = x[k] + (x[k + 1] - x[k]) * 0.25 * i;
 
   before = mallinfo2().uordblks;
-  gsl_interp *gphi = gsl_interp_alloc(gsl_interp_steffen, n);
+  gphi = gsl_interp_alloc(gsl_interp_steffen, n);
   gsl_interp_init(gphi, x, yphi, n);
   gsl_bytes = mallinfo2().uordblks - before;
   acc = gsl_interp_accel_alloc();
@@ -159,89 +278,32 @@ int main(int argc, char **argv) {
     if ((d = angle(ml, mr)) > err_lib_mpa) err_lib_mpa = d;
     if ((d = angle(mg, mr)) > err_gsl_mpa) err_gsl_mpa = d;
   }
+  printf("bench-compare: %s (fuel %.2f, boom 1: %u knots, %u between-knot points)\n", argv[1],
+         t.fuel_fraction, n, np);
+  printf("reference: %s (boom 1: %u knots)\n\n", argv[2], r.boom[0].n_knots);
+  printf("| what | max error vs dense reference | bytes |\n|---|---:|---:|\n");
+  printf(
+      "| `bt_curve_eval` PHI (Hermite, stored slopes) | %.3e deg | %zu (this curve incl. knots) "
+      "|\n",
+      err_lib * rad2deg, (size_t)n * 16u);
+  printf("| GSL steffen PHI (same knot values) | %.3e deg | %zu (gsl alloc %zu + x, y arrays) |\n",
+         err_gsl * rad2deg, gsl_bytes + 2u * (size_t)n * sizeof(double), gsl_bytes);
+  printf("| `bt_eval` one boom, MPA | %.3e deg | %zu (whole table) |\n", err_lib_mpa * rad2deg,
+         t.size);
+  printf("| GSL steffen x 11 + MPA formula | %.3e deg | %zu (11 x (alloc + y) + x) |\n",
+         err_gsl_mpa * rad2deg, NQ * (gsl_bytes + (size_t)n * 8u) + (size_t)n * 8u);
 
-  reps = (int)(2000000u / np) + 1;
-  for (run = 0; run < RUNS; run++) {
-    double t0, yy, dy, s = 0;
-    int rep;
-    t0 = now_ns();
-    for (rep = 0; rep < reps; rep++)
-      for (i = 0; i < np; i++) {
-        bt_curve_eval(&t, 0, BT_MODE_SEVERED, BT_Q_PHI, pts[i], &yy, &dy);
-        s += yy;
-      }
-    t_curve[run] = (now_ns() - t0) / ((double)reps * np);
-    t0 = now_ns();
-    for (rep = 0; rep < reps; rep++)
-      for (i = 0; i < np; i++) s += gsl_interp_eval(gphi, x, yphi, pts[i], acc);
-    t_gsl1[run] = (now_ns() - t0) / ((double)reps * np);
-    t0 = now_ns();
-    for (rep = 0; rep < reps / 8 + 1; rep++)
-      for (i = 0; i < np; i++) {
-        st.boom[0].fraction = pts[i] / b->length_m;
-        bt_eval(&t, &st, &er);
-        s += er.mpa[0];
-      }
-    t_eval[run] = (now_ns() - t0) / ((double)(reps / 8 + 1) * np);
-    t0 = now_ns();
-    for (rep = 0; rep < reps / 8 + 1; rep++)
-      for (i = 0; i < np; i++) {
-        double v[NQ], m[3];
-        for (q = 0; q < NQ; q++) v[q] = gsl_interp_eval(gi[q], x, y[q], pts[i], acc);
-        mpa_from_tau(b, v[0], v[1], m);
-        s += m[0] + v[5];
-      }
-    t_gsl11[run] = (now_ns() - t0) / ((double)(reps / 8 + 1) * np);
-    sink += s;
-  }
-  {
-    double r1[RUNS], r11[RUNS], q1, q11;
-    for (run = 0; run < RUNS; run++) { /* ratios per run: load changes hit both sides */
-      r1[run] = t_curve[run] / t_gsl1[run];
-      r11[run] = t_eval[run] / t_gsl11[run];
-    }
-    q1 = median(r1, RUNS);
-    q11 = median(r11, RUNS);
-    double c = median(t_curve, RUNS), g1 = median(t_gsl1, RUNS), e = median(t_eval, RUNS),
-           g11 = median(t_gsl11, RUNS);
-    size_t curve_bytes = (size_t)n * 8u + (size_t)n * 8u; /* knots f64 + (y, dy) f32 */
-    size_t gsl_curve = gsl_bytes + 2u * (size_t)n * sizeof(double);
-    printf("bench-compare: %s (fuel %.2f, boom 1: %u knots, %u between-knot points)\n", argv[1],
-           t.fuel_fraction, n, np);
-    printf("reference: %s (boom 1: %u knots)\n\n", argv[2], r.boom[0].n_knots);
-    printf(
-        "| what | max error vs dense reference | ns/op (median of %d) | ratio to bt_curve_eval | "
-        "bytes |\n",
-        RUNS);
-    printf("|---|---:|---:|---:|---:|\n");
-    printf(
-        "| `bt_curve_eval` PHI (Hermite, stored slopes) | %.3e deg | %.1f | 1.00 | %zu (this curve "
-        "incl. knots) |\n",
-        err_lib * rad2deg, c, curve_bytes);
-    printf(
-        "| GSL steffen PHI (same knot values) | %.3e deg | %.1f | %.2f | %zu (gsl alloc %zu + x, y "
-        "arrays) |\n",
-        err_gsl * rad2deg, g1, g1 / c, gsl_curve, gsl_bytes);
-    printf(
-        "| `bt_eval` one boom (11 curves + closed-form eigen-solve), MPA | %.3e deg | %.1f | %.2f "
-        "| %zu (whole "
-        "table) |\n",
-        err_lib_mpa * rad2deg, e, e / c, t.size);
-    printf(
-        "| GSL steffen x 11 + MPA formula (no eigen) | %.3e deg | %.1f | %.2f | %zu (11 x (alloc + "
-        "y) + x) |\n",
-        err_gsl_mpa * rad2deg, g11, g11 / c, NQ * (gsl_bytes + (size_t)n * 8u) + (size_t)n * 8u);
-    printf(
-        "\nratios (issue 15 goals; medians of the per-run ratios): bt_curve_eval / steffen %.2f "
-        "(goal <= 1), bt_eval / (steffen x 11 + MPA) %.2f (goal <= 1.5)\n",
-        q1, q11);
-    printf(
-        "library ns/op for side-by-side with `boomtab bench` (full-model solve): bt_curve_eval "
-        "%.1f, bt_eval %.1f\n",
-        c, e);
-  }
+  c.t = &t;
+  c.x = x;
+  c.y = (const double(*)[MAXK])y;
+  c.yphi = yphi;
+  c.gi = gi;
+  c.gphi = gphi;
+  c.acc = acc;
+  c.sink = 0;
+  time_all(&c);
   for (q = 0; q < NQ; q++) gsl_interp_free(gi[q]);
   gsl_interp_free(gphi);
   gsl_interp_accel_free(acc);
-  return sink == 12345.678 ? 3 : 0;
+  return c.sink == 12345.678 ? 3 : 0;
 }
