@@ -99,16 +99,17 @@ static int combine_pair(const bt_table *t, const bt_state *s, const uint32_t idx
   const double xi = s->boom[i].fraction * t->boom[i].length_m;
   const double xj = s->boom[j].fraction * t->boom[j].length_m;
   const bt_pair_view *pv = find_pair(t, i, j, mi, mj);
-  double vi[NV], vj[NV], v0[NV];
+  double vi[NV], v0[NV];
   bti_seg si, sj;
   uint32_t q;
   if (pv == NULL) return BT_E_NO_PAIR_GRID;
+  /* boom j's values go straight into v (one array less on the stack) */
   boom_values(t, i, mi, xi, vi);
-  boom_values(t, j, mj, xj, vj);
+  boom_values(t, j, mj, xj, v);
   intact_values(t, v0);
   si = bti_find_seg(t->bytes + pv->xi_offset, pv->n_i, xi);
   sj = bti_find_seg(t->bytes + pv->xj_offset, pv->n_j, xj);
-  for (q = 0; q < NV; q++) v[q] = vi[q] + vj[q] - v0[q] + bti_pair_term(t, pv, q, &si, &sj);
+  for (q = 0; q < NV; q++) v[q] = vi[q] + v[q] - v0[q] + bti_pair_term(t, pv, q, &si, &sj);
   return BT_OK;
 }
 

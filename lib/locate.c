@@ -447,38 +447,50 @@ static int loc_setup(const bt_table *const tables[], uint32_t n_tables, const do
   return BT_OK;
 }
 
-/* Posterior of every candidate and of no break from the log weights
- * (no break last), normalised with the largest taken out.  0 if they
- * cannot be normalised (no finite weight: a degenerate likelihood). */
-static int posterior(bt_locate_result *r, const double logp[], uint32_t nc) {
-  double lmax = logp[nc], sum = 0.0;
+/* Posterior of every candidate and of no break from the log weights,
+ * normalised with the largest taken out: a candidate's weight is
+ * log_break + its log evidence, no break's log_none.  0 if they cannot be
+ * normalised (no finite weight: a degenerate likelihood).  The weights are
+ * recomputed from the candidates, not kept in an array (stack). */
+static int posterior(bt_locate_result *r, double log_break, double log_none, uint32_t nc) {
+  double lmax = log_none, sum;
   uint32_t i;
   for (i = 0; i < nc; i++)
-    if (logp[i] > lmax) lmax = logp[i];
-  for (i = 0; i <= nc; i++) sum += exp(logp[i] - lmax);
+    if (log_break + r->candidate[i].log_evidence > lmax)
+      lmax = log_break + r->candidate[i].log_evidence;
+  sum = exp(log_none - lmax);
+  for (i = 0; i < nc; i++) sum += exp(log_break + r->candidate[i].log_evidence - lmax);
   if (!(sum >= 1.0 && sum <= (double)(nc + 1u))) return 0; /* also NaN */
-  r->no_break_probability = exp(logp[nc] - lmax) / sum;
-  for (i = 0; i < nc; i++) r->candidate[i].probability = exp(logp[i] - lmax) / sum;
+  r->no_break_probability = exp(log_none - lmax) / sum;
+  for (i = 0; i < nc; i++)
+    r->candidate[i].probability = exp(log_break + r->candidate[i].log_evidence - lmax) / sum;
   return 1;
 }
 
-/* Insertion sort by descending probability (nc <= 16), stable. */
-static void sort_candidates(bt_locate_result *r, uint32_t nc) {
-  uint32_t i;
-  for (i = 1; i < nc; i++) {
-    const bt_locate_candidate key = r->candidate[i];
-    uint32_t j = i;
-    while (j > 0u && r->candidate[j - 1u].probability < key.probability) {
-      r->candidate[j] = r->candidate[j - 1u];
-      j--;
-    }
-    r->candidate[j] = key;
+/* Exchanges two candidates a word at a time: no whole candidate (184 B)
+ * is ever held on the stack. */
+static void swap_candidates(bt_locate_candidate *a, bt_locate_candidate *b) {
+  unsigned char *p = (unsigned char *)a, *q = (unsigned char *)b;
+  size_t i;
+  for (i = 0; i < sizeof *a; i++) {
+    const unsigned char x = p[i];
+    p[i] = q[i];
+    q[i] = x;
   }
+}
+
+/* Insertion sort by descending probability (nc <= 16), stable: each
+ * candidate moves down by swaps past the less probable ones. */
+static void sort_candidates(bt_locate_result *r, uint32_t nc) {
+  uint32_t i, j;
+  for (i = 1; i < nc; i++)
+    for (j = i; j > 0u && r->candidate[j - 1u].probability < r->candidate[j].probability; j--)
+      swap_candidates(&r->candidate[j - 1u], &r->candidate[j]);
 }
 
 int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double before[3],
               const double after[3], const bt_locate_options *opt, bt_locate_result *out) {
-  double logp[BT_MAX_BOOMS * BT_MODE_COUNT + 1u], chi2_min;
+  double chi2_min, log_break;
   loc_model c;
   uint32_t i, nc, lo, hi;
   int rc;
@@ -495,8 +507,9 @@ int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double be
   nc = tables[0]->boom_count * BT_MODE_COUNT;
   r->n_candidates = nc;
   chi2_min = r->chi2_no_break;
-  /* log posterior weights, up to one constant: no break last */
-  logp[nc] = log(opt->prior_no_break) - 0.5 * r->chi2_no_break;
+  /* log posterior weight of a break, up to one constant shared with no
+   * break: the prior of each candidate, plus its log evidence */
+  log_break = log((1.0 - opt->prior_no_break) / (double)nc);
   for (i = 0; i < nc; i++) {
     bt_locate_candidate *cd = &r->candidate[i];
     const double L = tables[0]->boom[i / BT_MODE_COUNT].length_m;
@@ -510,11 +523,11 @@ int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double be
     cd->f_b = h.x_ml / L;
     cd->chi2_min = h.chi2;
     cd->log_evidence = h.log_mass - 0.5 * h.f_min - log(L);
-    logp[i] = log((1.0 - opt->prior_no_break) / (double)nc) + cd->log_evidence;
     if (h.chi2 < chi2_min) chi2_min = h.chi2;
     if (isnan(h.chi2) || isnan(cd->log_evidence)) return BT_E_DEGENERATE;
   }
-  if (!posterior(r, logp, nc)) return BT_E_DEGENERATE;
+  if (!posterior(r, log_break, log(opt->prior_no_break) - 0.5 * r->chi2_no_break, nc))
+    return BT_E_DEGENERATE;
   sort_candidates(r, nc);
   return chi2_min > BT_LOCATE_FIT_CHI2 ? BT_E_NO_FIT : BT_OK;
 }
