@@ -34,12 +34,16 @@ typedef struct loc_sample {
   double slope2; /* |dd/dfuel|^2 */
 } loc_sample;
 
-/* Boom k's predicted shift at X from one table. */
+/* Boom k's predicted shift at X from one table: the two tilt curves on
+ * one segment search, values only (bt_curve_eval's values bit for bit;
+ * boom, mode and X were checked by the callers). */
 static void shift_of(const bt_table *t, uint32_t k, uint32_t mode, double x, double d[2]) {
   const bt_boom_view *b = &t->boom[k];
-  double t1, t2, dy;
-  (void)bt_curve_eval(t, k, mode, BT_Q_TAU1, x, &t1, &dy);
-  (void)bt_curve_eval(t, k, mode, BT_Q_TAU2, x, &t2, &dy);
+  const bti_seg s = bti_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
+  const bti_basis h = bti_basis_at(&s);
+  const unsigned char *c = t->bytes + bti_coef_at(b, mode, BT_Q_TAU1, s.k);
+  const double t1 = bti_value(c, &h);
+  const double t2 = bti_value(t->bytes + bti_coef_at(b, mode, BT_Q_TAU2, s.k), &h);
   d[0] = t1 * b->u[0] + t2 * b->v[0] - t->intact_tilt[0];
   d[1] = t1 * b->u[1] + t2 * b->v[1] - t->intact_tilt[1];
 }
