@@ -67,7 +67,7 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 ARM_LIB_DEFS := -DBT_CRC_SMALL
 $(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) $$(ARM_LIB_DEFS) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
 
-$(ARM_ELF): target/vectors.c $(TGT)/table.stamp target/startup.c target/mps2-an386.ld $(TARGET_TABLE_C) $(ARM_LIB_A)
+$(ARM_ELF): target/vectors.c target/table_set.h $(TGT)/table.stamp target/startup.c target/mps2-an386.ld $(TARGET_TABLE_C) $(ARM_LIB_A)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(VEC_CFLAGS) $(ARM_CPU) -DBT_TABLE_SYM=$(TGT_SYM) -c target/vectors.c -o $(TGT)/arm/vectors.o
 	$(ARM_CC) $(VEC_CFLAGS) $(ARM_CPU) -c $(TARGET_TABLE_C) -o $(TGT)/arm/table.o
@@ -76,7 +76,7 @@ $(ARM_ELF): target/vectors.c $(TGT)/table.stamp target/startup.c target/mps2-an3
 	  $(TGT)/arm/startup.o $(TGT)/arm/vectors.o $(TGT)/arm/table.o $(ARM_LIB_A) -lm -o $@
 
 # Measured high-water marks (painted stack), libm and libgcc included.
-$(TGT)/arm/stackprobe.elf: target/stackprobe.c $(ARM_ELF)
+$(TGT)/arm/stackprobe.elf: target/stackprobe.c target/table_set.h $(ARM_ELF)
 	$(ARM_CC) $(VEC_CFLAGS) $(ARM_CPU) -DBT_TABLE_SYM=$(TGT_SYM) -c $< -o $(TGT)/arm/stackprobe.o
 	$(ARM_CC) $(ARM_CPU) --specs=rdimon.specs -T target/mps2-an386.ld -nostartfiles \
 	  $(TGT)/arm/startup.o $(TGT)/arm/stackprobe.o $(TGT)/arm/table.o $(ARM_LIB_A) -lm -o $@
@@ -89,13 +89,13 @@ $(TGT)/ppc/ppc_mffs.o: target/ppc_mffs.c
 	@mkdir -p $(@D)
 	$(PPC_CC) -std=gnu99 -Wall -Wextra -Werror -O2 -c $< -o $@
 
-$(PPC_BIN): target/vectors.c $(TGT)/table.stamp $(TARGET_TABLE_C) $(PPC_LIB_OBJ) $(TGT)/ppc/ppc_mffs.o
+$(PPC_BIN): target/vectors.c target/table_set.h $(TGT)/table.stamp $(TARGET_TABLE_C) $(PPC_LIB_OBJ) $(TGT)/ppc/ppc_mffs.o
 	@mkdir -p $(@D)
 	$(PPC_CC) $(VEC_CFLAGS) -static -DBT_TABLE_SYM=$(TGT_SYM) target/vectors.c $(TARGET_TABLE_C) \
 	  $(PPC_LIB_OBJ) $(TGT)/ppc/ppc_mffs.o -lm -o $@
 
 # ---- Host: the same program on the production archive.
-$(HOST_VEC): target/vectors.c $(TGT)/table.stamp $(TARGET_TABLE_C) $(LIB_A)
+$(HOST_VEC): target/vectors.c target/table_set.h $(TGT)/table.stamp $(TARGET_TABLE_C) $(LIB_A)
 	@mkdir -p $(@D)
 	$(CC) $(VEC_CFLAGS) -DBT_TABLE_SYM=$(TGT_SYM) target/vectors.c $(TARGET_TABLE_C) $(LIB_A) -lm -o $@
 

@@ -23,94 +23,209 @@ static bt_table tab;
 static bt_state st;
 static bt_eval_result er;
 static bt_invert_result ir;
+static bt_locate_result lr;
+static bt_locate_options lo;
 static int which, arg_boom, arg_mode;
-static double arg_x, arg_y;
+static double arg_x, arg_y, before[3], after[3], nll_x[4], nll_f[4];
+
+#define BT_TABLE_LEN BT_CAT(BT_TABLE_SYM, _len)
+#include "table_set.h"
+
+enum {
+  F_LOAD,
+  F_EVAL,
+  F_INVERT,
+  F_PHI,
+  F_CURVE,
+  F_EVAL_FUEL,
+  F_FUEL_SELECT,
+  F_SET_CHECK,
+  F_LOCATE,
+  F_NEG2LL,
+  F_EIGEN,
+  F_CRC,
+  F_STRERROR,
+  F_STATE_INIT,
+  F_OPTIONS_INIT,
+  F_PHI_SIGMA,
+  F_COUNT
+};
+static const char *names[F_COUNT] = {"bt_table_load",
+                                     "bt_eval",
+                                     "bt_invert",
+                                     "bt_phi_from_mpa",
+                                     "bt_curve_eval",
+                                     "bt_eval_fuel",
+                                     "bt_fuel_select",
+                                     "bt_table_set_check",
+                                     "bt_locate",
+                                     "bt_locate_neg2ll",
+                                     "bt_eigen_sym3",
+                                     "bt_crc32",
+                                     "bt_strerror",
+                                     "bt_state_init",
+                                     "bt_locate_options_init",
+                                     "bt_phi_sigma_from_mpa_sigma"};
 
 /* The calls, out of line so their frames start below the probe's. */
 __attribute__((noinline)) static int call(void) {
-  double phi;
+  double phi, w[BT_FUEL_MAX_NODES];
+  uint32_t idx[BT_FUEL_MAX_NODES], n, bad;
   switch (which) {
-    case 0:
-      return bt_table_load(&tab, BT_TABLE_SYM, (size_t)BT_CAT(BT_TABLE_SYM, _len));
-    case 1:
+    case F_LOAD:
+      return bt_table_load(&tab, BT_TABLE_SYM, (size_t)BT_TABLE_LEN);
+    case F_EVAL:
       return bt_eval(&tab, &st, &er);
-    case 2:
-      return bt_invert(&tab, (unsigned)arg_boom, arg_mode, arg_x, arg_y, &ir);
-    case 3:
+    case F_INVERT:
+      return bt_invert(&tab, (unsigned)arg_boom, (uint32_t)arg_mode, arg_x, arg_y, &ir);
+    case F_PHI:
       return bt_phi_from_mpa(er.mpa, er.principal_axes[0], &phi);
-    default: {
+    case F_CURVE: {
       double y, dy;
-      return bt_curve_eval(&tab, (unsigned)arg_boom, arg_mode, BT_Q_PHI, arg_x, &y, &dy);
+      return bt_curve_eval(&tab, (unsigned)arg_boom, (uint32_t)arg_mode, BT_Q_PHI, arg_x, &y, &dy);
     }
+    case F_EVAL_FUEL:
+      return bt_eval_fuel(set, SET_N, arg_x, &st, &er);
+    case F_FUEL_SELECT:
+      return bt_fuel_select(set, SET_N, arg_x, idx, w, &n);
+    case F_SET_CHECK:
+      return bt_table_set_check(set, SET_N, &bad);
+    case F_LOCATE:
+      return bt_locate(set, SET_N, before, after, &lo, &lr);
+    case F_NEG2LL:
+      return bt_locate_neg2ll(set, SET_N, before, after, &lo, (uint32_t)arg_boom,
+                              (uint32_t)arg_mode, 4, nll_x, nll_f);
+    case F_EIGEN:
+      return bt_eigen_sym3((const double(*)[3])er.inertia, er.principal_moments, er.principal_axes);
+    case F_CRC:
+      return (int)(bt_crc32(0, BT_TABLE_SYM, 64) & 1u);
+    case F_STRERROR:
+      return bt_strerror(arg_mode)[0];
+    case F_STATE_INIT:
+      bt_state_init(&st, tab.boom_count);
+      return 0;
+    case F_OPTIONS_INIT:
+      bt_locate_options_init(&lo);
+      return 0;
+    default:
+      return bt_phi_sigma_from_mpa_sigma(arg_y) > 0.0;
   }
 }
 
 /* Bytes of stack used below this function's SP by call(). */
 __attribute__((noinline)) static uint32_t probe(void) {
   uint32_t sp, i;
-  volatile uint32_t *lo;
+  volatile uint32_t *lo_;
   __asm__ volatile("mov %0, sp" : "=r"(sp));
-  lo = (volatile uint32_t *)(uintptr_t)(sp - PAINT_BYTES);
-  for (i = 0; i < PAINT_BYTES / 4u - 4u; i++) lo[i] = PAINT; /* keep 16 B margin */
+  lo_ = (volatile uint32_t *)(uintptr_t)(sp - PAINT_BYTES);
+  for (i = 0; i < PAINT_BYTES / 4u - 4u; i++) lo_[i] = PAINT; /* keep 16 B margin */
   (void)call();
-  for (i = 0; i < PAINT_BYTES / 4u - 4u && lo[i] == PAINT; i++) {
+  for (i = 0; i < PAINT_BYTES / 4u - 4u && lo_[i] == PAINT; i++) {
   }
   return PAINT_BYTES - 4u * i;
 }
 
+static uint32_t best[F_COUNT];
+static void run(int f) {
+  uint32_t u;
+  which = f;
+  if ((u = probe()) > best[f]) best[f] = u;
+}
+
+/* The MPA after a break of boom b at X in mode m, from the tilt curves. */
+static void break_mpas(unsigned b, int m, double x) {
+  const bt_boom_view *v = &tab.boom[b];
+  double t1 = 0.0, t2 = 0.0, d = 0.0;
+  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU1, x, &t1, &d);
+  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU2, x, &t2, &d);
+  before[0] = tab.intact_tilt[0], before[1] = tab.intact_tilt[1], before[2] = 1.0;
+  after[0] = t1 * v->u[0] + t2 * v->v[0];
+  after[1] = t1 * v->u[1] + t2 * v->v[1];
+  after[2] = 1.0;
+}
+
 int main(void) {
   static const double fr[] = {0.0, 0.05, 0.37, 0.5, 0.81, 0.999999};
-  static const char *names[] = {"bt_table_load", "bt_eval", "bt_invert", "bt_phi_from_mpa",
-                                "bt_curve_eval"};
-  uint32_t best[5] = {0, 0, 0, 0, 0}, u;
+  static const double fuels[] = {0.05, 0.1, 0.3, 0.45, 0.7};
   unsigned b, p;
-  int m;
-  size_t i;
-  which = 0;
-  best[0] = probe();
+  int m, f;
+  size_t i, j;
+  run(F_LOAD);
   if (tab.loaded != BT_TABLE_LOADED) {
     printf("stackprobe: table did not load\n");
     return 1;
   }
-  which = 1;
+  if (build_set() != BT_OK) {
+    printf("stackprobe: table set not built\n");
+    return 1;
+  }
+  run(F_STATE_INIT);
+  run(F_OPTIONS_INIT);
+  run(F_SET_CHECK);
   bt_state_init(&st, tab.boom_count);
-  if ((u = probe()) > best[1]) best[1] = u;
+  run(F_EVAL);
   for (b = 0; b < tab.boom_count; b++)
     for (i = 0; i < sizeof fr / sizeof fr[0]; i++) {
       bt_state_init(&st, tab.boom_count);
       st.boom[b].fraction = fr[i];
-      if ((u = probe()) > best[1]) best[1] = u;
+      run(F_EVAL);
+      run(F_EIGEN);
+      for (j = 0; j < sizeof fuels / sizeof fuels[0]; j++) {
+        arg_x = fuels[j];
+        run(F_EVAL_FUEL);
+        run(F_FUEL_SELECT);
+      }
     }
   for (p = 0; p < tab.pair_count; p++)
     for (i = 0; i + 1 < sizeof fr / sizeof fr[0]; i++) {
       bt_state_init(&st, tab.boom_count);
       st.boom[tab.pair[p].boom_i].fraction = fr[i];
-      st.boom[tab.pair[p].boom_i].mode = (int)tab.pair[p].mode_i;
+      st.boom[tab.pair[p].boom_i].mode = tab.pair[p].mode_i;
       st.boom[tab.pair[p].boom_j].fraction = fr[i + 1];
-      st.boom[tab.pair[p].boom_j].mode = (int)tab.pair[p].mode_j;
-      if ((u = probe()) > best[1]) best[1] = u;
-      which = 3;
-      if ((u = probe()) > best[3]) best[3] = u;
-      which = 1;
+      st.boom[tab.pair[p].boom_j].mode = tab.pair[p].mode_j;
+      run(F_EVAL);
+      run(F_PHI);
+      for (j = 0; j < sizeof fuels / sizeof fuels[0]; j++) {
+        arg_x = fuels[j];
+        run(F_EVAL_FUEL);
+      }
     }
   for (b = 0; b < tab.boom_count; b++)
     for (m = 0; m < BT_MODE_COUNT; m++) {
       double phi0, d;
-      (void)bt_curve_eval(&tab, b, m, BT_Q_PHI, 0.0, &phi0, &d);
+      (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_PHI, 0.0, &phi0, &d);
       for (i = 0; i < sizeof fr / sizeof fr[0]; i++) {
         arg_boom = (int)b;
         arg_mode = m;
         arg_x = phi0 * fr[i];
         arg_y = 1e-4 * phi0 + 1e-12;
-        which = 2;
-        if ((u = probe()) > best[2]) best[2] = u;
+        run(F_INVERT);
+        run(F_PHI_SIGMA);
         arg_x = fr[i] * tab.boom[b].length_m;
-        which = 4;
-        if ((u = probe()) > best[4]) best[4] = u;
+        run(F_CURVE);
       }
     }
-  for (i = 0; i < 5; i++)
-    printf("  %-16s measured %4lu B (whole call, libm and soft-double helpers included)\n",
-           names[i], (unsigned long)best[i]);
+  /* bt_locate: a break of boom 0 (both modes), on a table and between
+   * tables with a fuel error (the fuel-slope path) */
+  for (m = 0; m < BT_MODE_COUNT; m++)
+    for (j = 0; j < 2; j++) {
+      break_mpas(0, m, 0.37 * tab.boom[0].length_m);
+      bt_locate_options_init(&lo);
+      lo.fuel_fraction = j == 0 ? tab.fuel_fraction : 0.45;
+      lo.fuel_sigma = j == 0 ? 0.0 : 0.02;
+      run(F_LOCATE);
+      for (i = 0; i < 4; i++) nll_x[i] = fr[i] * tab.boom[0].length_m;
+      arg_boom = 0;
+      arg_mode = m;
+      run(F_NEG2LL);
+    }
+  for (f = 0; f < 64; f++) {
+    arg_mode = f;
+    run(F_STRERROR);
+  }
+  run(F_CRC);
+  for (f = 0; f < F_COUNT; f++)
+    printf("  %-28s measured %4lu B (whole call, libm and soft-double helpers included)\n",
+           names[f], (unsigned long)best[f]);
   return 0;
 }

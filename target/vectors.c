@@ -10,7 +10,9 @@
  * generated tables/<name>.c with TARGET_TABLE_C / TARGET_TABLE_SYM.
  * Strict C99, no heap, printf only: it must run where there is no OS. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "boomtab.h"
 
@@ -29,6 +31,8 @@ extern const unsigned long BT_TABLE_LEN;
 
 static bt_table tab; /* 2.7 KiB: static, not on a small target stack */
 static unsigned long n_cases;
+
+#include "table_set.h"
 
 static void put_vec(const char *c, const char *f, const double *v, int n) {
   int i;
@@ -253,6 +257,178 @@ static void invert_cases(void) {
   }
 }
 
+/* The set of target/table_set.h, and its check; 0 if it cannot be made. */
+static int make_set(void) {
+  unsigned k;
+  uint32_t bad = 0;
+  int rc = build_set();
+  if (rc == -1) {
+    printf("set skipped: table larger than %lu bytes\n", (unsigned long)SET_CAP);
+    return 0;
+  }
+  for (k = 0; k + 1u < SET_N; k++)
+    printf("set copy%u loaded %lu fuel %.17g\n", k, (unsigned long)set_tab[k].loaded,
+           set_tab[k].fuel_fraction);
+  printf("set build rc %d\n", rc);
+  if (rc != BT_OK) return 0;
+  rc = bt_table_set_check(set, SET_N, &bad);
+  printf("set check rc %d bad %lu\n", rc, (unsigned long)bad);
+  n_cases++;
+  return rc == BT_OK;
+}
+
+static void set_check_cases(void) {
+  const bt_table *dup[2], *holed[2];
+  uint32_t bad = 0;
+  int rc;
+  dup[0] = &tab, dup[1] = &tab;
+  rc = bt_table_set_check(dup, 2, &bad);
+  printf("setcheck.duplicate rc %d bad %lu\n", rc, (unsigned long)bad);
+  holed[0] = &tab, holed[1] = NULL;
+  rc = bt_table_set_check(holed, 2, &bad);
+  printf("setcheck.null rc %d bad %lu\n", rc, (unsigned long)bad);
+  rc = bt_table_set_check(set, 0, &bad);
+  printf("setcheck.empty rc %d bad %lu\n", rc, (unsigned long)bad);
+  n_cases += 3;
+}
+
+static void fuel_cases(void) {
+  const double fuels[] = {0.05, 0.1, 0.2, 0.3, 0.45, 0.7, 0.85, 0.9, 0.01};
+  bt_state s;
+  bt_eval_result r;
+  char c[48];
+  size_t i;
+  unsigned b;
+  int m;
+  for (i = 0; i < N_ELEMS(fuels); i++) {
+    uint32_t idx[BT_FUEL_MAX_NODES], n = 0, k;
+    double w[BT_FUEL_MAX_NODES];
+    int rc = bt_fuel_select(set, SET_N, fuels[i], idx, w, &n);
+    n_cases++;
+    printf("fsel.%lu rc %d", (unsigned long)i, rc);
+    if (rc == BT_OK)
+      for (k = 0; k < n; k++) printf(" %.17g:%.17g", set[idx[k]]->fuel_fraction, w[k]);
+    printf("\n");
+    bt_state_init(&s, tab.boom_count);
+    sprintf(c, "feval.%lu.intact", (unsigned long)i);
+    put_eval(c, bt_eval_fuel(set, SET_N, fuels[i], &s, &r), &r);
+    for (b = 0; b < tab.boom_count; b++)
+      for (m = 0; m < BT_MODE_COUNT; m++) {
+        bt_state_init(&s, tab.boom_count);
+        s.ref_boom = (b + 1u) % tab.boom_count;
+        s.boom[b].fraction = 0.37 + 0.1 * (double)m;
+        s.boom[b].mode = (uint32_t)m;
+        sprintf(c, "feval.%lu.%u.%d", (unsigned long)i, b, m);
+        put_eval(c, bt_eval_fuel(set, SET_N, fuels[i], &s, &r), &r);
+      }
+    if (tab.pair_count > 0) {
+      const bt_pair_view *pv = &tab.pair[0];
+      bt_state_init(&s, tab.boom_count);
+      s.boom[pv->boom_i].fraction = 0.3;
+      s.boom[pv->boom_i].mode = pv->mode_i;
+      s.boom[pv->boom_j].fraction = 0.6;
+      s.boom[pv->boom_j].mode = pv->mode_j;
+      sprintf(c, "feval.%lu.pair", (unsigned long)i);
+      put_eval(c, bt_eval_fuel(set, SET_N, fuels[i], &s, &r), &r);
+    }
+  }
+  bt_state_init(&s, tab.boom_count + 1u);
+  put_eval("fevalerr.count", bt_eval_fuel(set, SET_N, 0.2, &s, &r), &r);
+  bt_state_init(&s, tab.boom_count);
+  put_eval("fevalerr.nan", bt_eval_fuel(set, SET_N, nan(""), &s, &r), &r);
+}
+
+static void put_locate(const char *c, int rc, const bt_locate_result *r) {
+  uint32_t i, k;
+  n_cases++;
+  printf("%s rc %d\n", c, rc);
+  if (rc != BT_OK && rc != BT_E_NO_FIT) return;
+  printf("%s nobreak %.17g chi2 %.17g shift %.17g %.17g\n", c, r->no_break_probability,
+         r->chi2_no_break, r->shift[0], r->shift[1]);
+  printf("%s tables %lu %lu weight %.17g n %lu\n", c, (unsigned long)r->table_lo,
+         (unsigned long)r->table_hi, r->fuel_weight, (unsigned long)r->n_candidates);
+  for (i = 0; i < r->n_candidates; i++) {
+    const bt_locate_candidate *d = &r->candidate[i];
+    printf("%s cand%lu %lu %lu p %.17g logev %.17g x~ %.17g f~ %.17g chi2~ %.17g seg %lu merged %lu",
+           c, (unsigned long)i, (unsigned long)d->boom, (unsigned long)d->mode, d->probability,
+           d->log_evidence, d->x_m, d->f_b, d->chi2_min, (unsigned long)d->n_segments,
+           (unsigned long)d->merged);
+    for (k = 0; k < d->n_segments; k++)
+      printf(" %.17g %.17g", d->segment_m[k][0], d->segment_m[k][1]);
+    printf("\n");
+  }
+}
+
+/* The MPA after a break of boom b at X (mode m), from the linked table's
+ * tilt curves, and the intact one before it. */
+static void break_mpas(unsigned b, int m, double x, double before[3], double after[3]) {
+  const bt_boom_view *v = &tab.boom[b];
+  double t1 = 0.0, t2 = 0.0, d = 0.0;
+  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU1, x, &t1, &d);
+  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU2, x, &t2, &d);
+  before[0] = tab.intact_tilt[0], before[1] = tab.intact_tilt[1], before[2] = 1.0;
+  after[0] = t1 * v->u[0] + t2 * v->v[0];
+  after[1] = t1 * v->u[1] + t2 * v->v[1];
+  after[2] = 1.0;
+}
+
+static bt_locate_result loc; /* 3000 B: static, not on a small target stack */
+
+static void locate_cases(void) {
+  static const double xs[] = {0.0, 0.21, 0.5, 0.77, 1.0};
+  bt_locate_options o;
+  double before[3], after[3], x[N_ELEMS(xs)], f[N_ELEMS(xs)];
+  char c[48];
+  unsigned b;
+  int m, rc;
+  size_t i;
+  bt_locate_options_init(&o);
+  printf("lopt sigma %.17g fuel_sigma %.17g prior %.17g model %.17g\n", o.mpa_sigma_rad,
+         o.fuel_sigma, o.prior_no_break, o.model_sigma_rad);
+  printf("phisigma %.17g\n", bt_phi_sigma_from_mpa_sigma(o.mpa_sigma_rad));
+  n_cases += 2;
+  for (b = 0; b < tab.boom_count; b++)
+    for (m = 0; m < BT_MODE_COUNT; m++) {
+      const double L = tab.boom[b].length_m;
+      break_mpas(b, m, 0.37 * L, before, after);
+      /* on the linked table's fuel, known fuel: plain arithmetic only */
+      o.fuel_fraction = tab.fuel_fraction;
+      o.fuel_sigma = 0.0;
+      sprintf(c, "loc.%u.%d", b, m);
+      put_locate(c, bt_locate(set, SET_N, before, after, &o, &loc), &loc);
+      for (i = 0; i < N_ELEMS(xs); i++) x[i] = xs[i] * L;
+      rc = bt_locate_neg2ll(set, SET_N, before, after, &o, b, (uint32_t)m, N_ELEMS(xs), x, f);
+      sprintf(c, "nll.%u.%d", b, m);
+      put_vec(c, rc == BT_OK ? "ok" : "fail", f, rc == BT_OK ? (int)N_ELEMS(xs) : 0);
+      n_cases++;
+    }
+  /* between tables, with a fuel error: the fuel slope and its term */
+  break_mpas(0, BT_MODE_SEVERED, 0.6 * tab.boom[0].length_m, before, after);
+  o.fuel_fraction = 0.45;
+  o.fuel_sigma = 0.02;
+  o.model_sigma_rad = 1e-6;
+  put_locate("loc.fuel", bt_locate(set, SET_N, before, after, &o, &loc), &loc);
+  for (i = 0; i < N_ELEMS(xs); i++) x[i] = xs[i] * tab.boom[0].length_m;
+  rc = bt_locate_neg2ll(set, SET_N, before, after, &o, 0, BT_MODE_SEVERED, N_ELEMS(xs), x, f);
+  put_vec("nll.fuel", rc == BT_OK ? "ok" : "fail", f, rc == BT_OK ? (int)N_ELEMS(xs) : 0);
+  n_cases++;
+  /* no break at all, and the refusals */
+  o.fuel_sigma = 0.0;
+  o.model_sigma_rad = 0.0;
+  o.fuel_fraction = tab.fuel_fraction;
+  put_locate("loc.none", bt_locate(set, SET_N, before, before, &o, &loc), &loc);
+  o.fuel_fraction = 0.99;
+  put_locate("locerr.fuel", bt_locate(set, SET_N, before, after, &o, &loc), &loc);
+  o.fuel_fraction = tab.fuel_fraction;
+  after[2] = -1.0;
+  put_locate("locerr.direction", bt_locate(set, SET_N, before, after, &o, &loc), &loc);
+  after[2] = 1.0;
+  x[0] = 2.0 * tab.boom[0].length_m;
+  rc = bt_locate_neg2ll(set, SET_N, before, after, &o, 0, BT_MODE_SEVERED, 1, x, f);
+  printf("nllerr.location rc %d\n", rc);
+  n_cases++;
+}
+
 int main(void) {
   int rc = bt_table_load(&tab, BT_TABLE_SYM, (size_t)BT_TABLE_LEN);
   printf("vectors: boomtab %s, table %lu bytes\n", BT_VERSION_STRING, (unsigned long)BT_TABLE_LEN);
@@ -267,6 +443,11 @@ int main(void) {
   curve_cases();
   eval_cases();
   invert_cases();
+  if (make_set()) {
+    set_check_cases();
+    fuel_cases();
+    locate_cases();
+  }
   printf("end cases %lu\n", n_cases);
   return 0;
 }
