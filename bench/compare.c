@@ -40,9 +40,9 @@
 
 #define MAXK BT_MAX_KNOTS
 #define NQ 11 /* tau1, tau2, cm x3, J x6 */
-#define ROUNDS 21
+#define ROUNDS 101
 #define NPT 4096
-#define REPS 20 /* passes over the NPT points per timing */
+#define REPS 2 /* passes over the NPT points per timing */
 static const double rad2deg = 57.295779513082320876798154814105;
 
 static unsigned char buf_t[1 << 22], buf_r[1 << 22];
