@@ -284,7 +284,7 @@ int bt_table_load(bt_table *t, const void *buf, size_t len);
  * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_QUANTITY, BT_E_INPUT_NONFINITE.
  * Bounds: one knot search (<= 40 knots: n compares; more: <= 32 halvings);
- * stack 112 B / 192 B. */
+ * stack 112 B / 224 B. */
 int bt_curve_eval(const bt_table *t, uint32_t boom, uint32_t mode, uint32_t quantity, double x_m,
                   double *y, double *dy);
 
@@ -336,7 +336,7 @@ typedef struct bt_eval_result {
  * BT_E_BOOM_INDEX (reference boom), BT_E_INPUT_NONFINITE, BT_E_FRACTION,
  * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_DEGENERATE.
  * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 binary
- * searches, one closed-form eigen-solve (no loop); stack 992 B / 872 B. */
+ * searches, one closed-form eigen-solve (no loop); stack 784 B / 744 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
 /* bt_eigen_sym3 — eigen-decomposition of a symmetric 3x3 matrix.
@@ -378,7 +378,7 @@ typedef struct bt_invert_result {
  * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_INPUT_NONFINITE, BT_E_SIGMA, BT_E_NO_SOLUTION.
  * Bounds: 3 inversions of <= 32 bisection + 64 root steps, one curve look-up;
- * stack 288 B / 328 B. */
+ * stack 288 B / 360 B. */
 int bt_invert(const bt_table *t, uint32_t boom, uint32_t mode, double phi_rad, double phi_sigma_rad,
               bt_invert_result *out);
 
@@ -445,14 +445,15 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
 
 /* bt_eval_fuel — mass properties of a boom state at any fuel of a table set.
  *
- * bt_eval on each table bt_fuel_select picks, then the weighted sum of CM,
- * inertia tensor and OCS tilt (m_x/m_z, m_y/m_z); principal moments, axes,
- * MPA and phi1/phi2 are recomputed from the interpolated tensor and tilt.
+ * bt_eval's tabulated quantities on each table bt_fuel_select picks, then
+ * their weighted sum: CM, inertia tensor and OCS tilt (m_x/m_z, m_y/m_z);
+ * principal moments, axes, MPA and phi1/phi2 are computed once, from the
+ * interpolated tensor and tilt.
  * Exactly on a table's fuel, that table's bt_eval result bit for bit.
  *
  * Returns: BT_OK; the codes of bt_fuel_select and of bt_eval.
- * Bounds: bt_fuel_select, <= 4 bt_eval, one closed-form eigen-solve; stack
- * 1568 B / 1408 B (results are accumulated one bt_eval_result at a time). */
+ * Bounds: bt_fuel_select, <= 4 times bt_eval's look-ups, one closed-form
+ * eigen-solve; stack 976 B / 936 B. */
 int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out);
 
@@ -527,7 +528,7 @@ typedef struct bt_locate_result {
  * Bounds: per boom and mode (n_knots - 1) BT_LOCATE_SUB scan cells of
  * <= BT_LOCATE_MAX_STEPS integration steps plus <= 60 golden and 40
  * bisection steps, in a scan pass and an integration pass that runs at most
- * twice; stack 1312 B / 1192 B plus the caller's bt_locate_result (3000 B). */
+ * twice; stack 896 B / 864 B plus the caller's bt_locate_result (3000 B). */
 int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double before[3],
               const double after[3], const bt_locate_options *opt, bt_locate_result *out);
 
@@ -541,7 +542,7 @@ int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double be
  *
  * Returns: BT_OK; the codes of bt_locate except BT_E_NO_FIT, and
  * BT_E_BOOM_INDEX, BT_E_MODE, BT_E_LOCATION.
- * Bounds: n_x evaluations of 4 curve look-ups each; stack 576 B / 632 B. */
+ * Bounds: n_x evaluations of 4 curve look-ups each; stack 464 B / 568 B. */
 int bt_locate_neg2ll(const bt_table *const tables[], uint32_t n_tables, const double before[3],
                      const double after[3], const bt_locate_options *opt, uint32_t boom,
                      uint32_t mode, uint32_t n_x, const double *x_m, double *neg2ll);

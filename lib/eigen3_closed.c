@@ -186,7 +186,7 @@ static int checked_scaled(const double m[3][3], sym3 *a, int *e) {
 }
 
 /* q = tr(A)/3, B = A - qI on the diagonal, p2 = tr(B^2)/6. */
-static inline double shifted(const sym3 *a, sym3 *b, double *q) {
+static double shifted(const sym3 *a, sym3 *b, double *q) {
   *q = (a->xx + a->yy + a->zz) * (1.0 / 3.0);
   b->xx = a->xx - *q, b->yy = a->yy - *q, b->zz = a->zz - *q;
   return (b->xx * b->xx + b->yy * b->yy + b->zz * b->zz +
