@@ -67,6 +67,66 @@ static void cubic_reproduced_any_order(void **state) {
   assert_finite(r.phi1_deg);
 }
 
+/* Every field of two results equal (0 tolerance: bit for bit up to the
+ * sign of zero). */
+static void same_result(const bt_eval_result *a, const bt_eval_result *b) {
+  int i, j;
+  for (i = 0; i < 3; i++) {
+    assert_near(a->cm_m[i], b->cm_m[i], 0.0);
+    assert_near(a->principal_moments[i], b->principal_moments[i], 0.0);
+    assert_near(a->mpa[i], b->mpa[i], 0.0);
+    for (j = 0; j < 3; j++) {
+      assert_near(a->inertia[i][j], b->inertia[i][j], 0.0);
+      assert_near(a->principal_axes[i][j], b->principal_axes[i][j], 0.0);
+    }
+  }
+  assert_near(a->phi1_deg, b->phi1_deg, 0.0);
+  assert_near(a->phi2_deg, b->phi2_deg, 0.0);
+  assert_int_equal(a->n_shortened, b->n_shortened);
+}
+
+/* On a table's fuel, bt_eval_fuel is that table's bt_eval in every field
+ * (intact, one boom in each mode, a pair); between tables it is the
+ * result of the interpolated quantities: its tensor's eigen-decomposition
+ * holds and its MPA is unit. */
+static void on_table_is_bt_eval(void **state) {
+  const bt_table *t[NT] = {&tab[3], &tab[0], &tab[4], &tab[2], &tab[1]};
+  bt_state s;
+  bt_eval_result rf, re;
+  int k, m;
+  (void)state;
+  for (k = -1; k < 4; k++)
+    for (m = 0; m < BT_MODE_COUNT; m++) {
+      bt_state_init(&s, 4);
+      s.ref_boom = 1;
+      if (k >= 0) {
+        s.boom[k].fraction = 0.3 + 0.1 * k;
+        s.boom[k].mode = (uint32_t)m;
+      }
+      assert_int_equal(bt_eval_fuel(t, NT, 0.45, &s, &rf), BT_OK);
+      assert_int_equal(bt_eval(&tab[3], &s, &re), BT_OK);
+      same_result(&rf, &re);
+      assert_int_equal(bt_eval_fuel(t, NT, 0.4, &s, &rf), BT_OK);
+      assert_near(rf.mpa[0] * rf.mpa[0] + rf.mpa[1] * rf.mpa[1] + rf.mpa[2] * rf.mpa[2], 1.0,
+                  4e-16);
+      for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 3; i++) {
+          const double Jv = rf.inertia[i][0] * rf.principal_axes[0][j] +
+                            rf.inertia[i][1] * rf.principal_axes[1][j] +
+                            rf.inertia[i][2] * rf.principal_axes[2][j];
+          assert_near(Jv, rf.principal_moments[j] * rf.principal_axes[i][j], 1e-9);
+        }
+    }
+  /* a pair of the fixture's grids */
+  bt_state_init(&s, 4);
+  s.boom[0].fraction = 0.25;
+  s.boom[1].fraction = 0.6;
+  assert_int_equal(bt_eval_fuel(t, NT, 0.1, &s, &rf), BT_OK);
+  assert_int_equal(bt_eval(&tab[0], &s, &re), BT_OK);
+  same_result(&rf, &re);
+  assert_int_equal(rf.n_shortened, 2);
+}
+
 static void refusals(void **state) {
   const bt_table *ok[NT] = {&tab[0], &tab[1], &tab[2], &tab[3], &tab[4]};
   const bt_table *hash[3] = {&tab[0], &tab[NT], &tab[1]};
@@ -96,6 +156,7 @@ static void refusals(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(cubic_reproduced_any_order),
+      cmocka_unit_test(on_table_is_bt_eval),
       cmocka_unit_test(refusals),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
