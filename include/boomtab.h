@@ -336,7 +336,7 @@ typedef struct bt_eval_result {
  * BT_E_BOOM_INDEX (reference boom), BT_E_INPUT_NONFINITE, BT_E_FRACTION,
  * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_DEGENERATE.
  * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 binary
- * searches, one closed-form eigen-solve (no loop); stack 784 B / 744 B. */
+ * searches, one closed-form eigen-solve (no loop); stack 888 B / 744 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
 /* bt_eigen_sym3 — eigen-decomposition of a symmetric 3x3 matrix.
@@ -453,7 +453,7 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
  *
  * Returns: BT_OK; the codes of bt_fuel_select and of bt_eval.
  * Bounds: bt_fuel_select, <= 4 times bt_eval's look-ups, one closed-form
- * eigen-solve; stack 976 B / 936 B. */
+ * eigen-solve; stack 1080 B / 936 B. */
 int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out);
 
