@@ -28,6 +28,7 @@ static double solve_segment(const phi_curve *c, uint32_t k, double p) {
   int it;
   s.k = k;
   s.h = bti_rd_f64(c->knots + 8u * (k + 1u)) - x0;
+  s.ih = 1.0 / s.h; /* every field set (bti_hermite reads h only) */
   s.t = (y0 - p) / (y0 - y1);
   /* The bracket halves at least every other step, so 64 steps are never
    * used up before it closes (a stated bound; coverage: never taken). */

@@ -349,10 +349,11 @@ static void put_locate(const char *c, int rc, const bt_locate_result *r) {
          (unsigned long)r->table_hi, r->fuel_weight, (unsigned long)r->n_candidates);
   for (i = 0; i < r->n_candidates; i++) {
     const bt_locate_candidate *d = &r->candidate[i];
-    printf("%s cand%lu %lu %lu p %.17g logev %.17g x~ %.17g f~ %.17g chi2~ %.17g seg %lu merged %lu",
-           c, (unsigned long)i, (unsigned long)d->boom, (unsigned long)d->mode, d->probability,
-           d->log_evidence, d->x_m, d->f_b, d->chi2_min, (unsigned long)d->n_segments,
-           (unsigned long)d->merged);
+    printf(
+        "%s cand%lu %lu %lu p %.17g logev %.17g x~ %.17g f~ %.17g chi2~ %.17g seg %lu merged %lu",
+        c, (unsigned long)i, (unsigned long)d->boom, (unsigned long)d->mode, d->probability,
+        d->log_evidence, d->x_m, d->f_b, d->chi2_min, (unsigned long)d->n_segments,
+        (unsigned long)d->merged);
     for (k = 0; k < d->n_segments; k++)
       printf(" %.17g %.17g", d->segment_m[k][0], d->segment_m[k][1]);
     printf("\n");
