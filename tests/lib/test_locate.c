@@ -239,11 +239,35 @@ static void likelihood_profile(void **state) {
   assert_int_equal(bt_locate_neg2ll(tp, 3, before, after, &o, 0, 0, 1, &c->x_m, f), BT_E_SIGMA);
 }
 
+/* An MPA sigma so small that the shift's chi2 overflows (2 sigma^2
+ * underflows to 0 below about 1e-154 rad; one table, so no fuel sigma
+ * widens the covariance): every hypothesis and "no
+ * break" have zero likelihood, so the answer is undefined.  The library
+ * says so (BT_E_DEGENERATE) instead of returning NaN probabilities; at
+ * 1e-100 rad the chi2 is finite and the answer defined. */
+static void overflowing_chi2(void **state) {
+  double before[3] = {0.001, -0.002, 1.0}, after[3] = {0.002, -0.002, 1.0};
+  bt_locate_options o;
+  bt_locate_result r;
+  int rc;
+  (void)state;
+  opts(&o);
+  o.mpa_sigma_rad = 1e-100;
+  rc = bt_locate(tp + 2, 1, before, after, &o, &r);
+  assert_true(rc == BT_OK || rc == BT_E_NO_FIT);
+  assert_finite(r.chi2_no_break);
+  assert_finite(r.no_break_probability);
+  o.mpa_sigma_rad = 1e-160;
+  assert_int_equal(bt_locate(tp + 2, 1, before, after, &o, &r), BT_E_DEGENERATE);
+  o.mpa_sigma_rad = 1e-300;
+  assert_int_equal(bt_locate(tp + 2, 1, before, after, &o, &r), BT_E_DEGENERATE);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(likelihood_profile), cmocka_unit_test(known_answers),
-      cmocka_unit_test(mode_ambiguity),     cmocka_unit_test(no_break_and_scale),
-      cmocka_unit_test(input_rules),
+      cmocka_unit_test(overflowing_chi2),   cmocka_unit_test(likelihood_profile),
+      cmocka_unit_test(known_answers),      cmocka_unit_test(mode_ambiguity),
+      cmocka_unit_test(no_break_and_scale), cmocka_unit_test(input_rules),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }
