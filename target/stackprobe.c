@@ -132,18 +132,6 @@ static void run(int f) {
   if ((u = probe()) > best[f]) best[f] = u;
 }
 
-/* The MPA after a break of boom b at X in mode m, from the tilt curves. */
-static void break_mpas(unsigned b, int m, double x) {
-  const bt_boom_view *v = &tab.boom[b];
-  double t1 = 0.0, t2 = 0.0, d = 0.0;
-  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU1, x, &t1, &d);
-  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU2, x, &t2, &d);
-  before[0] = tab.intact_tilt[0], before[1] = tab.intact_tilt[1], before[2] = 1.0;
-  after[0] = t1 * v->u[0] + t2 * v->v[0];
-  after[1] = t1 * v->u[1] + t2 * v->v[1];
-  after[2] = 1.0;
-}
-
 int main(void) {
   static const double fr[] = {0.0, 0.05, 0.37, 0.5, 0.81, 0.999999};
   static const double fuels[] = {0.05, 0.1, 0.3, 0.45, 0.7};
@@ -209,7 +197,7 @@ int main(void) {
    * tables with a fuel error (the fuel-slope path) */
   for (m = 0; m < BT_MODE_COUNT; m++)
     for (j = 0; j < 2; j++) {
-      break_mpas(0, m, 0.37 * tab.boom[0].length_m);
+      break_mpas(0, m, 0.37 * tab.boom[0].length_m, before, after);
       bt_locate_options_init(&lo);
       lo.fuel_fraction = j == 0 ? tab.fuel_fraction : 0.45;
       lo.fuel_sigma = j == 0 ? 0.0 : 0.02;

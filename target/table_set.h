@@ -10,7 +10,8 @@
  * fuel, so bt_locate's fuel slope is not zero.  Every copy is built from
  * the same bytes with IEEE arithmetic on every target, so host and targets
  * hold the same tables.  Include after BT_TABLE_SYM / BT_TABLE_LEN and
- * `tab` (the loaded linked table) are defined. */
+ * `tab` (the loaded linked table) are defined.  Also the MPAs of a break
+ * from the linked table's curves, which both programs feed to bt_locate. */
 #ifndef BT_TARGET_TABLE_SET_H
 #define BT_TARGET_TABLE_SET_H
 
@@ -94,6 +95,19 @@ static int build_set(void) {
     set[k + 1u] = &set_tab[k];
   }
   return BT_OK;
+}
+
+/* The MPA after a break of boom b at X (mode m), from the linked table's
+ * tilt curves, and the intact one before it. */
+static void break_mpas(unsigned b, int m, double x, double before[3], double after[3]) {
+  const bt_boom_view *v = &tab.boom[b];
+  double t1 = 0.0, t2 = 0.0, d = 0.0;
+  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU1, x, &t1, &d);
+  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU2, x, &t2, &d);
+  before[0] = tab.intact_tilt[0], before[1] = tab.intact_tilt[1], before[2] = 1.0;
+  after[0] = t1 * v->u[0] + t2 * v->v[0];
+  after[1] = t1 * v->u[1] + t2 * v->v[1];
+  after[2] = 1.0;
 }
 
 #endif

@@ -360,19 +360,6 @@ static void put_locate(const char *c, int rc, const bt_locate_result *r) {
   }
 }
 
-/* The MPA after a break of boom b at X (mode m), from the linked table's
- * tilt curves, and the intact one before it. */
-static void break_mpas(unsigned b, int m, double x, double before[3], double after[3]) {
-  const bt_boom_view *v = &tab.boom[b];
-  double t1 = 0.0, t2 = 0.0, d = 0.0;
-  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU1, x, &t1, &d);
-  (void)bt_curve_eval(&tab, b, (uint32_t)m, BT_Q_TAU2, x, &t2, &d);
-  before[0] = tab.intact_tilt[0], before[1] = tab.intact_tilt[1], before[2] = 1.0;
-  after[0] = t1 * v->u[0] + t2 * v->v[0];
-  after[1] = t1 * v->u[1] + t2 * v->v[1];
-  after[2] = 1.0;
-}
-
 static bt_locate_result loc; /* 3000 B: static, not on a small target stack */
 
 static void locate_cases(void) {
