@@ -50,9 +50,11 @@ State state_from(const Spacecraft& sc, double fuel, const std::string& booms,
 std::string other_spacecraft_default() {
   std::error_code ec;
   std::vector<std::string> looked;
+  std::string no_data_dir;  // why the data directory was not there, for the error below
   try {
     looked.push_back(data_dir("validate-attitude") + "/cluster-like.json");
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
+    no_data_dir = e.what();
   }
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec)
@@ -64,8 +66,9 @@ std::string other_spacecraft_default() {
     list += (list.empty() ? "" : ", ") + p;
   }
   throw InputError("validate-attitude: no second spacecraft (looked at " +
-                   (list.empty() ? std::string("nothing") : list) +
-                   "): pass --other-spacecraft FILE, or --other-every 0");
+                   (list.empty() ? std::string("nothing") : list) + ")" +
+                   (no_data_dir.empty() ? "" : "; " + no_data_dir) +
+                   ": pass --other-spacecraft FILE, or --other-every 0");
 }
 
 void run(const Args& a) {
