@@ -38,7 +38,10 @@ static double pick(const uint8_t *d, size_t n, size_t i) {
  * regression input; under libFuzzer it stays 0 (one input in 64, below). */
 int fuzz_every_locate = 0;
 
-/* FNV-1a over the whole input: changes with every mutation. */
+/* FNV-1a over the whole input: changes with every mutation.  Not the
+ * library's bt_crc32: a table ends in the CRC of all bytes before it, so
+ * the CRC of a whole valid table is one constant residue, and every valid
+ * input would make the same choice. */
 static uint32_t fnv1a(const uint8_t *d, size_t n) {
   uint32_t h = 2166136261u;
   size_t i;
