@@ -10,27 +10,32 @@
 
 namespace boomtab::att {
 
+namespace {
+
+// The located set of "no detectable MPA shift" (locate_input.hpp).
+LocateInput no_event_input(const Estimate& e) {
+  const Segment& g = e.segments[0];
+  LocateInput in;
+  in.event_seen = false;
+  in.before = g.mpa;
+  in.after.push_back(g.mpa);
+  in.fuel = g.fuel;
+  in.sigma_deg = std::sqrt(2.0) * std::max(g.sigma_random_deg[0], g.sigma_random_deg[1]);
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "no event (MPA jump) seen in the telemetry: any break in it moved the MPA by less "
+                "than about %.2g deg (5 sigma of a shift between the file's halves); located as "
+                "an observed shift of 0 with %.3g deg per axis per observation",
+                10 * in.sigma_deg / std::sqrt(2.0), in.sigma_deg);
+  in.note = e.source + ": " + b;
+  return in;
+}
+
+}  // namespace
+
 LocateInput locate_input(const Estimate& e) {
-  if (e.events.empty() || e.segments.size() < 2) {
-    // What an undetected break can still be: one whose MPA shift is below
-    // the step scan's limit, 5 sigma of the shift between two halves of
-    // the file (each half's sigma sqrt 2 times the whole file's, so the
-    // shift's is 2 sigma per axis).  Stated, not located: break location
-    // from a shift of zero would need the detection probability of every
-    // candidate, which bt_locate does not model.
-    double s = 0;
-    for (const auto& g : e.segments)
-      s = std::max({s, g.sigma_random_deg[0], g.sigma_random_deg[1]});
-    char b[96];
-    std::snprintf(b, sizeof b, "%.2g deg", 10 * s);
-    throw InputError(e.source +
-                     ": no event (MPA jump) in the telemetry, so there is no break to locate: "
-                     "any break in it moved the MPA by less than about " +
-                     b +
-                     " (5 sigma of a shift between the file's halves), which leaves the boom "
-                     "tips and no break consistent; `boomtab attitude --att` shows the segments "
-                     "and any nutation without an MPA change");
-  }
+  if (e.segments.empty()) throw InputError(e.source + ": no segment to locate a break from");
+  if (e.events.empty() || e.segments.size() < 2) return no_event_input(e);
   LocateInput in;
   in.before = e.segments[0].mpa;
   in.fuel = e.segments[0].fuel;

@@ -7,6 +7,16 @@
 // sigma^2 = max over the two transverse axes of (sigma_before^2 +
 // sigma_after^2) / 2 (conservative in the other axis).  Several events give
 // a sequence (after the first, after the second).
+//
+// No event seen.  The answer is then the located set of "no detectable MPA
+// shift": the observed shift is zero, before = after = the one segment's
+// MPA.  Its sigma is that of a shift the file could have hidden: a break at
+// an unknown time splits the segment in two, and the split that measures a
+// shift best, at the halves, gives each side sqrt 2 times the whole
+// segment's random sigma (a shift sigma of 2 sigma per axis; the step scan
+// asks 5 of those, chi^2 > 25, to call it an event).  bt_locate then gives
+// every break consistent with that zero (the tip hardware, short cuts) and
+// no break, with their probabilities.
 #pragma once
 #include <Eigen/Dense>
 #include <string>
@@ -22,9 +32,11 @@ struct LocateInput {
   double sigma_deg = 0;                // per axis per observation (see above)
   double fuel = NAN;                   // mean of the file's fuel_fraction before the first event
   std::vector<double> event_time_s;
+  bool event_seen = true;  // false: no event, after[0] = before (see above)
+  std::string note;        // for the user when no event was seen
 };
 
-// Throws InputError naming the file when it holds no event.
+// Throws InputError naming the file when it holds no segment.
 LocateInput locate_input(const Estimate& e);
 
 // Reads and estimates `path` and returns its locate input; `what` names

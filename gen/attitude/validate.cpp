@@ -30,7 +30,8 @@ void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
                const std::vector<TrialResult>& res) {
   std::ostringstream f;
   f << "kind,sc,boom,region,x_m,mode,fuel,rate_hz,sigma_arcsec,gyro,tau_s,spin_rpm,kick_deg,gaps,"
-       "ok,events,time_error_s,time_in68,time_in997,spin_period_s,z_total,z_random,crb_ratio,"
+       "ok,events,time_error_s,time_in68,time_in997,time_z68,time_width68_s,spin_period_s,z_total,"
+       "z_random,crb_ratio,"
        "located,boom_right,"
        "covered,beyond_tip,x_ml,shift_deg,shift_z,samples,seconds,error\n";
   for (size_t i = 0; i < specs.size(); ++i) {
@@ -48,10 +49,10 @@ void write_csv(const std::string& path, const std::vector<TrialSpec>& specs,
       << t.sim.rate_hz << "," << t.sim.sigma_arcsec << "," << t.sim.gyro << "," << t.sim.tau_s
       << "," << t.sim.spin_rpm << "," << t.sim.kick_deg << "," << t.sim.gaps.size() << "," << r.ok
       << "," << r.events << "," << r.time_error_s << "," << r.time_in68 << "," << r.time_in997
-      << "," << r.spin_period_s << "," << zt << "," << zr << "," << cr << "," << r.located << ","
-      << r.boom_right << "," << r.covered << "," << r.beyond_tip << "," << r.x_ml << ","
-      << r.shift_deg << "," << r.shift_z << "," << r.samples << "," << r.seconds << ",\"" << r.error
-      << "\"\n";
+      << "," << r.time_z68 << "," << r.time_width68_s << "," << r.spin_period_s << "," << zt << ","
+      << zr << "," << cr << "," << r.located << "," << r.boom_right << "," << r.covered << ","
+      << r.beyond_tip << "," << r.x_ml << "," << r.shift_deg << "," << r.shift_z << "," << r.samples
+      << "," << r.seconds << ",\"" << r.error << "\"\n";
   }
   io::write_file_atomic(path, f.str());
 }

@@ -142,8 +142,7 @@ Eigen::Vector2d coords(const Segment& s, const Eigen::Vector3d& v) {
   return Eigen::Vector2d(v.dot(s.e1) / z, v.dot(s.e2) / z);
 }
 
-void check_segments(const TrialSpec& t, const SimResult& sim, const Estimate& e, double offset,
-                    TrialResult* r) {
+void check_segments(const SimResult& sim, const Estimate& e, double offset, TrialResult* r) {
   const auto& ph = sim.truth.phases;
   r->segmented_right = e.segments.size() == ph.size();
   for (size_t k = 0; k < ph.size(); ++k) {
@@ -234,11 +233,16 @@ TrialResult run_trial(const TrialSpec& t, TableCache& tables) {
         best = std::abs(v.time_s - tt);
         r.time_in68 = v.time_lo_s <= tt && tt <= v.time_hi_s;
         r.time_in997 = v.time_lo3_s <= tt && tt <= v.time_hi3_s;
+        const double half = tt < v.time_s ? v.time_s - v.time_lo_s : v.time_hi_s - v.time_s;
+        r.time_z68 = (v.time_s - tt) / std::max(half, 1e-9);
+        r.time_width68_s = v.time_hi_s - v.time_lo_s;
       }
       r.time_error_s = best;
     }
-    check_segments(t, sim, e, offset, &r);
-    if (t.kind == TrialKind::Break && r.events > 0) check_locate(t, e, tables, &r);
+    check_segments(sim, e, offset, &r);
+    // With no event seen, locate_input gives the set of "no detectable
+    // shift", which must hold the truth like any other located set.
+    if (t.kind == TrialKind::Break) check_locate(t, e, tables, &r);
     r.ok = true;
   } catch (const std::exception& ex) {
     r.error = ex.what();

@@ -41,6 +41,9 @@ struct TrialResult {
   double time_error_s = NAN, spin_period_s = 0;
   // The event nearest the truth: its reported intervals hold the true time.
   bool time_in68 = false, time_in997 = false;
+  // Its signed error (reported minus true) in units of the half-width of
+  // its 68.27 % interval on the side of the truth (1: on the interval's end).
+  double time_z68 = NAN, time_width68_s = NAN;
   std::vector<SegmentCheck> seg;  // one per truth phase
   bool segmented_right = false;   // as many segments as phases
   bool located = false, boom_right = false, covered = false, beyond_tip = false;

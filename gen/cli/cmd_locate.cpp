@@ -70,7 +70,9 @@ struct Args {
 
 // --att: the before/after MPAs and their sigma estimated from a telemetry
 // file (gen/attitude/locate_input.hpp), as `boomtab attitude` gives them;
-// the fuel from its fuel_fraction column unless --fuel is given.
+// the fuel from its fuel_fraction column unless --fuel is given.  A file
+// without an event is located as an observed shift of zero (the set of
+// breaks it cannot rule out), and says so.
 Args from_telemetry(const Args& in, nlohmann::json* info) {
   if (!in.before.empty() || !in.after.empty())
     fail("locate", "--att: gives the MPAs before and after; do not also pass --before/--after");
@@ -94,9 +96,16 @@ Args from_telemetry(const Args& in, nlohmann::json* info) {
            {"before", v3(li.before)},
            {"after", nlohmann::json::array()},
            {"sigma_deg", a.sigma_deg},
+           {"event_seen", li.event_seen},
            {"event_time_s", li.event_time_s},
            {"fuel_from_file", std::isnan(in.fuel)}};
   for (const auto& v : li.after) (*info)["after"].push_back(v3(v));
+  if (!li.event_seen) {
+    (*info)["note"] = li.note;
+    std::fprintf(stderr, "locate: %s; fuel %.4f%s\n", li.note.c_str(), a.fuel,
+                 std::isnan(in.fuel) ? " (from the file)" : "");
+    return a;
+  }
   std::fprintf(stderr,
                "locate: %s: %zu event(s), first at %.3f s; MPA before %s; sigma %.3g deg (random "
                "part: the alignment cancels in the shift); fuel %.4f%s\n",

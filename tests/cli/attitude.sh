@@ -63,9 +63,15 @@ else bad "locate --att: $(jq -c '.candidates[:2]' "$tmp/loc.json" | head -c 400)
 if jq -e '(.events | length) == 0 and (.disturbances | length) == 1 and (.segments | length) == 1' \
      "$tmp/kick.json" >/dev/null; then ok "pulse: a nutation without an MPA change, no event"
 else bad "pulse: $(jq -c '{e: .events, d: .disturbances}' "$tmp/kick.json" | head -c 300)"; fi
-if "$B" locate "${T[@]}" --att "$tmp/kick.csv" --fuel 0.3 > /dev/null 2> "$tmp/err" ||
+# No event: said so, and located as a zero shift: no break and the tips
+# stay consistent, a cut half-way along a boom does not.
+if ! "$B" locate "${T[@]}" --att "$tmp/kick.csv" --fuel 0.3 --json --min-probability 0 > "$tmp/nev.json" 2> "$tmp/err" ||
    ! grep -q "no event" "$tmp/err"; then bad "locate --att on a file without an event: $(cat "$tmp/err")"
-else ok "locate --att without an event: refused ($(head -c 80 "$tmp/err"))"; fi
+elif jq -e '.attitude.event_seen == false and .no_break_probability > 0.5 and
+            ([.candidates[] | .f_b] | min) == 1 and
+            ([.candidates[] | [.interval_m] | flatten | min / .[-1]] | min) > 0.5' \
+     "$tmp/nev.json" >/dev/null; then ok "locate --att without an event: no event said, zero shift located"
+else bad "locate --att without an event: $(jq -c '{a: .attitude.event_seen, p: .no_break_probability, c: .candidates[:2]}' "$tmp/nev.json" | head -c 400)"; fi
 
 refuse() { # what expected-substring args...
   local what=$1 want=$2; shift 2

@@ -114,13 +114,16 @@ static void pulse_is_not_a_break(void** state) {
   assert_int_equal(e.disturbances.size(), 1);
   assert_near(e.disturbances[0].time_s, o.kick_time_s, 60 / o.spin_rpm);
   assert_true(worst_z(e.segments[0], r.truth.phases[0].mpa) < 4);
-  bool threw = false;
-  try {
-    locate_input(e);
-  } catch (const InputError&) {
-    threw = true;
-  }
-  assert_true(threw);
+  // No event: the located set of a zero shift, with the sigma of a shift
+  // between the segment's halves (sqrt 2 times the segment's per side).
+  const LocateInput li = locate_input(e);
+  assert_false(li.event_seen);
+  assert_int_equal(li.after.size(), 1);
+  assert_true(angle_rad(li.before, li.after[0]) == 0);
+  assert_true(angle_rad(li.before, e.segments[0].mpa) < 1e-15);
+  const double s = std::max(e.segments[0].sigma_random_deg[0], e.segments[0].sigma_random_deg[1]);
+  assert_rel_near(li.sigma_deg, std::sqrt(2.0) * s, 1e-12, 0);
+  assert_true(li.note.find("no event") != std::string::npos);
 }
 
 static void quiet_file_given_sigma(void** state) {
