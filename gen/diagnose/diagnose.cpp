@@ -282,7 +282,8 @@ void outlook(const FitData& d, const Selection& S, double floor_deg, Diagnosis& 
     if (need) cols.push_back(e);
   }
   try {
-    const ProbeSet P = make_probes(d, D.domain, S.point, cols, floor_deg / kRadDeg);
+    const ProbeSet P =
+        make_probes(d, D.domain, S.point, cols, floor_deg / kRadDeg, !S.confused_masks.empty());
     if (P.unsolved > 0)
       D.domain.warnings.push_back(std::to_string(P.unsolved) +
                                   " probe state(s) left out: the model does not solve there");

@@ -141,12 +141,18 @@ struct Separation {
   double expected_delta_bic = 0;  // with the whole plan added
 };
 
+struct PairSeparation {
+  std::string a, b;               // two alternatives of the group
+  double expected_delta_bic = 0;  // with the whole plan added
+};
+
 struct NextObservation {
-  std::vector<std::string> group;  // verdict and what it is confused with
-  std::vector<PlanStep> plan;      // what to observe, in order of need
-  std::vector<Separation> against;
+  std::vector<std::string> group;       // verdict and what it is confused with
+  std::vector<PlanStep> plan;           // what to observe, in order of need
+  std::vector<Separation> against;      // the verdict against each alternative
+  std::vector<PairSeparation> between;  // each two alternatives, with the plan added
   int total_rows = 0;
-  bool separates_all = false;  // every alternative reaches an expected |dBIC| of kPlanBic (20)
+  bool separates_all = false;  // every two of the group reach an expected |dBIC| of kPlanBic (20)
   std::string note;
 };
 

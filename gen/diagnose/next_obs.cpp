@@ -55,16 +55,24 @@ struct Step {
   int rows;
 };
 
+// One probe's share of a plan: the difference at one of its band's nodes
+// and the rows that fall near that node.
+struct Term {
+  Diff d;
+  double rows;
+};
+
 // Expected chi2 the refitting model k loses with the plan's rows, if the
-// other one is the truth: D^T (diag(I / m) + J C J^T)^-1 D over the plan.
-double lost(const std::vector<Diff>& ds, const std::vector<Step>& plan, const Known& k, bool a) {
-  const int p = int(plan.size()), nk = int(k.C.rows());
+// other one is the truth: D^T (diag(I / m) + J C J^T)^-1 D over the plan's
+// terms (each step's rows spread over its band's nodes by their weights).
+double lost(const std::vector<Term>& ts, const Known& k, bool a) {
+  const int p = int(ts.size()), nk = int(k.C.rows());
   Eigen::VectorXd D(2 * p);
   Eigen::MatrixXd J(2 * p, nk), K = Eigen::MatrixXd::Zero(2 * p, 2 * p);
   for (int s = 0; s < p; ++s) {
-    D.segment<2>(2 * s) = ds[s].d;
-    if (nk) J.middleRows(2 * s, 2) = a ? ds[s].Ja : ds[s].Jb;
-    K.block<2, 2>(2 * s, 2 * s) = Eigen::Matrix2d::Identity() / plan[s].rows;
+    D.segment<2>(2 * s) = ts[s].d.d;
+    if (nk) J.middleRows(2 * s, 2) = a ? ts[s].d.Ja : ts[s].d.Jb;
+    K.block<2, 2>(2 * s, 2 * s) = Eigen::Matrix2d::Identity() / ts[s].rows;
   }
   if (nk) {
     K += J * k.C * J.transpose();
@@ -79,27 +87,35 @@ struct Alt {
   double now = 0;
 };
 
-// Expected |dBIC| between the final model and `alt` with the plan added:
-// the smaller of the two directions (either one being the truth).
-double separation(const ProbeSet& P, const Known& a, const Alt& alt,
-                  const std::vector<Step>& plan) {
+// Two models of the confused group the plan must tell apart.
+struct Pair {
+  const Known* a;
+  const Known* b;
+};
+
+// Expected |dBIC| between two models with the plan added: the smaller of
+// the two directions (either one being the truth).
+double separation(const ProbeSet& P, const Pair& q, const std::vector<Step>& plan) {
   if (plan.empty()) return 0;
-  std::vector<Diff> ds;
-  for (const Step& s : plan) ds.push_back(diff_at(P.L, s.probe, a, alt.k));
-  return std::min(lost(ds, plan, a, true), lost(ds, plan, alt.k, false));
+  std::vector<Term> ts;
+  for (const Step& s : plan) {
+    const Probe& pr = P.probes[s.probe];
+    for (size_t j = 0; j < pr.nodes.size(); ++j)
+      ts.push_back({diff_at(P.L, pr.nodes[j], *q.a, *q.b), s.rows * pr.weights[j]});
+  }
+  return std::min(lost(ts, *q.a, true), lost(ts, *q.b, false));
 }
 
-// The fewest rows at `probe`, on top of the plan, that bring the
-// alternative to kPlanBic (budget + 1 if none).
-int rows_at(const ProbeSet& P, const Known& a, const Alt& alt, std::vector<Step> plan, size_t probe,
-            int budget) {
+// The fewest rows at `probe`, on top of the plan, that bring the pair to
+// kPlanBic (budget + 1 if none).
+int rows_at(const ProbeSet& P, const Pair& q, std::vector<Step> plan, size_t probe, int budget) {
   plan.push_back({probe, budget});
-  if (separation(P, a, alt, plan) < kPlanBic) return budget + 1;
+  if (separation(P, q, plan) < kPlanBic) return budget + 1;
   int lo = 0, hi = budget;
   while (hi - lo > 1) {
     const int mid = (lo + hi) / 2;
     plan.back().rows = mid;
-    (separation(P, a, alt, plan) >= kPlanBic ? hi : lo) = mid;
+    (separation(P, q, plan) >= kPlanBic ? hi : lo) = mid;
   }
   return hi;
 }
@@ -121,16 +137,16 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-// Greedy: the alternative least separated so far gets the probe needing
-// the fewest further rows, until all are separated or the budget is spent.
-std::vector<Step> plan_rows(const ProbeSet& P, const Known& a, const std::vector<Alt>& alts) {
+// Greedy: the pair least separated so far gets the probe needing the
+// fewest further rows, until all are separated or the budget is spent.
+std::vector<Step> plan_rows(const ProbeSet& P, const std::vector<Pair>& pairs) {
   std::vector<Step> plan;
   int used = 0;
   for (int it = 0; it < 8; ++it) {
     size_t worst = 0;
     double ws = INFINITY;
-    for (size_t k = 0; k < alts.size(); ++k) {
-      const double s = separation(P, a, alts[k], plan);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const double s = separation(P, pairs[k], plan);
       if (s < ws) ws = s, worst = k;
     }
     if (ws >= kPlanBic) break;
@@ -138,17 +154,17 @@ std::vector<Step> plan_rows(const ProbeSet& P, const Known& a, const std::vector
     size_t best = 0;
     int need = budget + 1;
     for (size_t i = 0; i < P.probes.size(); ++i) {
-      const int m = rows_at(P, a, alts[worst], plan, i, std::min(budget, need));
+      const int m = rows_at(P, pairs[worst], plan, i, std::min(budget, need));
       if (m < need) need = m, best = i;
     }
     if (need > budget) {
       // Out of reach: the most the remaining rows can do for it.
-      double top = separation(P, a, alts[worst], plan) + 1;
+      double top = separation(P, pairs[worst], plan) + 1;
       bool any = false;
       for (size_t i = 0; i < P.probes.size() && budget > 0; ++i) {
         std::vector<Step> with = plan;
         with.push_back({i, budget});
-        const double sep = separation(P, a, alts[worst], with);
+        const double sep = separation(P, pairs[worst], with);
         if (sep > top) top = sep, best = i, any = true;
       }
       if (any) plan.push_back({best, budget});
@@ -175,11 +191,22 @@ NextObservation next_observation(const Selection& S, const ProbeSet& P) {
       if (std::find(out.group.begin(), out.group.end(), e) == out.group.end())
         out.group.push_back(e);
   }
-  const std::vector<Step> plan = plan_rows(P, a, alts);
+  // The truth may be any model of the group, so the rows must tell every
+  // two of them apart, not only the verdict from each alternative: a plan
+  // aimed at the verdict alone leaves two alternatives as confused as before
+  // when one of them is the truth.
+  std::vector<Pair> pairs;
+  for (const Alt& alt : alts) pairs.push_back({&a, &alt.k});
+  for (size_t i = 0; i < alts.size(); ++i)
+    for (size_t j = i + 1; j < alts.size(); ++j) pairs.push_back({&alts[i].k, &alts[j].k});
+  const std::vector<Step> plan = plan_rows(P, pairs);
   out.separates_all = true;
-  for (const Alt& alt : alts) {
-    const double e = separation(P, a, alt, plan);
-    out.against.push_back({alt.label, alt.now, e});
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const double e = separation(P, pairs[k], plan);
+    if (k < alts.size())
+      out.against.push_back({alts[k].label, alts[k].now, e});
+    else
+      out.between.push_back({join(pairs[k].a->model), join(pairs[k].b->model), e});
     out.separates_all = out.separates_all && e >= kPlanBic;
   }
   for (const Step& s : plan) {
@@ -187,8 +214,8 @@ NextObservation next_observation(const Selection& S, const ProbeSet& P) {
     out.total_rows += s.rows;
   }
   if (!out.separates_all)
-    out.note = "not every alternative is separated by up to " + std::to_string(kMaxFurtherRows) +
-               " further rows of the probed states";
+    out.note = "not every two of the group are separated by up to " +
+               std::to_string(kMaxFurtherRows) + " further rows of the probed states";
   return out;
 }
 

@@ -11,7 +11,8 @@
 // states), the expected chi2 it loses is d^T (diag(I/m_j) + J H^-1 J^T)^-1 d
 // (Woodbury); a direction H leaves free absorbs its part of d. The smaller
 // of the two directions (either model being the truth) is the expected
-// separation.
+// separation. The rows of a step are spread over its fuel band's Gauss nodes
+// (probes.hpp), as the rows observed in that band will be.
 #pragma once
 #include "diagnose/probes.hpp"
 #include "diagnose/select.hpp"

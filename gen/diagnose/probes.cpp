@@ -14,6 +14,8 @@ namespace {
 constexpr double kFuelMargin = 0.025;
 constexpr int kMaxStates = 8;   // the most frequent boom states of the data
 constexpr double kInner = 0.1;  // multi-boom probes: cut this far along the innermost part
+// The outer Gauss-Legendre nodes of a 0.1-wide fuel band: 0.05 sqrt(3/5) off its centre.
+const double kNode = 0.05 * std::sqrt(0.6);
 
 std::vector<ObsState> probe_states(const FitData& d, const Domain& dom) {
   const Spacecraft& sc = *d.sc;
@@ -107,7 +109,7 @@ Domain observed_domain(const Spacecraft& sc, const ObsSet& obs) {
 }
 
 ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_point,
-                     const std::vector<std::string>& effects, double floor_rad) {
+                     const std::vector<std::string>& effects, double floor_rad, bool band_nodes) {
   ProbeSet P;
   const Spacecraft& sc = *d.sc;
   const std::vector<ObsState> all = probe_states(d, dom);
@@ -134,6 +136,25 @@ ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_poi
     }
   }
   d.solves += long(2 * all.size());
+  const size_t centres = states.size();
+  std::vector<std::vector<size_t>> nodes(centres);
+  for (size_t i = 0; i < centres; ++i) {
+    nodes[i] = {i};
+    if (!band_nodes) continue;
+    std::vector<size_t> more;
+    for (double off : {-kNode, kNode}) {
+      ObsState s = states[i];
+      s.fuel = std::clamp(s.fuel + off, 0.0, 1.0);
+      try {
+        mf.push_back(predict_mpa(fin, s, eval_solve_options()));
+        states.push_back(s);
+        more.push_back(states.size() - 1);
+      } catch (const std::runtime_error&) {
+      }
+      d.solves += 1;
+    }
+    if (more.size() == 2) nodes[i] = {more[0], i, more[1]};
+  }
   pd.states = states;
   pd.sigma_rad.assign(states.size(), floor_rad);
   pd.obs = mf;
@@ -142,7 +163,7 @@ ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_poi
   for (size_t i = 0; i < states.size(); ++i) one_fold[0].push_back(int(i));
   P.L = linearize(pd, final_point, effects, one_fold, &zero);
   d.solves += pd.solves.load();
-  for (size_t i = 0; i < states.size(); ++i) {
+  for (size_t i = 0; i < centres; ++i) {
     Probe p;
     p.state = states[i];
     p.label = state_class(sc, states[i]);
@@ -150,6 +171,9 @@ ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_poi
         p.state.fuel >= dom.fuel_lo - kFuelMargin && p.state.fuel <= dom.fuel_hi + kFuelMargin;
     p.observed =
         fuel_in && std::find(dom.states.begin(), dom.states.end(), p.label) != dom.states.end();
+    p.nodes = nodes[i];
+    p.weights = nodes[i].size() == 3 ? std::vector<double>{5.0 / 18, 8.0 / 18, 5.0 / 18}
+                                     : std::vector<double>{1.0};
     P.probes.push_back(p);
     P.change_deg.push_back(angle_between(mf[i], mn[i]) * 180 / M_PI);
   }

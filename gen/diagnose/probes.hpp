@@ -5,6 +5,12 @@
 // from each boom's own parts). The model is linearised at the final fit there,
 // so the design of further observations (next_obs.hpp) and the domain of
 // validity (domain.hpp) cost a few solves per probe, not a fit.
+//
+// A plan asks for rows in a 0.1-wide fuel band, and rows drawn across the band
+// see a model that changes along it (most near empty tanks). With `band_nodes`
+// each probe also carries the band's 3-point Gauss-Legendre nodes (its centre
+// and centre +- 0.05 sqrt(3/5)), so the design integrates over the band
+// instead of trusting its centre.
 #pragma once
 #include <memory>
 #include <string>
@@ -19,10 +25,14 @@ struct Probe {
   ObsState state;
   std::string label;      // state class
   bool observed = false;  // inside the data's fuel range and among its boom states
+  // Rows of the linearisation standing for the probe's fuel band, and their
+  // weights (summing to 1): the Gauss nodes, or the centre alone.
+  std::vector<size_t> nodes;
+  std::vector<double> weights;
 };
 
 struct ProbeSet {
-  std::vector<Probe> probes;
+  std::vector<Probe> probes;       // row i of L is probe i's centre; band nodes follow
   std::unique_ptr<FitData> data;   // probe states; "observed" = the final model's MPA
   Linearization L;                 // at the final model, columns of `effects`
   std::vector<double> change_deg;  // final against nominal MPA at each probe
@@ -34,6 +44,7 @@ Domain observed_domain(const Spacecraft& sc, const ObsSet& obs);
 
 // `effects`: the columns needed (final model and its alternatives).
 ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_point,
-                     const std::vector<std::string>& effects, double floor_rad);
+                     const std::vector<std::string>& effects, double floor_rad,
+                     bool band_nodes = false);
 
 }  // namespace boomtab::diag

@@ -175,7 +175,7 @@ json verdict_json(const Spacecraft& sc, const Diagnosis& d) {
 }
 
 json next_json(const NextObservation& n) {
-  json plan = json::array(), against = json::array();
+  json plan = json::array(), against = json::array(), between = json::array();
   for (const auto& r : n.plan)
     plan.push_back({{"fuel_fraction", num(r.fuel)},
                     {"fuel_band", r.fuel_band},
@@ -187,9 +187,12 @@ json next_json(const NextObservation& n) {
     against.push_back({{"versus", a.versus},
                        {"delta_bic_now", num(a.now_delta_bic)},
                        {"expected_delta_bic", num(a.expected_delta_bic)}});
+  for (const auto& b : n.between)
+    between.push_back({{"a", b.a}, {"b", b.b}, {"expected_delta_bic", num(b.expected_delta_bic)}});
   return {{"group", n.group},
           {"plan", plan},
           {"against", against},
+          {"between", between},
           {"total_rows", n.total_rows},
           {"separates_all", n.separates_all},
           {"note", n.note}};

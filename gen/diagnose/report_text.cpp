@@ -131,6 +131,9 @@ void next_text(std::ostringstream& os, const NextObservation& n) {
   for (const auto& a : n.against)
     os << fmt("  vs %-30s |dBIC| now %.1f, expected with these rows %.1f\n", a.versus.c_str(),
               a.now_delta_bic, a.expected_delta_bic);
+  for (const auto& b : n.between)
+    os << fmt("  %s vs %s: expected |dBIC| with these rows %.1f\n", b.a.c_str(), b.b.c_str(),
+              b.expected_delta_bic);
   if (!n.note.empty()) os << "  " << n.note << "\n";
 }
 

@@ -10,6 +10,7 @@
 
 #include "diagnose/adequacy.hpp"
 #include "diagnose/diagnose.hpp"
+#include "diagnose/probes.hpp"
 #include "diagnose/regimes.hpp"
 #include "diagnose/report.hpp"
 #include "diagnose/synth.hpp"
@@ -122,6 +123,79 @@ static void plan_separates(void** state) {
   assert_true(separated >= 2);
 }
 
+// The tilt effects confused four ways in a narrow fuel band, where the
+// verdict is not the truth: the plan must tell every two of the group apart
+// (the truth is one of the alternatives), so each two-alternative pair gets
+// an expected |dBIC| too, and the rows observed from the truth come out
+// separated in at least two of three sets.
+static void plan_separates_alternatives(void** state) {
+  (void)state;
+  const Spacecraft sc = default_spacecraft();
+  int tried = 0, separated = 0;
+  for (uint64_t seed = 1; seed <= 80 && tried < 3; ++seed) {
+    const MadeSet m = make_set(sc, {"single", {"mpa_bias"}, {150}, seed});
+    const Diagnosis d = run(sc, as_read(sc, m.rows));
+    const size_t alts = d.verdict.confused_with.size();
+    if (alts < 2 || d.verdict.effect == "mpa_bias" || !d.next.separates_all) continue;
+    ++tried;
+    assert_int_equal(d.next.between.size(), alts * (alts - 1) / 2);
+    for (const auto& b : d.next.between) assert_true(b.expected_delta_bic >= 20);
+    std::mt19937_64 rng(seed);
+    std::vector<ObsRow> more = m.rows;
+    for (const PlanStep& step : d.next.plan)
+      for (auto& r : further_rows(sc, m.truth, step, more, rng)) more.push_back(r);
+    const Diagnosis d2 = run(sc, as_read(sc, more));
+    const auto& g = d.next.group;
+    bool apart = std::find(g.begin(), g.end(), d2.verdict.effect) != g.end();
+    for (const auto& c : d2.verdict.confused_with)
+      apart = apart && std::find(g.begin(), g.end(), c) == g.end();
+    separated += apart;
+  }
+  assert_int_equal(tried, 3);
+  assert_true(separated >= 2);
+}
+
+// Band nodes: each probe's three nodes are a quadrature of its 0.1-wide fuel
+// band, the rows a plan asks for there being drawn uniformly across it: the
+// weights sum to 1, the weighted mean fuel is the band's centre and the
+// weighted mean square of the offset is the uniform band's variance,
+// 0.1^2 / 12. Without band nodes a probe stands for itself alone.
+static void probe_band_nodes(void** state) {
+  (void)state;
+  const Spacecraft sc = default_spacecraft();
+  FitData d;
+  d.sc = &sc;
+  std::mt19937_64 rng(8);
+  for (const ObsRow& r : random_rows(sc, 6, StateDraw{}, rng)) d.states.push_back(r.state);
+  Domain dom;
+  dom.fuel_lo = 0.4;
+  dom.fuel_hi = 0.6;
+  const Point nominal;
+  for (bool band : {false, true}) {
+    const ProbeSet P = make_probes(d, dom, nominal, {"mpa_bias"}, 1e-5, band);
+    assert_true(P.probes.size() >= 10);
+    for (size_t i = 0; i < P.probes.size(); ++i) {
+      const Probe& p = P.probes[i];
+      if (!band) {
+        assert_int_equal(p.nodes.size(), 1);
+        assert_int_equal(p.nodes[0], i);
+        continue;
+      }
+      assert_int_equal(p.nodes.size(), 3);
+      double w = 0, mean = 0, var = 0;
+      for (size_t j = 0; j < 3; ++j) {
+        const double off = P.data->states[p.nodes[j]].fuel - p.state.fuel;
+        w += p.weights[j];
+        mean += p.weights[j] * off;
+        var += p.weights[j] * off * off;
+      }
+      assert_near(w, 1, 1e-12);
+      assert_near(mean, 0, 1e-12);
+      assert_near(var, 0.01 / 12, 1e-12);
+    }
+  }
+}
+
 // A tank asymmetry fitted in a 0.05-wide band: used at other fuels the
 // correction is uncertain beyond the noise floor, and the report says so.
 static void domain_warning(void** state) {
@@ -200,10 +274,16 @@ static void time_text(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(epoch_step),       cmocka_unit_test(density_gradient),
-      cmocka_unit_test(other_spacecraft), cmocka_unit_test(plan_separates),
-      cmocka_unit_test(domain_warning),   cmocka_unit_test(time_axis_step),
-      cmocka_unit_test(hidden_gap),       cmocka_unit_test(time_text),
+      cmocka_unit_test(epoch_step),
+      cmocka_unit_test(density_gradient),
+      cmocka_unit_test(other_spacecraft),
+      cmocka_unit_test(plan_separates),
+      cmocka_unit_test(plan_separates_alternatives),
+      cmocka_unit_test(probe_band_nodes),
+      cmocka_unit_test(domain_warning),
+      cmocka_unit_test(time_axis_step),
+      cmocka_unit_test(hidden_gap),
+      cmocka_unit_test(time_text),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
