@@ -31,7 +31,7 @@ struct AdequacyInput {
   std::vector<bool> has_spin;
   bool iso = false;
   double nominal_chi2 = 0;
-  double alpha = 0.01;
+  double alpha = 0.05;  // DiagnoseOptions::adequacy_alpha
 };
 
 // Fills the test statistics and per-row terms (row_chi2, row_dof).

@@ -53,6 +53,8 @@ void prepare(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOptions& opt
   if (opt.threads < 1) throw InputError("--threads: must be at least 1");
   if (opt.max_added < 0) throw InputError("--max-added: must be >= 0");
   if (!(opt.alpha > 0 && opt.alpha < 1)) throw InputError("alpha: must be in (0, 1)");
+  if (!(opt.adequacy_alpha > 0 && opt.adequacy_alpha < 1))
+    throw InputError("adequacy alpha: must be in (0, 1)");
 }
 
 double median_sigma_deg(const ObsSet& obs) {
@@ -190,9 +192,9 @@ std::string when_text(const TimeAxis& t) {
   return b;
 }
 
-void time_note(const Where& gap, const Adequacy& a, Verdict& v) {
+void time_note(const Where& gap, const Adequacy& a, double alpha, Verdict& v) {
   const TimeAxis& t = gap.time;
-  if (!t.has_time || !(t.p_value() < a.alpha / 3)) return;
+  if (!t.has_time || !(t.p_value() < alpha / 3)) return;
   v.time_dependent_gap = true;
   std::string note = when_text(t);
   if (v.members.empty())
@@ -223,7 +225,7 @@ void headline(const Adequacy& a, Verdict& v) {
 }
 
 Verdict make_verdict(const FitData& d, const Selection& S, const Where& gap, const Adequacy& a,
-                     const std::vector<Vector2d>& h) {
+                     const std::vector<Vector2d>& h, double alpha) {
   Verdict v;
   v.members = S.members;
   v.explained = a.explained;
@@ -244,7 +246,7 @@ Verdict make_verdict(const FitData& d, const Selection& S, const Where& gap, con
   } else {
     v.evidence = a.explained ? "noise" : "none";
   }
-  time_note(gap, a, v);
+  time_note(gap, a, alpha, v);
   headline(a, v);
   return v;
 }
@@ -321,12 +323,12 @@ Diagnosis diagnose(const Spacecraft& sc, const ObsSet& obs, const DiagnoseOption
   D.effects = S.effects;
   const std::vector<Vector2d> h = heldout_exact(d, S);
   AdequacyInput ai{&d,     &S.at,   &S.fit,      h,      {},         tm.t,
-                   tm.has, tm.spin, tm.has_spin, tm.iso, D.gap.chi2, opt.alpha};
+                   tm.has, tm.spin, tm.has_spin, tm.iso, D.gap.chi2, opt.adequacy_alpha};
   for (const auto& r : obs.rows) ai.ids.push_back(r.id);
   std::vector<double> c2;
   std::vector<int> dof;
   D.adequacy = assess(ai, c2, dof);
-  D.verdict = make_verdict(d, S, D.gap, D.adequacy, h);
+  D.verdict = make_verdict(d, S, D.gap, D.adequacy, h, opt.alpha);
   D.rows = row_results(d, obs, S, h, c2, dof);
   D.domain = observed_domain(sc, obs);
   outlook(d, S, D.noise_floor_deg, D);

@@ -18,7 +18,14 @@ struct DiagnoseOptions {
   int max_added = 2;                 // effects beyond the first in the final model
   int folds = 10;                    // cross-validation folds (stratified by regime), 2 .. rows
   int threads = 1;                   // model solves in parallel, >= 1
-  double alpha = 0.01;  // family-wise false-detection rate of the selection and of the tests
+  double alpha = 0.01;  // family-wise false-detection rate of the selection (and the time note)
+  // Family-wise level of the explained-or-not tests (adequacy.hpp): the rate
+  // at which a model that does explain the gap is flagged "not explained".
+  // Apart from the selection's alpha: a false flag costs a second look, a
+  // false effect a wrong answer, and the validation allows 5 % of the first
+  // (measured on development seeds 101 and 202: 5 of 280 in-vocabulary and
+  // `none` sets, the tests being conservative).
+  double adequacy_alpha = 0.05;
   io::Progress* progress = nullptr;  // steps: model solves
   Provenance prov;  // tool version, inputs, spacecraft source (name and hash are filled in)
 };

@@ -119,7 +119,7 @@ struct Adequacy {
   // fraction, and a boom fraction of the cut (a Chow test along each axis)
   ChangePoint fuel_change, cut_change;
   StructureScan structure;    // residuals against smooth functions of the regime axes
-  double alpha = 0.01;        // family-wise level of all the tests together
+  double alpha = 0.05;        // family-wise level of all the tests together (adequacy_alpha)
   double gap_removed = 0;     // fraction of the nominal excess chi2 gone on held-out rows
   double hidden_chi2_95 = 0;  // a gap this large could still hide in the rows (95 %)
   std::vector<std::string> untested_rows;  // ids whose held-out prediction is unconstrained

@@ -208,6 +208,45 @@ static void options_checked(void** s) {
     threw = true;
   }
   assert_true(threw);
+  for (double a : {0.0, 1.0, -0.5, std::nan("")}) {
+    DiagnoseOptions oa;
+    oa.adequacy_alpha = a;
+    bool refused = false;
+    try {
+      diagnose(sc, obs, oa);
+    } catch (const InputError& e) {
+      refused = std::string(e.what()).find("adequacy alpha") != std::string::npos;
+    }
+    assert_true(refused);
+  }
+}
+
+// The adequacy tests have their own level: changing it changes whether the
+// gap is explained, never what the selection chose, and a set flagged at a
+// stricter level stays flagged at a looser one.
+static void adequacy_alpha_apart(void** s) {
+  (void)s;
+  const Spacecraft sc = default_spacecraft();
+  for (uint64_t seed : {3u, 4u, 5u}) {
+    const ObsSet obs = make_obs({{"tip_mass_scale", {0.02}}}, seed);
+    Diagnosis d[2];
+    const double levels[2] = {0.01, 0.2};
+    for (int k = 0; k < 2; ++k) {
+      DiagnoseOptions o;
+      o.threads = 2;
+      o.adequacy_alpha = levels[k];
+      d[k] = diagnose(sc, obs, o);
+      assert_near(d[k].adequacy.alpha, levels[k], 0);
+    }
+    assert_string_equal(d[0].verdict.effect.c_str(), d[1].verdict.effect.c_str());
+    assert_int_equal(d[0].verdict.members.size(), d[1].verdict.members.size());
+    for (size_t m = 0; m < d[0].verdict.members.size(); ++m)
+      for (size_t p = 0; p < d[0].verdict.members[m].fitted.params.size(); ++p)
+        assert_near(d[0].verdict.members[m].fitted.params[p],
+                    d[1].verdict.members[m].fitted.params[p], 0);
+    assert_near(d[0].adequacy.heldout_chi2, d[1].adequacy.heldout_chi2, 0);
+    if (!d[0].verdict.explained) assert_false(d[1].verdict.explained);
+  }
 }
 
 // The tail probabilities against closed forms: chi2(2) is exp(-x/2),
@@ -228,13 +267,13 @@ static void tail_probabilities(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(fuel_asymmetry),     cmocka_unit_test(body_cm_offset),
-      cmocka_unit_test(body_products),      cmocka_unit_test(mpa_bias),
-      cmocka_unit_test(boom_density_scale), cmocka_unit_test(tip_mass_scale),
-      cmocka_unit_test(attachment_height),  cmocka_unit_test(undeployed_on_spool),
-      cmocka_unit_test(lumped_hardware),    cmocka_unit_test(pure_noise),
-      cmocka_unit_test(report_shape),       cmocka_unit_test(options_checked),
-      cmocka_unit_test(tail_probabilities),
+      cmocka_unit_test(fuel_asymmetry),       cmocka_unit_test(body_cm_offset),
+      cmocka_unit_test(body_products),        cmocka_unit_test(mpa_bias),
+      cmocka_unit_test(boom_density_scale),   cmocka_unit_test(tip_mass_scale),
+      cmocka_unit_test(attachment_height),    cmocka_unit_test(undeployed_on_spool),
+      cmocka_unit_test(lumped_hardware),      cmocka_unit_test(pure_noise),
+      cmocka_unit_test(report_shape),         cmocka_unit_test(options_checked),
+      cmocka_unit_test(adequacy_alpha_apart), cmocka_unit_test(tail_probabilities),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
