@@ -102,8 +102,9 @@ static void null_is_uniform(void** state) {
 
 // A tilt growing linearly with fuel, noise-free chi2 40 over 80 values:
 // the total chi2 (80 + 40 against a 0.0025 threshold near 120) finds it
-// about half the time; the structure tests at the adequacy's share of
-// alpha (0.0025) nearly always.
+// about half the time; the structure tests at 0.0025 nearly always (a
+// quarter of 0.01; the structure family's share of the adequacy level 0.05,
+// 0.0125, is looser still).
 static void finds_linear_in_fuel(void** state) {
   (void)state;
   std::mt19937_64 rng(23);
