@@ -131,11 +131,14 @@ static inline double bti_value(const unsigned char *c, const bti_basis *b) {
          b->h11h * bti_rd_f32(c + 12);
 }
 
-/* Closed-form eigen-decomposition (lib/eigen3_closed.c), bt_eval's solver:
- * the contract of bt_eigen_sym3 (descending values, unit columns with the
- * largest-magnitude component positive), BT_OK or BT_E_INPUT_NONFINITE; a
- * fixed count of operations. */
-int bti_eigen_closed(const double a[3][3], double w[3], double vec[3][3]);
+/* Principal moments and frame of the tensor a about the unit MPA m = (t[0],
+ * t[1], 1) / |(t[0], t[1], 1)|, lib/eigen3_mpa.c, bt_eval's solver: w = a's
+ * eigenvalues, descending;
+ * column 0 of vec = m, columns 1, 2 the eigenvectors of a restricted to the
+ * plane orthogonal to m (larger first, largest-magnitude component
+ * positive).  BT_OK or BT_E_DEGENERATE (not finite, or squares overflow). */
+int bti_principal_from_mpa(const double a[3][3], const double t[2], const double m[3], double w[3],
+                           double vec[3][3]);
 
 /* Checks the monotone rules of FORMAT.md sec. 5 for one curve: the failing
  * knot index, or BT_NO_INDEX if the curve satisfies them. */
@@ -153,7 +156,8 @@ double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const
 int bti_eval_values(const bt_table *t, const bt_state *s, double v[BT_PQ_COUNT], uint32_t *n_short);
 
 /* Fills `out` from the quantities v of bti_eval_values: the unit MPA from
- * the OCS tilt, principal moments and axes (closed form), phi1/phi2 (deg)
+ * the OCS tilt, principal moments and frame (bti_principal_from_mpa),
+ * phi1/phi2 (deg)
  * about boom `ref` and n_shortened.  Shared by bt_eval and bt_eval_fuel.
  * Returns BT_OK or BT_E_DEGENERATE (tilt, CM or tensor not finite); the
  * eigen-solve writes into `out` directly (no stack copy), so on its

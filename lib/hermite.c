@@ -14,17 +14,20 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   if (!(x > x0)) x = x0; /* also maps NaN to the first knot */
   if (x > xn) x = xn;
   if (n <= BTI_LINEAR_KNOTS) {
-    /* Few knots (the shipped tables have 19 to 27 a boom): count the inner
-     * knots <= x.  The compares are independent of one another, where a
-     * binary search chains a load and a compare per step. */
-    uint32_t k, other = 0;
-    /* two counts: two compare chains run side by side */
-    for (k = 1; k + 2u < n; k += 2u) {
-      base += bti_rd_f64(knots + 8u * k) <= x;
-      other += bti_rd_f64(knots + 8u * (k + 1u)) <= x;
-    }
-    if (k + 1u < n) base += bti_rd_f64(knots + 8u * k) <= x;
-    base += other;
+    /* Few knots (the shipped tables have 19 to 27 a boom): count the knots
+     * <= x among the candidates 1 .. n-2, first every fourth (which block
+     * of four), then the three inside that block: n/4 + 3 compares, each
+     * independent of the others within its pass, where a binary search
+     * chains a load and a compare per step. */
+    const uint32_t last = n - 1u;
+    uint32_t k, b;
+    for (k = 4; k < last; k += 4u) base += bti_rd_f64(knots + 8u * k) <= x ? 4u : 0u;
+    /* b <= n - 2; an index past n - 2 reads the last knot instead, which
+     * counts only for x = x[n-1], whose segment is the last either way */
+    b = base;
+    base += bti_rd_f64(knots + 8u * (b + 1u)) <= x;
+    base += bti_rd_f64(knots + 8u * (b + 2u < last ? b + 2u : last)) <= x;
+    base += bti_rd_f64(knots + 8u * (b + 3u < last ? b + 3u : last)) <= x;
   } else {
     /* The last knot <= x, by halving without a data-dependent branch (the
      * step is a conditional move): the count of halvings depends on n

@@ -50,7 +50,8 @@ static void check_at(const unsigned char *buf, uint32_t n, double x) {
 
 static void every_count(void **state) {
   static unsigned char buf[8u * BT_MAX_KNOTS];
-  static const uint32_t counts[] = {2, 3, 39, 40, 41, 42, 63, 64, 65, 100, 513, BT_MAX_KNOTS};
+  static const uint32_t counts[] = {2,  3,  4,  5,  6,  7,  8,  9,  10, 11,  12,  13,
+                                    19, 27, 39, 40, 41, 42, 63, 64, 65, 100, 513, BT_MAX_KNOTS};
   uint64_t s = 12345u;
   size_t c;
   (void)state;

@@ -1,0 +1,161 @@
+/* Principal moments and axes of the tabulated tensor J about the MPA from
+ * the tabulated tilt: bt_eval's and bt_eval_fuel's solver.
+ *
+ * Why the tilt's axis and not the tensor's own eigenvector: the tilt and
+ * the tensor are separate fits, and the MPA a user steers by is the
+ * tilt's (its budget is the one the table is validated against).  The two
+ * agree to 1.4e-6 rad on the shipped tables.  The returned frame takes the
+ * tilt's axis m as column 0, so `mpa` and `principal_axes` never disagree,
+ * and what that costs in consistency is stated exactly (docs/api.md; tests
+ * in tests/lib/test_principal.c): in the frame A = [m, a1, a2], A^T J A is
+ * diagonal but for the MPA's row, whose two entries have the root-sum-
+ * square r = |J m - (m^T J m) m|, the tilt's residual as an eigenvector.
+ *
+ *   1. An orthogonal basis of the plane orthogonal to t = (tx, ty, 1) that
+ *      needs no square root: f1 = (1, 0, -tx), f2 = t x f1 = (-tx ty,
+ *      1 + tx^2, -ty), |f1|^2 = N1 = 1 + tx^2, |f2|^2 = N1 n2, n2 = |t|^2.
+ *   2. J in the orthonormal basis (m, f1/|f1|, f2/|f2|): a = m.Jm, b (the
+ *      MPA's row), the 2x2 block P.  The transverse axes a1, a2 are P's
+ *      eigenvectors, by one exact 2x2 rotation (Jacobi's smaller angle).
+ *   3. The moments are J's own eigenvalues.  J's transverse eigenvalues l
+ *      are those of the Schur complement P - b b^T / (a - l); taking for l
+ *      P's eigenvalue pi errs by (r/d)^2 |l - pi| <= (r/d)^4 d, d = a - pi.
+ *      The largest moment is the trace less the other two.  Within r <=
+ *      1e-4 d that is below 1e-16 d: as accurate as an eigen-solve (within
+ *      a few eps |J| of bt_eigen_sym3, test_principal).  Beyond it (a tilt
+ *      inconsistent with its tensor, as the test fixture's, 3.4e-2 rad) the
+ *      moments come from bt_eigen_sym3.
+ * Everything in steps 2 and 3 is carried multiplied by |f2|^2 = N1 n2 (the
+ * P block) so that only P's rotation and the Schur steps wait on square
+ * roots; |m| and |f1| run beside them.  Cost: 5 square roots, 5 divisions,
+ * no loop (docs/api.md: timings). */
+#include <math.h>
+
+#include "bt_internal.h"
+
+/* Beyond this tilt residual, relative to the gap, the Schur step is not
+ * within an ulp: (1e-4)^4 = 1e-16. */
+#define BTI_MPA_FAST_RESIDUAL 1e-4
+
+/* J in the basis of step 1, unnormalised: T = t.Jt, B = (f1.Jt, f2.Jt),
+ * F = (f1.Jf1, f2.Jf1, f2.Jf2). */
+typedef struct frame_q {
+  double tx, ty, n2, n1, T, b1, b2, f11, f12, f22;
+} frame_q;
+
+static frame_q project(const double J[3][3], double tx, double ty) {
+  const double xx = J[0][0], yy = J[1][1], zz = J[2][2], xy = J[0][1], xz = J[0][2], yz = J[1][2];
+  const double n1 = 1.0 + tx * tx, f2x = -tx * ty, f2z = -ty; /* f2 = (f2x, n1, f2z) */
+  const double ux = xx * tx + xy * ty + xz, uy = xy * tx + yy * ty + yz,
+               uz = xz * tx + yz * ty + zz;
+  const double g1x = xx - tx * xz, g1y = xy - tx * yz, g1z = xz - tx * zz; /* J f1 */
+  const double g2x = xx * f2x + xy * n1 + xz * f2z, g2y = xy * f2x + yy * n1 + yz * f2z,
+               g2z = xz * f2x + yz * n1 + zz * f2z; /* J f2 */
+  frame_q q;
+  q.tx = tx, q.ty = ty, q.n1 = n1, q.n2 = n1 + ty * ty;
+  q.T = tx * ux + ty * uy + uz;
+  q.b1 = ux - tx * uz;
+  q.b2 = f2x * ux + n1 * uy + f2z * uz;
+  q.f11 = g1x - tx * g1z;
+  q.f12 = f2x * g1x + n1 * g1y + f2z * g1z;
+  q.f22 = f2x * g2x + n1 * g2y + f2z * g2z;
+  return q;
+}
+
+/* The larger (hi = 1) or smaller transverse moment, times N1 n2, from the
+ * Schur complement at w = n1 / dsc, dsc = (a - pi) N1 n2: its block, times
+ * N1 n2, is [[n2 (f11 - b1^2 w), n (f12 - b1 b2 w)], [., f22 - b2^2 w]]
+ * (n = sqrt(n2) enters squared only). */
+static double schur_moment(const frame_q *q, double w, int hi) {
+  const double s11 = q->n2 * (q->f11 - q->b1 * q->b1 * w), s22 = q->f22 - q->b2 * q->b2 * w;
+  const double x = q->f12 - q->b1 * q->b2 * w, h = 0.5 * (s22 - s11);
+  const double rho = sqrt(h * h + q->n2 * (x * x)), mean = 0.5 * (s11 + s22);
+  return hi ? mean + rho : mean - rho;
+}
+
+/* Column j of vec: v signed so its largest-magnitude component is positive
+ * (the first of equal magnitudes), as bt_eigen_sym3. */
+static void put_column(double vec[3][3], int j, double x, double y, double z) {
+  const double ax = fabs(x), ay = fabs(y), az = fabs(z);
+  const double big = ay > ax ? (az > ay ? z : y) : (az > ax ? z : x);
+  const double sg = big < 0.0 ? -1.0 : 1.0;
+  vec[0][j] = sg * x;
+  vec[1][j] = sg * y;
+  vec[2][j] = sg * z;
+}
+
+/* Step 2's rotation, times N1 n2: P's block is [[f11 n2, f12 n], [., f22]]
+ * (n = |t| = n2 m_z); h, rho and g = |h| + rho as in a Jacobi rotation.
+ * The axis of the larger eigenvalue is (f12 n, g) or (g, f12 n) in
+ * (f1/|f1|, f2/|f2|), whichever has no cancellation, of squared norm g^2 +
+ * f12^2 n2.  Writes columns 1 and 2, and P's eigenvalues times N1 n2;
+ * returns the inverse of the norm times |f1|, finite and nonzero unless
+ * the squares overflowed or vanished (then the components may be NaN or
+ * infinite). */
+static double transverse_axes(const frame_q *q, double mz, double vec[3][3], double pi[2]) {
+  const double p11 = q->f11 * q->n2, h = 0.5 * (q->f22 - p11);
+  const double rho = sqrt(h * h + q->n2 * (q->f12 * q->f12)), mean = 0.5 * (p11 + q->f22);
+  const double txy = q->tx * q->ty;
+  double g = fabs(h) + rho, p = q->f12 * (q->n2 * mz), in, x, y, y2, x2;
+  if (g == 0.0) g = 1.0, p = 0.0;           /* P is a multiple of I: f2, f1 as they are */
+  in = 1.0 / sqrt(q->n1 * (g * g + p * p)); /* one root for the norm and |f1| */
+  x = (h >= 0.0 ? p : g) * in, y = (h >= 0.0 ? g : p) * in; /* the larger, over |f1| */
+  y2 = y * mz, x2 = x * mz;                                 /* over |f2| = |f1| n */
+  put_column(vec, 1, x - y2 * txy, y2 * q->n1, -x * q->tx - y2 * q->ty);
+  put_column(vec, 2, -y - x2 * txy, x2 * q->n1, y * q->tx - x2 * q->ty);
+  pi[0] = mean + rho;
+  pi[1] = mean - rho;
+  return in;
+}
+
+/* Steps 1 to 3 at J's own scale. */
+static int principal(const double J[3][3], const double t[2], const double m[3], double w[3],
+                     double vec[3][3]) {
+  const frame_q q = project(J, t[0], t[1]);
+  double pi[2], d0, d1;
+  int i;
+  const double norm = transverse_axes(&q, m[2], vec, pi);
+  d0 = q.T * q.n1 - pi[0]; /* (a - pi) N1 n2 */
+  d1 = q.T * q.n1 - pi[1];
+  if (d0 > 0.0 && (q.b1 * q.b1 * q.n2 + q.b2 * q.b2) * q.n1 <=
+                      (BTI_MPA_FAST_RESIDUAL * BTI_MPA_FAST_RESIDUAL) * (d0 * d0)) {
+    /* one division for n1 / d0, n1 / d1 and 1 / (N1 n2) */
+    const double r = 1.0 / (d0 * d1 * (q.n1 * q.n2));
+    const double hi = schur_moment(&q, q.n1 * (q.n1 * q.n2) * d1 * r, 1) * (d0 * d1 * r);
+    const double lo = schur_moment(&q, q.n1 * (q.n1 * q.n2) * d0 * r, 0) * (d0 * d1 * r);
+    /* each within (r/d)^4 d of its eigenvalue: keep them ordered */
+    w[1] = hi > lo ? hi : lo;
+    w[2] = hi > lo ? lo : hi;
+    w[0] = (J[0][0] + J[1][1] + J[2][2]) - (w[1] + w[2]);
+  } else {
+    double scratch[3][3];
+    if (bt_eigen_sym3(J, w, scratch) != BT_OK) return BT_E_DEGENERATE;
+  }
+  for (i = 0; i < 3; i++) vec[i][0] = m[i];
+  /* NaN, overflow or underflow (|J| beyond about 1e150 or below 1e-150)
+   * shows in the moments or in the rotation's norm; with that norm finite
+   * and nonzero every axis component is at most 1 */
+  if (!(isfinite(w[0]) && isfinite(w[1]) && isfinite(w[2]) && isfinite(norm) && norm != 0.0))
+    return BT_E_DEGENERATE;
+  return BT_OK;
+}
+
+int bti_principal_from_mpa(const double J[3][3], const double t[2], const double m[3], double w[3],
+                           double vec[3][3]) {
+  double js[3][3], mx = 0.0;
+  int i, j, e;
+  if (principal(J, t, m, w, vec) == BT_OK) return BT_OK;
+  /* Finite entries whose squares over- or underflow: once more with J
+   * scaled by a power of two (exact), the moments scaled back.  Inertia in
+   * kg m^2 never takes this path; a tilt whose powers overflow (an MPA
+   * within about 1e-15 rad of the XY plane) stays degenerate. */
+  for (i = 0; i < 3; i++)
+    for (j = 0; j < 3; j++) mx = fabs(J[i][j]) > mx ? fabs(J[i][j]) : mx;
+  if (!isfinite(mx) || mx == 0.0) return BT_E_DEGENERATE;
+  (void)frexp(mx, &e);
+  for (i = 0; i < 3; i++)
+    for (j = 0; j < 3; j++) js[i][j] = ldexp(J[i][j], -e);
+  if (principal((const double(*)[3])js, t, m, w, vec) != BT_OK) return BT_E_DEGENERATE;
+  for (i = 0; i < 3; i++) w[i] = ldexp(w[i], e);
+  return BT_OK;
+}
