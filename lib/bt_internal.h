@@ -76,16 +76,19 @@ static inline void bti_hermite(const bti_seg *s, double y0, double d0, double y1
         (3.0 * t2 - 2.0 * t) * d1;
 }
 
-/* bti_hermite for a segment from bti_find_seg: the secant multiplies by
- * the reciprocal the search computed, so a look-up divides once. */
+/* The same cubic for a segment from bti_find_seg, in the form with the
+ * fewest operations that is still exact at both knots: with u = 1 - t and
+ * D = y1 - y0, p = u y0 + t y1 + t u (u A - t B), A = h d0 - D,
+ * B = h d1 - D (at t = 0 and t = 1 the bracket's factor is an exact zero);
+ * the slope dp/dt / h = (D + (u - t)(u A - t B) - t u (A + B)) / h
+ * multiplies by the reciprocal the search computed, so a look-up divides
+ * once.  About 20 operations against bti_hermite's 35. */
 static inline void bti_hermite_seg(const bti_seg *s, double y0, double d0, double y1, double d1,
                                    double *y, double *dy) {
-  const double t = s->t, h = s->h, t2 = t * t, t3 = t2 * t;
-  const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
-  const double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
-  *y = h00 * y0 + h10 * h * d0 + h01 * y1 + h11 * h * d1;
-  *dy = (6.0 * t2 - 6.0 * t) * ((y0 - y1) * s->ih) + (3.0 * t2 - 4.0 * t + 1.0) * d0 +
-        (3.0 * t2 - 2.0 * t) * d1;
+  const double t = s->t, u = 1.0 - t, d = y1 - y0, a = s->h * d0 - d, b = s->h * d1 - d;
+  const double q = u * a - t * b, tu = t * u;
+  *y = u * y0 + t * y1 + tu * q;
+  *dy = (d + (u - t) * q - tu * (a + b)) * s->ih;
 }
 
 /* Knot k of boom b (float64 X). */

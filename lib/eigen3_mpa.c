@@ -26,9 +26,9 @@
  *      inconsistent with its tensor, as the test fixture's, 3.4e-2 rad) the
  *      moments come from bt_eigen_sym3.
  * Everything in steps 2 and 3 is carried multiplied by |f2|^2 = N1 n2 (the
- * P block) so that only P's rotation and the Schur steps wait on square
- * roots; |m| and |f1| run beside them.  Cost: 5 square roots, 5 divisions,
- * no loop (docs/api.md: timings). */
+ * P block), so no step waits on |m| or |f1|: 4 square roots and 2
+ * divisions in all, no loop, where the eigen-solve it replaces took 4 and
+ * 3 after the MPA's own (docs/api.md: timings). */
 #include <math.h>
 
 #include "bt_internal.h"
@@ -40,11 +40,13 @@
 /* J in the basis of step 1, unnormalised: T = t.Jt, B = (f1.Jt, f2.Jt),
  * F = (f1.Jf1, f2.Jf1, f2.Jf2). */
 typedef struct frame_q {
-  double tx, ty, n2, n1, T, b1, b2, f11, f12, f22;
+  double tx, ty, n2, n1, T, b1, b2, f11, f12, f22, tr;
 } frame_q;
 
-static frame_q project(const double J[3][3], double tx, double ty) {
-  const double xx = J[0][0], yy = J[1][1], zz = J[2][2], xy = J[0][1], xz = J[0][2], yz = J[1][2];
+/* ... of J times sc (a power of two: exact), with its trace. */
+static frame_q project(const double J[3][3], double sc, double tx, double ty) {
+  const double xx = J[0][0] * sc, yy = J[1][1] * sc, zz = J[2][2] * sc, xy = J[0][1] * sc,
+               xz = J[0][2] * sc, yz = J[1][2] * sc;
   const double n1 = 1.0 + tx * tx, f2x = -tx * ty, f2z = -ty; /* f2 = (f2x, n1, f2z) */
   const double ux = xx * tx + xy * ty + xz, uy = xy * tx + yy * ty + yz,
                uz = xz * tx + yz * ty + zz;
@@ -52,7 +54,7 @@ static frame_q project(const double J[3][3], double tx, double ty) {
   const double g2x = xx * f2x + xy * n1 + xz * f2z, g2y = xy * f2x + yy * n1 + yz * f2z,
                g2z = xz * f2x + yz * n1 + zz * f2z; /* J f2 */
   frame_q q;
-  q.tx = tx, q.ty = ty, q.n1 = n1, q.n2 = n1 + ty * ty;
+  q.tx = tx, q.ty = ty, q.n1 = n1, q.n2 = n1 + ty * ty, q.tr = xx + yy + zz;
   q.T = tx * ux + ty * uy + uz;
   q.b1 = ux - tx * uz;
   q.b2 = f2x * ux + n1 * uy + f2z * uz;
@@ -108,13 +110,23 @@ static double transverse_axes(const frame_q *q, double mz, double vec[3][3], dou
   return in;
 }
 
-/* Steps 1 to 3 at J's own scale. */
-static int principal(const double J[3][3], const double t[2], const double m[3], double w[3],
-                     double vec[3][3]) {
-  const frame_q q = project(J, t[0], t[1]);
+/* What principal() found: the moments (fast path), or only the frame. */
+#define BTI_FRAME_ONLY 1
+
+/* Steps 1 to 3 on J sc: the frame into vec always; the moments (times sc)
+ * into w and BT_OK on the fast path, else BTI_FRAME_ONLY with w untouched;
+ * BT_E_DEGENERATE where squares over- or underflowed. */
+static int principal(const double J[3][3], double sc, const double t[2], const double m[3],
+                     double w[3], double vec[3][3]) {
+  const frame_q q = project(J, sc, t[0], t[1]);
   double pi[2], d0, d1;
-  int i;
+  int i, rc = BTI_FRAME_ONLY;
   const double norm = transverse_axes(&q, m[2], vec, pi);
+  for (i = 0; i < 3; i++) vec[i][0] = m[i];
+  /* NaN, overflow or underflow (|J| beyond about 1e150 or below 1e-150)
+   * shows in the rotation's norm or in the moments; with that norm finite
+   * and nonzero every axis component is at most 1 */
+  if (!(isfinite(norm) && norm != 0.0)) return BT_E_DEGENERATE;
   d0 = q.T * q.n1 - pi[0]; /* (a - pi) N1 n2 */
   d1 = q.T * q.n1 - pi[1];
   if (d0 > 0.0 && (q.b1 * q.b1 * q.n2 + q.b2 * q.b2) * q.n1 <=
@@ -126,36 +138,35 @@ static int principal(const double J[3][3], const double t[2], const double m[3],
     /* each within (r/d)^4 d of its eigenvalue: keep them ordered */
     w[1] = hi > lo ? hi : lo;
     w[2] = hi > lo ? lo : hi;
-    w[0] = (J[0][0] + J[1][1] + J[2][2]) - (w[1] + w[2]);
-  } else {
-    double scratch[3][3];
-    if (bt_eigen_sym3(J, w, scratch) != BT_OK) return BT_E_DEGENERATE;
+    w[0] = q.tr - (w[1] + w[2]);
+    rc = isfinite(w[0]) && isfinite(w[1]) && isfinite(w[2]) ? BT_OK : BT_E_DEGENERATE;
   }
-  for (i = 0; i < 3; i++) vec[i][0] = m[i];
-  /* NaN, overflow or underflow (|J| beyond about 1e150 or below 1e-150)
-   * shows in the moments or in the rotation's norm; with that norm finite
-   * and nonzero every axis component is at most 1 */
-  if (!(isfinite(w[0]) && isfinite(w[1]) && isfinite(w[2]) && isfinite(norm) && norm != 0.0))
-    return BT_E_DEGENERATE;
-  return BT_OK;
+  return rc;
 }
 
 int bti_principal_from_mpa(const double J[3][3], const double t[2], const double m[3], double w[3],
                            double vec[3][3]) {
-  double js[3][3], mx = 0.0;
-  int i, j, e;
-  if (principal(J, t, m, w, vec) == BT_OK) return BT_OK;
-  /* Finite entries whose squares over- or underflow: once more with J
-   * scaled by a power of two (exact), the moments scaled back.  Inertia in
-   * kg m^2 never takes this path; a tilt whose powers overflow (an MPA
-   * within about 1e-15 rad of the XY plane) stays degenerate. */
-  for (i = 0; i < 3; i++)
-    for (j = 0; j < 3; j++) mx = fabs(J[i][j]) > mx ? fabs(J[i][j]) : mx;
-  if (!isfinite(mx) || mx == 0.0) return BT_E_DEGENERATE;
-  (void)frexp(mx, &e);
-  for (i = 0; i < 3; i++)
-    for (j = 0; j < 3; j++) js[i][j] = ldexp(J[i][j], -e);
-  if (principal((const double(*)[3])js, t, m, w, vec) != BT_OK) return BT_E_DEGENERATE;
-  for (i = 0; i < 3; i++) w[i] = ldexp(w[i], e);
-  return BT_OK;
+  double mx = 0.0;
+  int i, j, e = 0, rc = principal(J, 1.0, t, m, w, vec);
+  if (rc == BT_E_DEGENERATE) {
+    /* Finite entries whose squares over- or underflow: once more with J
+     * scaled by a power of two, the moments scaled back.  Inertia in kg m^2
+     * never takes this path; a tilt whose powers overflow (an MPA within
+     * about 1e-15 rad of the XY plane) stays degenerate. */
+    for (i = 0; i < 3; i++)
+      for (j = 0; j < 3; j++) mx = fabs(J[i][j]) > mx ? fabs(J[i][j]) : mx;
+    if (!isfinite(mx) || mx == 0.0) return BT_E_DEGENERATE;
+    (void)frexp(mx, &e);
+    rc = principal(J, ldexp(1.0, -e), t, m, w, vec);
+    if (rc == BT_OK)
+      for (i = 0; i < 3; i++) w[i] = ldexp(w[i], e);
+  }
+  if (rc == BTI_FRAME_ONLY) {
+    /* The tilt is not within 1e-4 of the gap of an eigenvector: the moments
+     * from the eigen-solve (vec its scratch), from this frame (so the two
+     * never share the stack), then the frame once more. */
+    if (bt_eigen_sym3(J, w, vec) != BT_OK) return BT_E_DEGENERATE;
+    rc = principal(J, ldexp(1.0, -e), t, m, w, vec) == BTI_FRAME_ONLY ? BT_OK : BT_E_DEGENERATE;
+  }
+  return rc;
 }

@@ -6,9 +6,11 @@
  * value taken there: the function is flat at its minimum, so one rounding
  * of difference in the function's value (libm's last bit differs between
  * targets) moves the minimiser by about sqrt(eps) of the interval, and a
- * minimum near zero (a perfect fit, chi2 ~ 1e-15) by as much relative;
- * these are compared to ARGMIN_REL and their largest difference reported
- * apart.  Prints the largest relative
+ * minimum near zero (a perfect fit, chi2 ~ 1e-15 or below) by as much
+ * relative; these are compared to ARGMIN_REL relative to the larger of
+ * their magnitude and 1 (X in m, a fuel fraction, a dimensionless chi2:
+ * below 1 a difference of 1e-6 is far below any meaning), and their
+ * largest difference reported apart.  Prints the largest relative
  * difference and the first mismatches.  Exit 0 when everything agrees.
  * Usage: compare HOST.txt TARGET.txt [REL] [LABEL] */
 #include <math.h>
@@ -92,6 +94,7 @@ int main(int argc, char **argv) {
         }
         d = fabs(x - y);
         scale = fmax(fabs(x), fabs(y));
+        if (argmin) scale = fmax(scale, 1.0);
         d = scale > 0.0 ? d / scale : d;
         if (argmin) {
           if (!(d <= worst_argmin)) worst_argmin = d;
