@@ -134,14 +134,16 @@ static inline double bti_value(const unsigned char *c, const bti_basis *b) {
          b->h11h * bti_rd_f32(c + 12);
 }
 
-/* Principal moments and frame of the tensor a about the unit MPA m = (t[0],
- * t[1], 1) / |(t[0], t[1], 1)|, lib/eigen3_mpa.c, bt_eval's solver: w = a's
- * eigenvalues, descending;
- * column 0 of vec = m, columns 1, 2 the eigenvectors of a restricted to the
- * plane orthogonal to m (larger first, largest-magnitude component
- * positive).  BT_OK or BT_E_DEGENERATE (not finite, or squares overflow). */
-int bti_principal_from_mpa(const double a[3][3], const double t[2], const double m[3], double w[3],
-                           double vec[3][3]);
+/* Principal moments and frame of the tensor J of the tabulated quantities
+ * v (pair-grid order; J also as the 3x3 it makes, for the eigen-solve
+ * fallback) about the unit MPA m = (tx, ty, 1) / |(tx, ty, 1)| of v's
+ * tilt: lib/eigen3_mpa.c, bt_eval's solver.  w = J's eigenvalues,
+ * descending; column 0 of vec = m, columns 1, 2 the eigenvectors of J
+ * restricted to the plane orthogonal to m (larger first, largest-magnitude
+ * component positive).  BT_OK or BT_E_DEGENERATE (not finite, or an MPA
+ * whose tilt's powers overflow). */
+int bti_principal_from_mpa(const double v[BT_PQ_COUNT], const double J[3][3], const double m[3],
+                           double w[3], double vec[3][3]);
 
 /* Checks the monotone rules of FORMAT.md sec. 5 for one curve: the failing
  * knot index, or BT_NO_INDEX if the curve satisfies them. */

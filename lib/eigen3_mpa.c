@@ -43,10 +43,13 @@ typedef struct frame_q {
   double tx, ty, n2, n1, T, b1, b2, f11, f12, f22, tr;
 } frame_q;
 
-/* ... of J times sc (a power of two: exact), with its trace. */
-static frame_q project(const double J[3][3], double sc, double tx, double ty) {
-  const double xx = J[0][0] * sc, yy = J[1][1] * sc, zz = J[2][2] * sc, xy = J[0][1] * sc,
-               xz = J[0][2] * sc, yz = J[1][2] * sc;
+/* ... of J times sc (a power of two: exact), with its trace; tilt and
+ * tensor read from the tabulated quantities v (pair-grid order), which
+ * have long been written when the caller's copy of J has just been. */
+static frame_q project(const double v[BT_PQ_COUNT], double sc) {
+  const double tx = v[BT_PQ_TX], ty = v[BT_PQ_TY];
+  const double xx = v[BT_PQ_JXX] * sc, yy = v[BT_PQ_JYY] * sc, zz = v[BT_PQ_JZZ] * sc,
+               xy = v[BT_PQ_JXY] * sc, xz = v[BT_PQ_JXZ] * sc, yz = v[BT_PQ_JYZ] * sc;
   const double n1 = 1.0 + tx * tx, f2x = -tx * ty, f2z = -ty; /* f2 = (f2x, n1, f2z) */
   const double ux = xx * tx + xy * ty + xz, uy = xy * tx + yy * ty + yz,
                uz = xz * tx + yz * ty + zz;
@@ -64,13 +67,15 @@ static frame_q project(const double J[3][3], double sc, double tx, double ty) {
   return q;
 }
 
-/* The larger (hi = 1) or smaller transverse moment, times N1 n2, from the
- * Schur complement at w = n1 / dsc, dsc = (a - pi) N1 n2: its block, times
- * N1 n2, is [[n2 (f11 - b1^2 w), n (f12 - b1 b2 w)], [., f22 - b2^2 w]]
- * (n = sqrt(n2) enters squared only). */
-static double schur_moment(const frame_q *q, double w, int hi) {
-  const double s11 = q->n2 * (q->f11 - q->b1 * q->b1 * w), s22 = q->f22 - q->b2 * q->b2 * w;
-  const double x = q->f12 - q->b1 * q->b2 * w, h = 0.5 * (s22 - s11);
+/* The larger (hi = 1) or smaller transverse moment, times N1 n2 dsc, from
+ * the Schur complement at the gap dsc = (a - pi) N1 n2: its block, times
+ * N1 n2 dsc, is [[n2 (f11 dsc - b1^2 n1), n (f12 dsc - b1 b2 n1)], [.,
+ * f22 dsc - b2^2 n1]] (n = sqrt(n2) enters squared only).  Multiplied
+ * rather than divided by dsc, so the division runs beside the root. */
+static double schur_moment(const frame_q *q, double dsc, int hi) {
+  const double s11 = q->n2 * (q->f11 * dsc - q->b1 * q->b1 * q->n1);
+  const double s22 = q->f22 * dsc - q->b2 * q->b2 * q->n1;
+  const double x = q->f12 * dsc - q->b1 * q->b2 * q->n1, h = 0.5 * (s22 - s11);
   const double rho = sqrt(h * h + q->n2 * (x * x)), mean = 0.5 * (s11 + s22);
   return hi ? mean + rho : mean - rho;
 }
@@ -98,9 +103,12 @@ static double transverse_axes(const frame_q *q, double mz, double vec[3][3], dou
   const double p11 = q->f11 * q->n2, h = 0.5 * (q->f22 - p11);
   const double rho = sqrt(h * h + q->n2 * (q->f12 * q->f12)), mean = 0.5 * (p11 + q->f22);
   const double txy = q->tx * q->ty;
-  double g = fabs(h) + rho, p = q->f12 * (q->n2 * mz), in, x, y, y2, x2;
-  if (g == 0.0) g = 1.0, p = 0.0;           /* P is a multiple of I: f2, f1 as they are */
-  in = 1.0 / sqrt(q->n1 * (g * g + p * p)); /* one root for the norm and |f1| */
+  double g = fabs(h) + rho, p = q->f12 * (q->n2 * mz), in, x, y, y2, x2, nn;
+  if (g == 0.0) g = 1.0, p = 0.0; /* P is a multiple of I: f2, f1 as they are */
+  /* one root for the norm and |f1|, 1/sqrt(nn) as sqrt(nn) / nn: the root
+   * and the division run side by side */
+  nn = q->n1 * (g * g + p * p);
+  in = sqrt(nn) * (1.0 / nn);
   x = (h >= 0.0 ? p : g) * in, y = (h >= 0.0 ? g : p) * in; /* the larger, over |f1| */
   y2 = y * mz, x2 = x * mz;                                 /* over |f2| = |f1| n */
   put_column(vec, 1, x - y2 * txy, y2 * q->n1, -x * q->tx - y2 * q->ty);
@@ -116,9 +124,9 @@ static double transverse_axes(const frame_q *q, double mz, double vec[3][3], dou
 /* Steps 1 to 3 on J sc: the frame into vec always; the moments (times sc)
  * into w and BT_OK on the fast path, else BTI_FRAME_ONLY with w untouched;
  * BT_E_DEGENERATE where squares over- or underflowed. */
-static int principal(const double J[3][3], double sc, const double t[2], const double m[3],
-                     double w[3], double vec[3][3]) {
-  const frame_q q = project(J, sc, t[0], t[1]);
+static int principal(const double v[BT_PQ_COUNT], double sc, const double m[3], double w[3],
+                     double vec[3][3]) {
+  const frame_q q = project(v, sc);
   double pi[2], d0, d1;
   int i, rc = BTI_FRAME_ONLY;
   const double norm = transverse_axes(&q, m[2], vec, pi);
@@ -131,10 +139,10 @@ static int principal(const double J[3][3], double sc, const double t[2], const d
   d1 = q.T * q.n1 - pi[1];
   if (d0 > 0.0 && (q.b1 * q.b1 * q.n2 + q.b2 * q.b2) * q.n1 <=
                       (BTI_MPA_FAST_RESIDUAL * BTI_MPA_FAST_RESIDUAL) * (d0 * d0)) {
-    /* one division for n1 / d0, n1 / d1 and 1 / (N1 n2) */
+    /* one division for 1 / (N1 n2 d0) and 1 / (N1 n2 d1) */
     const double r = 1.0 / (d0 * d1 * (q.n1 * q.n2));
-    const double hi = schur_moment(&q, q.n1 * (q.n1 * q.n2) * d1 * r, 1) * (d0 * d1 * r);
-    const double lo = schur_moment(&q, q.n1 * (q.n1 * q.n2) * d0 * r, 0) * (d0 * d1 * r);
+    const double hi = schur_moment(&q, d0, 1) * (d1 * r);
+    const double lo = schur_moment(&q, d1, 0) * (d0 * r);
     /* each within (r/d)^4 d of its eigenvalue: keep them ordered */
     w[1] = hi > lo ? hi : lo;
     w[2] = hi > lo ? lo : hi;
@@ -144,10 +152,10 @@ static int principal(const double J[3][3], double sc, const double t[2], const d
   return rc;
 }
 
-int bti_principal_from_mpa(const double J[3][3], const double t[2], const double m[3], double w[3],
-                           double vec[3][3]) {
+int bti_principal_from_mpa(const double v[BT_PQ_COUNT], const double J[3][3], const double m[3],
+                           double w[3], double vec[3][3]) {
   double mx = 0.0;
-  int i, j, e = 0, rc = principal(J, 1.0, t, m, w, vec);
+  int i, j, e = 0, rc = principal(v, 1.0, m, w, vec);
   if (rc == BT_E_DEGENERATE) {
     /* Finite entries whose squares over- or underflow: once more with J
      * scaled by a power of two, the moments scaled back.  Inertia in kg m^2
@@ -157,7 +165,7 @@ int bti_principal_from_mpa(const double J[3][3], const double t[2], const double
       for (j = 0; j < 3; j++) mx = fabs(J[i][j]) > mx ? fabs(J[i][j]) : mx;
     if (!isfinite(mx) || mx == 0.0) return BT_E_DEGENERATE;
     (void)frexp(mx, &e);
-    rc = principal(J, ldexp(1.0, -e), t, m, w, vec);
+    rc = principal(v, ldexp(1.0, -e), m, w, vec);
     if (rc == BT_OK)
       for (i = 0; i < 3; i++) w[i] = ldexp(w[i], e);
   }
@@ -166,7 +174,7 @@ int bti_principal_from_mpa(const double J[3][3], const double t[2], const double
      * from the eigen-solve (vec its scratch), from this frame (so the two
      * never share the stack), then the frame once more. */
     if (bt_eigen_sym3(J, w, vec) != BT_OK) return BT_E_DEGENERATE;
-    rc = principal(J, ldexp(1.0, -e), t, m, w, vec) == BTI_FRAME_ONLY ? BT_OK : BT_E_DEGENERATE;
+    rc = principal(v, ldexp(1.0, -e), m, w, vec) == BTI_FRAME_ONLY ? BT_OK : BT_E_DEGENERATE;
   }
   return rc;
 }

@@ -33,12 +33,12 @@ int bti_result_from(const double v[BT_PQ_COUNT], const bt_boom_view *ref, uint32
   out->mpa[0] = tx * in;
   out->mpa[1] = ty * in;
   out->mpa[2] = in;
-  if (bti_principal_from_mpa((const double(*)[3])J, v + BT_PQ_TX, out->mpa, out->principal_moments,
-                             out->principal_axes) != BT_OK)
-    return BT_E_DEGENERATE;
   for (i = 0; i < 3; i++) out->cm_m[i] = v[BT_PQ_CMX + i];
+  /* atan(m . u / m_z) = atan(tilt . u); before the principal solver, whose
+   * chain of roots is the longest here, so that the two overlap */
   out->phi1_deg = BTI_DEG_PER_RAD * atan(tx * ref->u[0] + ty * ref->u[1]);
   out->phi2_deg = BTI_DEG_PER_RAD * atan(tx * ref->v[0] + ty * ref->v[1]);
   out->n_shortened = n_shortened;
-  return BT_OK;
+  return bti_principal_from_mpa(v, (const double(*)[3])J, out->mpa, out->principal_moments,
+                                out->principal_axes);
 }

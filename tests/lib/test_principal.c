@@ -68,6 +68,16 @@ static void tilted(uint64_t *s, const double r[3][3], double beta, double t[2], 
   m[0] = t[0] * n, m[1] = t[1] * n, m[2] = n;
 }
 
+/* bti_principal_from_mpa on J and the tilt t, through the quantities v. */
+static int solve(const double J[3][3], const double t[2], const double m[3], double w[3],
+                 double A[3][3]) {
+  double v[BT_PQ_COUNT] = {0};
+  v[BT_PQ_TX] = t[0], v[BT_PQ_TY] = t[1];
+  v[BT_PQ_JXX] = J[0][0], v[BT_PQ_JYY] = J[1][1], v[BT_PQ_JZZ] = J[2][2];
+  v[BT_PQ_JXY] = J[0][1], v[BT_PQ_JXZ] = J[0][2], v[BT_PQ_JYZ] = J[1][2];
+  return bti_principal_from_mpa(v, J, m, w, A);
+}
+
 /* Moments d (d[2] the largest) as inertia: transverse pair d[0], d[1]. */
 static void run(const double d[3], double beta, int cases, uint64_t *s, double *worst) {
   int c;
@@ -76,7 +86,7 @@ static void run(const double d[3], double beta, int cases, uint64_t *s, double *
     rotation(s, r);
     compose(r, d, J);
     tilted(s, r, beta, t, m);
-    assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_OK);
+    assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
     rr = fc_check_frame((const double(*)[3])J, m, w, (const double(*)[3])A);
     if (rr > *worst) *worst = rr;
   }
@@ -126,7 +136,7 @@ static void exact_cases(void **state) {
          A[3][3];
   int i;
   (void)state;
-  assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_OK);
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
   assert_near(w[0], 7, 0);
   assert_near(w[1], 5, 0);
   assert_near(w[2], 2, 0);
@@ -136,11 +146,11 @@ static void exact_cases(void **state) {
   for (i = 0; i < 3; i++) J[i][i] = 4.0;
   t[0] = 0.2, t[1] = -0.1;
   m[2] = 1.0 / sqrt(1.05), m[0] = 0.2 * m[2], m[1] = -0.1 * m[2];
-  assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_OK);
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
   for (i = 0; i < 3; i++) assert_near(w[i], 4, 8 * 4 * DBL_EPSILON);
   (void)fc_check_frame((const double(*)[3])J, m, w, (const double(*)[3])A);
   memset(J, 0, sizeof J);
-  assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_OK);
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
   for (i = 0; i < 3; i++) assert_near(w[i], 0, 0);
 }
 
@@ -151,18 +161,18 @@ static void refusals(void **state) {
          A[3][3];
   (void)state;
   J[0][1] = J[1][0] = NAN;
-  assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_E_DEGENERATE);
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_E_DEGENERATE);
   J[0][1] = J[1][0] = 0;
   J[0][0] = 1e200, J[1][1] = 2e200, J[2][2] = 3e200;
-  assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_OK);
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
   assert_near(w[0], 3e200, 4 * 3e200 * DBL_EPSILON);
   assert_near(w[2], 1e200, 4 * 3e200 * DBL_EPSILON);
   J[0][0] = 1e-200, J[1][1] = 2e-200, J[2][2] = 3e-200, J[0][1] = J[1][0] = 1e-201;
-  assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_OK);
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
   (void)fc_check_frame((const double(*)[3])J, m, w, (const double(*)[3])A);
   J[0][0] = 2, J[1][1] = 5, J[2][2] = 7, J[0][1] = J[1][0] = 0;
   t[0] = 1e60, m[0] = 1.0, m[2] = 1e-60;
-  assert_int_equal(bti_principal_from_mpa((const double(*)[3])J, t, m, w, A), BT_E_DEGENERATE);
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_E_DEGENERATE);
 }
 
 int main(void) {
