@@ -44,7 +44,7 @@ extern "C" {
  * The library's semantic version, its single source (mk/install.mk reads
  * these lines for boomtab.pc).  Independent of the table format version. */
 #define BT_VERSION_MAJOR 0
-#define BT_VERSION_MINOR 2
+#define BT_VERSION_MINOR 3
 #define BT_VERSION_PATCH 0
 #define BT_VERSION_STR2_(a, b, c) #a "." #b "." #c
 #define BT_VERSION_STR_(a, b, c) BT_VERSION_STR2_(a, b, c)
@@ -312,8 +312,9 @@ void bt_state_init(bt_state *s, uint32_t n_booms);
 typedef struct bt_eval_result {
   double cm_m[3];
   double inertia[3][3];        /* about the CM, OCS axes, tensor convention */
-  double principal_moments[3]; /* descending */
-  double principal_axes[3][3]; /* column k is the axis of moment k */
+  double principal_moments[3]; /* the tensor's eigenvalues, descending */
+  double principal_axes[3][3]; /* orthonormal frame: column 0 = mpa, columns
+                                  1, 2 the transverse axes (bt_eval) */
   double mpa[3];               /* unit, mpa[2] > 0, from the tilt curves */
   double phi1_deg, phi2_deg;   /* MPA tilt about the reference boom's u, v */
   uint32_t n_shortened;        /* booms with f < 1 */
@@ -326,17 +327,24 @@ typedef struct bt_eval_result {
  * i < j short, q_i(X_i) + q_j(X_j) - q_intact plus the interaction term of
  * the pair grid for (i, j, mode_i, mode_j), for CM, inertia and OCS tilt.
  * MPA from the tilt, phi1/phi2 = atan of its components about the
- * reference boom's u, v.  Principal moments and axes in closed form (the
- * trigonometric eigenvalue set apart, its vector by two adjugate steps, the
- * other two by one exact 2x2 rotation): bt_eigen_sym3's contract and
- * accuracy (agrees with it to a few eps |J|, docs/api.md), without its
- * sweeps.  Three or more booms short are not tabulated.
+ * reference boom's u, v.  Principal moments: the eigenvalues of the
+ * returned tensor J (within a few eps |J| of bt_eigen_sym3).  Principal
+ * axes: the frame about the MPA, column 0 = mpa (the tilt's axis, whose
+ * budget the table is validated against), columns 1, 2 the eigenvectors of
+ * J restricted to the plane orthogonal to it (larger moment first, each
+ * signed so its largest-magnitude component is positive).  A^T J A is
+ * diagonal but for the MPA's row and column, whose two entries have the
+ * root-sum-square |J m - (m^T J m) m|: the tilt's residual as an
+ * eigenvector of J (on the shipped tables at most 1.4e-6 of the moment
+ * gap; docs/api.md).  Three or more booms short are not tabulated.
  *
  * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_COUNT,
  * BT_E_BOOM_INDEX (reference boom), BT_E_INPUT_NONFINITE, BT_E_FRACTION,
  * BT_E_MODE, BT_E_UNSUPPORTED, BT_E_NO_PAIR_GRID, BT_E_DEGENERATE.
- * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 binary
- * searches, one closed-form eigen-solve (no loop); stack 888 B / 744 B. */
+ * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 knot
+ * searches, the frame and moments in a fixed sequence (bt_eigen_sym3 for
+ * the moments when the tilt is more than 1e-4 of the moment gap from an
+ * eigenvector of J); stack 672 B / 688 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
 /* bt_eigen_sym3 — eigen-decomposition of a symmetric 3x3 matrix.
@@ -344,9 +352,9 @@ int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
  * Cyclic Jacobi on the upper triangle; values descending, column k of
  * `vectors` the unit eigenvector of values[k], signed so that its
  * largest-magnitude component is positive.  Accurate for nearly equal
- * values (two close transverse moments).  bt_eval uses a closed form of
- * the same contract (3x faster); this is the reference it is tested
- * against.
+ * values (two close transverse moments).  bt_eval's moments are tested
+ * against it and fall back to it when the table's tilt is far from an
+ * eigenvector of its tensor.
  *
  * Returns: BT_OK; BT_E_NULL, BT_E_INPUT_NONFINITE, BT_E_NO_CONVERGENCE.
  * Bounds: BT_JACOBI_MAX_SWEEPS sweeps of 3 rotations; stack 352 B / 416 B. */
@@ -447,13 +455,13 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
  *
  * bt_eval's tabulated quantities on each table bt_fuel_select picks, then
  * their weighted sum: CM, inertia tensor and OCS tilt (m_x/m_z, m_y/m_z);
- * principal moments, axes, MPA and phi1/phi2 are computed once, from the
+ * principal moments, frame, MPA and phi1/phi2 are computed once, from the
  * interpolated tensor and tilt.
  * Exactly on a table's fuel, that table's bt_eval result bit for bit.
  *
  * Returns: BT_OK; the codes of bt_fuel_select and of bt_eval.
- * Bounds: bt_fuel_select, <= 4 times bt_eval's look-ups, one closed-form
- * eigen-solve; stack 1080 B / 936 B. */
+ * Bounds: bt_fuel_select, <= 4 times bt_eval's look-ups, one principal
+ * frame and moments as bt_eval's; stack 864 B / 880 B. */
 int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out);
 

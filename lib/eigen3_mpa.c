@@ -48,8 +48,10 @@ typedef struct frame_q {
  * have long been written when the caller's copy of J has just been. */
 static frame_q project(const double v[BT_PQ_COUNT], double sc) {
   const double tx = v[BT_PQ_TX], ty = v[BT_PQ_TY];
-  const double xx = v[BT_PQ_JXX] * sc, yy = v[BT_PQ_JYY] * sc, zz = v[BT_PQ_JZZ] * sc,
-               xy = v[BT_PQ_JXY] * sc, xz = v[BT_PQ_JXZ] * sc, yz = v[BT_PQ_JYZ] * sc;
+  double xx = v[BT_PQ_JXX], yy = v[BT_PQ_JYY], zz = v[BT_PQ_JZZ], xy = v[BT_PQ_JXY],
+         xz = v[BT_PQ_JXZ], yz = v[BT_PQ_JYZ];
+  if (sc != 1.0) /* the retry only: no multiplication on the fast path's chain */
+    xx *= sc, yy *= sc, zz *= sc, xy *= sc, xz *= sc, yz *= sc;
   const double n1 = 1.0 + tx * tx, f2x = -tx * ty, f2z = -ty; /* f2 = (f2x, n1, f2z) */
   const double ux = xx * tx + xy * ty + xz, uy = xy * tx + yy * ty + yz,
                uz = xz * tx + yz * ty + zz;
