@@ -175,8 +175,10 @@ int bti_principal_from_mpa(const double v[BT_PQ_COUNT], const double J[3][3], co
     /* The tilt is not within 1e-4 of the gap of an eigenvector: the moments
      * from the eigen-solve (vec its scratch), from this frame (so the two
      * never share the stack), then the frame once more. */
-    if (bt_eigen_sym3(J, w, vec) != BT_OK) return BT_E_DEGENERATE;
-    rc = principal(v, ldexp(1.0, -e), m, w, vec) == BTI_FRAME_ONLY ? BT_OK : BT_E_DEGENERATE;
+    rc = bt_eigen_sym3(J, w, vec) == BT_OK &&
+                 principal(v, ldexp(1.0, -e), m, w, vec) == BTI_FRAME_ONLY
+             ? BT_OK
+             : BT_E_DEGENERATE;
   }
   return rc;
 }

@@ -162,6 +162,8 @@ static void refusals(void **state) {
   (void)state;
   J[0][1] = J[1][0] = NAN;
   assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_E_DEGENERATE);
+  J[0][1] = J[1][0] = INFINITY; /* a fuel interpolation's overflow */
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_E_DEGENERATE);
   J[0][1] = J[1][0] = 0;
   J[0][0] = 1e200, J[1][1] = 2e200, J[2][2] = 3e200;
   assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
