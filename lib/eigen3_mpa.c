@@ -139,8 +139,12 @@ static int principal(const double v[BT_PQ_COUNT], double sc, const double m[3], 
   if (!(isfinite(norm) && norm != 0.0)) return BT_E_DEGENERATE;
   d0 = q.T * q.n1 - pi[0]; /* (a - pi) N1 n2 */
   d1 = q.T * q.n1 - pi[1];
-  if (d0 > 0.0 && (q.b1 * q.b1 * q.n2 + q.b2 * q.b2) * q.n1 <=
-                      (BTI_MPA_FAST_RESIDUAL * BTI_MPA_FAST_RESIDUAL) * (d0 * d0)) {
+  /* the gap well above the trace's rounding (so the largest moment, the
+   * trace less the others, stays the largest), the residual within 1e-4
+   * of it */
+  if (d0 > 1e-8 * fabs(q.tr) * (q.n1 * q.n2) &&
+      (q.b1 * q.b1 * q.n2 + q.b2 * q.b2) * q.n1 <=
+          (BTI_MPA_FAST_RESIDUAL * BTI_MPA_FAST_RESIDUAL) * (d0 * d0)) {
     /* one division for 1 / (N1 n2 d0) and 1 / (N1 n2 d1) */
     const double r = 1.0 / (d0 * d1 * (q.n1 * q.n2));
     const double hi = schur_moment(&q, d0, 1) * (d1 * r);

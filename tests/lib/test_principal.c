@@ -152,6 +152,11 @@ static void exact_cases(void **state) {
   memset(J, 0, sizeof J);
   assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
   for (i = 0; i < 3; i++) assert_near(w[i], 0, 0);
+  /* the major moment an ulp above a transverse one, the MPA on it */
+  J[0][0] = 5.0, J[1][1] = 5.0, J[2][2] = nextafter(5.0, 6.0);
+  t[0] = t[1] = 0.0, m[0] = m[1] = 0.0, m[2] = 1.0;
+  assert_int_equal(solve((const double(*)[3])J, t, m, w, A), BT_OK);
+  (void)fc_check_frame((const double(*)[3])J, m, w, (const double(*)[3])A);
 }
 
 /* Refusals: a NaN entry, a tilt whose powers overflow; extreme scales of
