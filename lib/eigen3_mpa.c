@@ -160,9 +160,10 @@ static int principal(const double v[BT_PQ_COUNT], double sc, const double m[3], 
 
 int bti_principal_from_mpa(const double v[BT_PQ_COUNT], const double J[3][3], const double m[3],
                            double w[3], double vec[3][3]) {
-  double mx = 0.0;
-  int i, j, e = 0, rc = principal(v, 1.0, m, w, vec);
+  int e = 0, rc = principal(v, 1.0, m, w, vec);
   if (rc == BT_E_DEGENERATE) {
+    double mx = 0.0;
+    int i, j;
     /* Finite entries whose squares over- or underflow: once more with J
      * scaled by a power of two, the moments scaled back.  Inertia in kg m^2
      * never takes this path; a tilt whose powers overflow (an MPA within
