@@ -210,7 +210,7 @@ calibrate: gen
 FUELS := 0.0 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1.0
 tables: gen
 	@mkdir -p tables
-	$(BOOMTAB) gen --fuel $(FUELS) --out tables/
+	$(BOOMTAB) gen --fuel $(FUELS) --compact-pairs --out tables/
 
 bench: deps
 	@$(MAKE) --no-print-directory gen

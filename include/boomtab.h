@@ -52,12 +52,14 @@ extern "C" {
 
 /* ------------------------------------------------------------ limits */
 #define BT_FORMAT_MAJOR 1u      /* the loader rejects any other major */
-#define BT_FORMAT_MINOR 0u      /* newest minor this library knows */
+#define BT_FORMAT_MINOR 1u      /* newest minor this library knows */
 #define BT_MAX_BOOMS 8u         /* booms per table */
 #define BT_MAX_PAIRS 32u        /* pair grids per table */
 #define BT_MAX_KNOTS 1024u      /* knots per boom */
 #define BT_MAX_PARTS 64u        /* part boundaries per boom */
 #define BT_MAX_GRID 256u        /* nodes per pair-grid axis */
+#define BT_MAX_COMPACT 112u     /* compact pair sections per table (28 pairs x 4 modes) */
+#define BT_MAX_RANK 8u          /* terms per quantity of a compact pair section */
 #define BT_MAX_TABLES 64u       /* tables in one table set (fuel states) */
 #define BT_MAX_LENGTH_M 1.0e6   /* boom length bound, m */
 #define BT_MIN_SPACING_M 1.0e-6 /* smallest knot / grid-node step, m */
@@ -228,8 +230,20 @@ typedef struct bt_pair_view {
 enum bt_section {
   BT_SECTION_HEADER = 0, /* the header, the directory, sizes and CRC */
   BT_SECTION_BOOM = 1,   /* boom section fail_index */
-  BT_SECTION_PAIR = 2    /* pair section fail_index */
+  BT_SECTION_PAIR = 2,   /* pair section fail_index */
+  BT_SECTION_COMPACT = 3 /* compact pair section fail_index (format 1.1) */
 };
+
+/* A compact pair section (FORMAT.md sec. 4b): the OCS tilt interaction of
+ * two booms shortened at once as `rank` separable terms on the booms' own
+ * knots. */
+typedef struct bt_compact_view {
+  uint8_t boom_i, boom_j; /* boom_i < boom_j */
+  uint8_t mode_i, mode_j;
+  uint32_t rank;           /* 0 .. BT_MAX_RANK terms per tilt component */
+  uint32_t section_offset; /* data of term (q, k) at section_offset +
+                              bt_fmt_compact_term(q, k, rank, n_i, n_j) */
+} bt_compact_view;
 
 typedef struct bt_table {
   const unsigned char *bytes; /* the caller's buffer (not copied) */
@@ -249,6 +263,8 @@ typedef struct bt_table {
   const char *generator_version; /* NUL-terminated, inside `bytes` */
   bt_boom_view boom[BT_MAX_BOOMS];
   bt_pair_view pair[BT_MAX_PAIRS];
+  uint32_t compact_count; /* compact pair sections (format 1.1; 0 in 1.0) */
+  bt_compact_view compact[BT_MAX_COMPACT];
   /* Where a load failed (for messages only; BT_NO_INDEX where none). */
   uint32_t fail_offset;   /* byte offset of the field that broke the rule,
                              or the buffer length for BT_E_TRUNCATED */
@@ -346,6 +362,23 @@ typedef struct bt_eval_result {
  * the moments when the tilt is more than 1e-4 of the moment gap from an
  * eigenvector of J); stack 672 B / 688 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
+
+/* bt_pair_tilt — OCS tilt of the MPA with two booms shortened at once.
+ *
+ * (m_x/m_z, m_y/m_z) with boom_a broken at X = x_a in mode_a and boom_b at
+ * x_b in mode_b (booms in either order), every other boom whole: the two
+ * single-break tilts minus the intact one plus the interaction term, from
+ * the table's compact pair section for the booms and modes (FORMAT.md
+ * sec. 4b) or else from its full pair grid.  The one two-boom quantity
+ * compact tables carry; bt_eval needs the full grid for CM and inertia.
+ *
+ * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX (also for
+ * boom_a = boom_b), BT_E_MODE, BT_E_INPUT_NONFINITE, BT_E_LOCATION,
+ * BT_E_NO_PAIR_GRID.
+ * Bounds: <= BT_MAX_COMPACT + BT_MAX_PAIRS section look-ups, 4 knot
+ * searches, 4 BT_MAX_RANK terms. */
+int bt_pair_tilt(const bt_table *t, uint32_t boom_a, uint32_t mode_a, double x_a, uint32_t boom_b,
+                 uint32_t mode_b, double x_b, double tilt[2]);
 
 /* bt_eigen_sym3 — eigen-decomposition of a symmetric 3x3 matrix.
  *

@@ -21,10 +21,13 @@
   { 0x42, 0x54, 0x41, 0x42, 0x0D, 0x0A, 0x1A, 0x0A }
 #define BT_CRC_BYTES 4u /* trailing CRC-32 of every byte before it */
 #define BT_HDR_BYTES_V1 320u
+#define BT_HDR_BYTES_V11 328u /* with the compact count (1.1) */
 #define BT_HDR_BYTES_MAX 4096u
 #define BT_HDR_ALIGN 8u /* header_bytes is a multiple of this */
 #define BT_FLAGS_MUST_UNDERSTAND 0x0000FFFFu
-#define BT_TEXT_BYTES 64u /* each text field, NUL included */
+#define BT_FLAG_COMPACT_PAIRS 0x00000001u    /* 1.1: compact pair sections follow the pairs */
+#define BT_FLAGS_KNOWN BT_FLAG_COMPACT_PAIRS /* must-understand bits this reader knows */
+#define BT_TEXT_BYTES 64u                    /* each text field, NUL included */
 
 /* ------------------------------------------------------------ header (FORMAT.md sec. 2) */
 #define BT_HDR_MAGIC 0u               /* u8[8] */
@@ -51,6 +54,8 @@
 #define BT_HDR_SPACECRAFT_NAME 192u   /* text */
 #define BT_HDR_GENERATOR_VERSION 256u /* text */
 #define BT_HDR_FRAME_BYTES 20u        /* magic, versions and the two sizes */
+#define BT_HDR_COMPACT_COUNT 320u     /* u32 (1.1, with BT_FLAG_COMPACT_PAIRS) */
+#define BT_HDR_RESERVED_V11 324u      /* u32, zero */
 
 /* ------------------------------------------------------------ directory */
 #define BT_DIR_ENTRY_BYTES 8u /* per section: */
@@ -122,6 +127,28 @@ static inline uint32_t bt_fmt_pair_node(uint32_t q, uint32_t n_i, uint32_t n_j, 
 static inline uint64_t bt_fmt_pair_bytes(uint64_t n_i, uint64_t n_j) {
   return BT_PAIR_FIXED_BYTES + 8u * (n_i + n_j) +
          (uint64_t)BT_PAIR_NODE_BYTES * (uint32_t)BT_PQ_COUNT * n_i * n_j;
+}
+
+/* ------------------------------------------------------------ compact pair section (sec. 4b) */
+#define BT_CPAIR_BOOM_I 0u       /* u32 */
+#define BT_CPAIR_BOOM_J 4u       /* u32 */
+#define BT_CPAIR_MODE_I 8u       /* u32 */
+#define BT_CPAIR_MODE_J 12u      /* u32 */
+#define BT_CPAIR_RANK 16u        /* u32: terms per tilt component */
+#define BT_CPAIR_RESERVED 20u    /* u32, zero */
+#define BT_CPAIR_FIXED_BYTES 24u /* then the terms */
+#define BT_CPAIR_QUANTITIES 2u   /* BT_PQ_TX, BT_PQ_TY */
+
+/* Offset of term k of tilt component q (0: tx, 1: ty) from the section
+ * start: u at boom i's n_i knots, then v at boom j's n_j knots, each knot
+ * a (f32 value, f32 d/dX) pair. */
+static inline uint32_t bt_fmt_compact_term(uint32_t q, uint32_t k, uint32_t rank, uint32_t n_i,
+                                           uint32_t n_j) {
+  return BT_CPAIR_FIXED_BYTES + BT_KNOT_COEF_BYTES * ((q * rank + k) * (n_i + n_j));
+}
+/* 24 + 16 rank (n_i + n_j). */
+static inline uint64_t bt_fmt_compact_bytes(uint64_t rank, uint64_t n_i, uint64_t n_j) {
+  return BT_CPAIR_FIXED_BYTES + BT_KNOT_COEF_BYTES * BT_CPAIR_QUANTITIES * rank * (n_i + n_j);
 }
 
 /* ------------------------------------------------------------ whole table */

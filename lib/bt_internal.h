@@ -154,6 +154,17 @@ uint32_t bti_check_monotone(const unsigned char *knots, const unsigned char *coe
 double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const bti_seg *si,
                      const bti_seg *sj);
 
+/* Compact pair section of booms i < j in modes mi, mj, or BT_NO_INDEX
+ * (lib/pair_compact.c). */
+uint32_t bti_compact_find(const bt_table *t, uint32_t i, uint32_t j, uint32_t mi, uint32_t mj);
+/* Every term of one side of compact section c on segment s of that side's
+ * boom (side 0: u on boom_i, 1: v on boom_j): out[q rank + k]. */
+void bti_compact_side(const bt_table *t, const bt_compact_view *c, uint32_t side, const bti_seg *s,
+                      double out[2 * BT_MAX_RANK]);
+/* Single-break OCS tilt (tx, ty) of boom k in `mode` on segment s of its knots. */
+void bti_single_tilt(const bt_table *t, uint32_t k, uint32_t mode, const bti_seg *s,
+                     double tilt[2]);
+
 /* The tabulated quantities of state s in pair-grid order (enum
  * bt_pair_quantity: OCS tilt, CM, inertia xx yy zz xy xz yz) and how many
  * booms are short: bt_eval less the principal axes.  BT_OK, or the codes

@@ -45,16 +45,36 @@ static int text_ok(const unsigned char *p, uint32_t n) {
   return 1;
 }
 
+/* The compact pair count (format 1.1): with BT_FLAG_COMPACT_PAIRS the
+ * header holds it (1..BT_MAX_COMPACT) and a zero word after it.  Without
+ * the flag the table has no compact sections, and header words past 320
+ * are skipped as a 1.0 reader skips them. */
+static int check_compact_count(bt_table *t) {
+  const unsigned char *p = t->bytes;
+  t->compact_count = 0u;
+  if ((bti_rd_u32(p + BT_HDR_FLAGS) & BT_FLAG_COMPACT_PAIRS) == 0u) return BT_OK;
+  if (t->header_bytes < BT_HDR_BYTES_V11)
+    return fail_header(t, BT_E_SIZE_MISMATCH, BT_HDR_HEADER_BYTES);
+  t->compact_count = bti_rd_u32(p + BT_HDR_COMPACT_COUNT);
+  if (t->compact_count < 1u || t->compact_count > BT_MAX_COMPACT)
+    return fail_header(t, BT_E_COUNT, BT_HDR_COMPACT_COUNT);
+  if (bti_rd_u32(p + BT_HDR_RESERVED_V11) != 0u)
+    return fail_header(t, BT_E_RESERVED, BT_HDR_RESERVED_V11);
+  return BT_OK;
+}
+
 /* Counts, flags and reserved fields, then every f64 finite. */
 static int check_header_words(bt_table *t) {
   const unsigned char *p = t->bytes;
   uint32_t off;
+  int rc;
   t->boom_count = bti_rd_u32(p + BT_HDR_BOOM_COUNT);
   t->pair_count = bti_rd_u32(p + BT_HDR_PAIR_COUNT);
   if (t->boom_count < 1u || t->boom_count > BT_MAX_BOOMS)
     return fail_header(t, BT_E_COUNT, BT_HDR_BOOM_COUNT);
   if (t->pair_count > BT_MAX_PAIRS) return fail_header(t, BT_E_COUNT, BT_HDR_PAIR_COUNT);
-  if (bti_rd_u32(p + BT_HDR_FLAGS) & BT_FLAGS_MUST_UNDERSTAND)
+  if ((rc = check_compact_count(t)) != BT_OK) return rc;
+  if (bti_rd_u32(p + BT_HDR_FLAGS) & BT_FLAGS_MUST_UNDERSTAND & ~BT_FLAGS_KNOWN)
     return fail_header(t, BT_E_RESERVED, BT_HDR_FLAGS);
   if (bti_rd_u32(p + BT_HDR_RESERVED_U32) != 0u)
     return fail_header(t, BT_E_RESERVED, BT_HDR_RESERVED_U32);
@@ -279,10 +299,64 @@ static int check_pair(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   return BT_OK;
 }
 
+/* Compact pair section c at [off, off + size): booms, modes, rank, the
+ * reserved word, size against the two booms' knot counts, finite terms,
+ * no duplicate.  Every term is a Hermite curve of finite float32 data on
+ * validated knots, so each u, v and sum of BT_MAX_RANK products is finite. */
+static int check_compact(bt_table *t, uint32_t c, uint32_t off, uint32_t size) {
+  bt_compact_view *cv = &t->compact[c];
+  const unsigned char *p = t->bytes + off;
+  const where w = {BT_SECTION_COMPACT, c};
+  uint32_t bi, bj, mi, mj, k;
+  int rc;
+  if (size < BT_CPAIR_FIXED_BYTES) return fail_in(t, BT_E_SIZE_MISMATCH, off, w);
+  bi = bti_rd_u32(p + BT_CPAIR_BOOM_I);
+  bj = bti_rd_u32(p + BT_CPAIR_BOOM_J);
+  mi = bti_rd_u32(p + BT_CPAIR_MODE_I);
+  mj = bti_rd_u32(p + BT_CPAIR_MODE_J);
+  cv->rank = bti_rd_u32(p + BT_CPAIR_RANK);
+  if (!(bi < bj && bj < t->boom_count)) return fail_in(t, BT_E_RANGE, off + BT_CPAIR_BOOM_I, w);
+  if (!bti_mode_ok(mi) || !bti_mode_ok(mj)) return fail_in(t, BT_E_RANGE, off + BT_CPAIR_MODE_I, w);
+  if (cv->rank > BT_MAX_RANK) return fail_in(t, BT_E_COUNT, off + BT_CPAIR_RANK, w);
+  if (bti_rd_u32(p + BT_CPAIR_RESERVED) != 0u)
+    return fail_in(t, BT_E_RESERVED, off + BT_CPAIR_RESERVED, w);
+  if (bt_fmt_compact_bytes(cv->rank, t->boom[bi].n_knots, t->boom[bj].n_knots) != size)
+    return fail_in(t, BT_E_SIZE_MISMATCH, off, w);
+  cv->boom_i = (uint8_t)bi;
+  cv->boom_j = (uint8_t)bj;
+  cv->mode_i = (uint8_t)mi;
+  cv->mode_j = (uint8_t)mj;
+  cv->section_offset = off;
+  rc = check_floats(t, off + BT_CPAIR_FIXED_BYTES, (size - BT_CPAIR_FIXED_BYTES) / 4u, w);
+  if (rc != BT_OK) return rc;
+  for (k = 0; k < c; k++) {
+    const bt_compact_view *o = &t->compact[k];
+    if (o->boom_i == bi && o->boom_j == bj && o->mode_i == mi && o->mode_j == mj)
+      return fail_in(t, BT_E_DUPLICATE_PAIR, off, w);
+  }
+  return BT_OK;
+}
+
+/* Section i of the directory: boom, pair or compact pair. */
+static int check_section(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
+  const uint32_t np = t->boom_count + t->pair_count;
+  if (i < t->boom_count) return check_boom(t, i, off, size);
+  if (i < np) return check_pair(t, i - t->boom_count, off, size);
+  return check_compact(t, i - np, off, size);
+}
+
+static where section_of(const bt_table *t, uint32_t i) {
+  const uint32_t np = t->boom_count + t->pair_count;
+  where w;
+  w.section = i < t->boom_count ? BT_SECTION_BOOM : i < np ? BT_SECTION_PAIR : BT_SECTION_COMPACT;
+  w.index = i < t->boom_count ? i : i < np ? i - t->boom_count : i - np;
+  return w;
+}
+
 /* Directory: entries name sections that tile [directory end, CRC) in
- * order, booms first. */
+ * order, booms first, then pairs, then compact pairs. */
 static int check_sections(bt_table *t) {
-  const uint32_t n = t->boom_count + t->pair_count;
+  const uint32_t n = t->boom_count + t->pair_count + t->compact_count;
   const uint64_t body_end = t->size - BT_CRC_BYTES;
   uint64_t at = (uint64_t)t->header_bytes + BT_DIR_ENTRY_BYTES * n;
   uint32_t i;
@@ -291,11 +365,10 @@ static int check_sections(bt_table *t) {
     const uint32_t entry = t->header_bytes + BT_DIR_ENTRY_BYTES * i;
     const uint32_t off = bti_rd_u32(t->bytes + entry + BT_DIR_OFFSET);
     const uint32_t size = bti_rd_u32(t->bytes + entry + BT_DIR_SIZE);
-    const int is_boom = i < t->boom_count;
-    const where w = {is_boom ? BT_SECTION_BOOM : BT_SECTION_PAIR, is_boom ? i : i - t->boom_count};
     int rc;
-    if (off != at || size > body_end - at) return fail_in(t, BT_E_SIZE_MISMATCH, entry, w);
-    rc = is_boom ? check_boom(t, i, off, size) : check_pair(t, i - t->boom_count, off, size);
+    if (off != at || size > body_end - at)
+      return fail_in(t, BT_E_SIZE_MISMATCH, entry, section_of(t, i));
+    rc = check_section(t, i, off, size);
     if (rc != BT_OK) return rc;
     at += size;
   }

@@ -69,7 +69,17 @@ void print_budget(const std::string& stem, const TableImage& img, size_t bytes,
     single += boom_section_bytes(s.knots_m.size(), s.part_ends_m.size());
   std::printf("%s.btab  fuel %.2f  %zu bytes (single-break sections %zu B)  %d solves, %.2f s\n",
               stem.c_str(), img.fuel_fraction, bytes, single, rep.solves, rep.seconds);
-  std::printf("%s", budget_text(rep.peaks, opt.goals, !img.pairs.empty()).c_str());
+  BudgetGoals goals = opt.goals;
+  if (!img.compact_pairs.empty()) {
+    goals.pair_tilt_deg = std::min(goals.pair_tilt_deg, opt.compact.tilt_goal_deg);
+    int r_max = 0;
+    for (int r : rep.compact_ranks) r_max = std::max(r_max, r);
+    std::printf("  compact pair grids: %zu (every pair, both modes), rank <= %d, %zu B\n",
+                img.compact_pairs.size(), r_max, compact_pairs_bytes(img));
+  }
+  std::printf(
+      "%s",
+      budget_text(rep.peaks, goals, !img.pairs.empty() || !img.compact_pairs.empty()).c_str());
   for (size_t k = 0; k < rep.knots_added.size(); ++k)
     if (rep.knots_added[k])
       std::printf("  boom %zu: %d knots added where the error peaked (%zu in all)\n", k + 1,
@@ -162,6 +172,9 @@ void add_gen(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--pairs", opt->pairs,
                 "Also tabulate two booms shortened at once (optional section)");
+  sub->add_flag("--compact-pairs", opt->compact_pairs,
+                "Also tabulate the tilt of every pair of booms shortened at once, in both modes, "
+                "as compact low-rank grids (FORMAT.md sec. 4b)");
   auto no_refine = std::make_shared<bool>(false);
   add_knot_options(sub, *opt, no_refine);
   sub->add_flag("--no-c-source", *no_c, "Do not write the C source copy");

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -134,29 +135,9 @@ std::vector<double> boom_knots(const BoomParts& bp, const GenOptions& opt,
 
 namespace {
 
-using PairVec = std::array<double, PQ_COUNT>;
-
-PairVec pair_vec(const MassProps& mp) {
-  PairVec v{};
-  v[PQ_TX] = mp.mpa.x() / mp.mpa.z();
-  v[PQ_TY] = mp.mpa.y() / mp.mpa.z();
-  for (int c = 0; c < 3; ++c) v[PQ_CMX + c] = mp.cm[c];
-  const Matrix3d& J = mp.inertia;
-  v[PQ_JXX] = J(0, 0);
-  v[PQ_JYY] = J(1, 1);
-  v[PQ_JZZ] = J(2, 2);
-  v[PQ_JXY] = J(0, 1);
-  v[PQ_JXZ] = J(0, 2);
-  v[PQ_JYZ] = J(1, 2);
-  return v;
-}
-
 // Model pair quantities with booms i and j (severed) cut at xi, xj.
 PairVec pair_model(const Spacecraft& sc, double fuel, int i, int j, double xi, double xj) {
-  State st = intact_state(sc, fuel);
-  st.booms[i].fraction = std::clamp(xi / sc.booms[i].parts.length(), 0.0, 1.0);
-  st.booms[j].fraction = std::clamp(xj / sc.booms[j].parts.length(), 0.0, 1.0);
-  return pair_vec(solve(sc, st, table_solve()));
+  return pair_model(sc, fuel, i, TM_SEVERED, xi, j, TM_SEVERED, xj);
 }
 
 // One-sided difference direction and step at node a: into the larger
@@ -345,6 +326,9 @@ class LibraryView {
   }
   LibraryView(const LibraryView&) = delete;
   LibraryView& operator=(const LibraryView&) = delete;
+  int pair_tilt(int bi, int mi, double xi, int bj, int mj, double xj, double t[2]) const {
+    return bt_pair_tilt(&t_, unsigned(bi), unsigned(mi), xi, unsigned(bj), unsigned(mj), xj, t);
+  }
   double at(int boom, int mode, int q, double x) const {
     double y = 0, dy = 0;
     bt_curve_eval(&t_, static_cast<unsigned>(boom), mode, q, x, &y, &dy);
@@ -482,6 +466,40 @@ void library_budget(const TableImage& img, std::vector<BoomSampler>& models, con
   }
 }
 
+// Every pair of booms in every pair of modes, compact (pair_compact.hpp);
+// the pair budget the table carries is then measured on its bytes, through
+// the library's bt_pair_tilt, at every check point of every grid.
+void build_compact_pairs(const Spacecraft& sc, double fuel, const GenOptions& opt, TableImage& img,
+                         GenReport& rep, uint32_t& samples) {
+  CompactPairOptions co = opt.compact;
+  if (opt.threads > 0) co.threads = opt.threads;
+  const int n = static_cast<int>(sc.booms.size());
+  std::vector<CompactPairReport> reps;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int mi = 0; mi < TM_COUNT; ++mi)
+        for (int mj = 0; mj < TM_COUNT; ++mj) {
+          reps.emplace_back();
+          img.compact_pairs.push_back(
+              build_compact_pair(sc, fuel, img, i, mi, j, mj, co, &reps.back()));
+          rep.solves += reps.back().solves;
+        }
+  const LibraryView lib(img);
+  BudgetPeak& peak = rep.peaks.peak[BC_PAIR_TILT];
+  for (size_t c = 0; c < reps.size(); ++c) {
+    const CompactPair& g = img.compact_pairs[c];
+    rep.compact_ranks.push_back(g.rank());
+    for (const CompactCheck& k : reps[c].checks) {
+      double t[2] = {0, 0};
+      const int rc = lib.pair_tilt(g.boom_i, g.mode_i, k.xi, g.boom_j, g.mode_j, k.xj, t);
+      const Vector3d a(t[0], t[1], 1), b(k.tx, k.ty, 1);
+      const double e = rc == BT_OK ? angle_between(a, b) * kRad2Deg : INFINITY;
+      ++samples;
+      if (!(e <= peak.error)) peak = {e, g.boom_i, g.boom_j, -1, k.xi, k.xj};
+    }
+  }
+}
+
 void fill_intact(TableImage& img, const MassProps& intact) {
   img.total_mass_kg = intact.total_mass;
   for (int c = 0; c < 3; ++c) img.intact_cm_m[c] = intact.cm[c];
@@ -553,9 +571,14 @@ TableImage build_table(const Spacecraft& sc, double fuel, const GenOptions& opt,
   library_budget(img, models, opt, jscale, rep.peaks, samples);
   for (const BoomSampler& m : models) rep.solves += m.solves();
   if (opt.pairs) build_pairs(sc, fuel, opt, intact, steep_all, img, rep.peaks, rep.solves);
+  BudgetGoals goals = opt.goals;
+  if (opt.compact_pairs) {
+    build_compact_pairs(sc, fuel, opt, img, rep, samples);
+    goals.pair_tilt_deg = std::min(goals.pair_tilt_deg, opt.compact.tilt_goal_deg);
+  }
   img.budget = rep.peaks.budget(samples);
   rep.budget = img.budget;
-  rep.misses = rep.peaks.misses(opt.goals);
+  rep.misses = rep.peaks.misses(goals);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = rep;
   return img;

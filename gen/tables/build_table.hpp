@@ -11,6 +11,7 @@
 
 #include "model/solver.hpp"
 #include "tables/budget.hpp"
+#include "tables/pair_compact.hpp"
 #include "tables/table_image.hpp"
 
 namespace boomtab {
@@ -25,6 +26,8 @@ struct GenOptions {
   int check_per_interval = 20;   // check points per interval (between the fit samples), >= 10
   bool pairs = false;            // two-boom interaction grids (severed, severed)
   int pair_nodes = 8;            // grid nodes per boom axis
+  bool compact_pairs = false;    // every pair and mode, compact tilt grids (FORMAT.md sec. 4b)
+  CompactPairOptions compact;
   BudgetGoals goals;
   bool refine = true;   // add knots where a goal is missed
   int max_knots = 128;  // size cap of the refinement: knots per boom (<= BT_MAX_KNOTS)
@@ -48,6 +51,7 @@ struct GenReport {
   BudgetPeaks peaks;                // where each worst error sits
   std::vector<std::string> misses;  // goals not met (empty: all met), with boom, mode and X
   std::vector<int> knots_added;     // per boom, by the refinement
+  std::vector<int> compact_ranks;   // per compact pair grid, in table order
   int solves = 0;
   double seconds = 0;
   bool met() const { return misses.empty(); }

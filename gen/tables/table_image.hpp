@@ -76,6 +76,22 @@ struct PairGrid {
   std::array<std::vector<double>, PQ_COUNT> d;
 };
 
+// Two booms shortened at once, compact (FORMAT.md sec. 4b): the tilt part
+// of the interaction term only, D_q(Xi, Xj) = sum_k u_qk(Xi) v_qk(Xj) for
+// q = TX, TY, each u a cubic Hermite curve (value, d/dX) on boom i's
+// single-break knots and each v one on boom j's.
+struct CompactTerm {
+  std::vector<double> u, du;  // at boom i's knots
+  std::vector<double> v, dv;  // at boom j's knots
+};
+
+struct CompactPair {
+  int boom_i = 0, boom_j = 1;  // 0-based, boom_i < boom_j
+  int mode_i = TM_SEVERED, mode_j = TM_SEVERED;
+  std::array<std::vector<CompactTerm>, 2> q;  // [TX / TY][term]; both hold `rank` terms
+  int rank() const { return static_cast<int>(q[0].size()); }
+};
+
 struct ErrorBudget {
   double tilt_deg = 0;       // max |phi_table - phi_model| over dense samples
   double cm_m = 0;           // max CM error
@@ -96,7 +112,8 @@ struct TableImage {
   std::array<double, 2> intact_tilt{};     // tx, ty (OCS)
   double total_mass_kg = 0;                // intact
   std::vector<BoomSection> booms;
-  std::vector<PairGrid> pairs;  // optional section
+  std::vector<PairGrid> pairs;             // optional section
+  std::vector<CompactPair> compact_pairs;  // optional section (format 1.1)
 };
 
 }  // namespace boomtab

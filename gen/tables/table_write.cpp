@@ -1,4 +1,4 @@
-// Table writer (tables/FORMAT.md v1.0). Every offset and size comes from
+// Table writer (tables/FORMAT.md v1.1). Every offset and size comes from
 // lib/bt_format.h, the layout the C loader reads; the enums of the table
 // image are the library's, checked below.
 #include "tables/table_write.hpp"
@@ -41,7 +41,6 @@ static_assert(kTableFormatMajor == BT_FORMAT_MAJOR && kTableFormatMinor <= BT_FO
 
 namespace {
 
-constexpr uint32_t kHeaderBytes = BT_HDR_BYTES_V1;
 constexpr std::size_t kTextBytes = BT_TEXT_BYTES;
 constexpr unsigned char kMagic[BT_MAGIC_BYTES] = BT_MAGIC_INIT;
 // Slack for "monotone by construction" data before rounding: beyond it the
@@ -193,6 +192,8 @@ void check_image(const TableImage& img) {
   for (int i = 0; i < 2; i++) finite(img.intact_tilt[i], idx("intact_tilt", i));
   if (img.booms.empty() || img.booms.size() > BT_MAX_BOOMS) bad("booms", "needs 1..8 booms");
   if (img.pairs.size() > BT_MAX_PAIRS) bad("pairs", "at most 32 pair grids");
+  if (img.compact_pairs.size() > BT_MAX_COMPACT)
+    bad("compact_pairs", "at most " + std::to_string(BT_MAX_COMPACT) + " compact pair grids");
   for (std::size_t b = 0; b < img.booms.size(); b++) {
     const BoomSection& s = img.booms[b];
     const std::string f = idx("booms", b);
@@ -230,6 +231,58 @@ void check_image(const TableImage& img) {
         bad(f, "duplicates " + idx("pairs", o));
     }
   }
+}
+
+// Compact pair sections: booms, modes, rank and term sizes, uniqueness.
+void check_compact(const TableImage& img) {
+  for (std::size_t p = 0; p < img.compact_pairs.size(); p++) {
+    const CompactPair& g = img.compact_pairs[p];
+    const std::string f = idx("compact_pairs", p);
+    if (!(g.boom_i >= 0 && g.boom_i < g.boom_j && std::size_t(g.boom_j) < img.booms.size()))
+      bad(f, "needs 0 <= boom_i < boom_j < boom count");
+    if (g.mode_i < 0 || g.mode_i >= TM_COUNT || g.mode_j < 0 || g.mode_j >= TM_COUNT)
+      bad(f, "mode must be 0 or 1");
+    if (g.rank() > int(BT_MAX_RANK) || g.q[1].size() != g.q[0].size())
+      bad(f, "needs the same rank <= " + std::to_string(BT_MAX_RANK) + " for tx and ty");
+    const std::size_t ni = img.booms[g.boom_i].knots_m.size(),
+                      nj = img.booms[g.boom_j].knots_m.size();
+    for (const auto& terms : g.q)
+      for (const CompactTerm& t : terms)
+        if (t.u.size() != ni || t.du.size() != ni || t.v.size() != nj || t.dv.size() != nj)
+          bad(f, "terms need one value and slope per knot of each boom");
+    for (std::size_t o = 0; o < p; o++) {
+      const CompactPair& h = img.compact_pairs[o];
+      if (h.boom_i == g.boom_i && h.boom_j == g.boom_j && h.mode_i == g.mode_i &&
+          h.mode_j == g.mode_j)
+        bad(f, "duplicates " + idx("compact_pairs", o));
+    }
+  }
+}
+
+// Compact pair section at `at` (FORMAT.md sec. 4b).
+void write_compact(Out& o, std::size_t at, const TableImage& img, const CompactPair& g,
+                   const std::string& f) {
+  const uint32_t r = uint32_t(g.rank()), ni = uint32_t(img.booms[g.boom_i].knots_m.size()),
+                 nj = uint32_t(img.booms[g.boom_j].knots_m.size());
+  o.u32(at + BT_CPAIR_BOOM_I, uint32_t(g.boom_i));
+  o.u32(at + BT_CPAIR_BOOM_J, uint32_t(g.boom_j));
+  o.u32(at + BT_CPAIR_MODE_I, uint32_t(g.mode_i));
+  o.u32(at + BT_CPAIR_MODE_J, uint32_t(g.mode_j));
+  o.u32(at + BT_CPAIR_RANK, r);
+  for (uint32_t q = 0; q < BT_CPAIR_QUANTITIES; q++)
+    for (uint32_t k = 0; k < r; k++) {
+      const CompactTerm& t = g.q[q][k];
+      const std::size_t c = at + bt_fmt_compact_term(q, k, r, ni, nj);
+      const std::string ff = idx(idx(f + ".q", q), k);
+      for (uint32_t a = 0; a < ni; a++) {
+        o.f32(c + 8 * a, to_f32(t.u[a], ff + ".u"));
+        o.f32(c + 8 * a + 4, to_f32(t.du[a], ff + ".du"));
+      }
+      for (uint32_t b = 0; b < nj; b++) {
+        o.f32(c + 8 * (ni + b), to_f32(t.v[b], ff + ".v"));
+        o.f32(c + 8 * (ni + b) + 4, to_f32(t.dv[b], ff + ".dv"));
+      }
+    }
 }
 
 // Boom section at `at` (FORMAT.md sec. 3).
@@ -278,15 +331,23 @@ void write_pair(Out& o, std::size_t at, const PairGrid& g, const std::string& f)
 }
 
 // Header fields (FORMAT.md sec. 2); the sizes and the directory come apart.
+// A table without compact pair sections is written as format 1.0, byte for
+// byte as before 1.1.
+uint32_t header_bytes(const TableImage& img) {
+  return img.compact_pairs.empty() ? BT_HDR_BYTES_V1 : BT_HDR_BYTES_V11;
+}
+
 void write_header(Out& o, const TableImage& img, std::size_t total) {
+  const bool compact = !img.compact_pairs.empty();
   std::copy(kMagic, kMagic + BT_MAGIC_BYTES, o.b.begin() + BT_HDR_MAGIC);
   o.u16(BT_HDR_VERSION_MAJOR, kTableFormatMajor);
-  o.u16(BT_HDR_VERSION_MINOR, kTableFormatMinor);
-  o.u32(BT_HDR_HEADER_BYTES, kHeaderBytes);
+  o.u16(BT_HDR_VERSION_MINOR, compact ? kTableFormatMinor : 0);
+  o.u32(BT_HDR_HEADER_BYTES, header_bytes(img));
+  if (compact) o.u32(BT_HDR_COMPACT_COUNT, uint32_t(img.compact_pairs.size()));
   o.u32(BT_HDR_TOTAL_BYTES, uint32_t(total));
   o.u32(BT_HDR_BOOM_COUNT, uint32_t(img.booms.size()));
   o.u32(BT_HDR_PAIR_COUNT, uint32_t(img.pairs.size()));
-  o.u32(BT_HDR_FLAGS, 0);
+  o.u32(BT_HDR_FLAGS, compact ? BT_FLAG_COMPACT_PAIRS : 0u);
   o.u64(BT_HDR_SPACECRAFT_HASH, img.spacecraft_hash);
   o.f64(BT_HDR_FUEL_FRACTION, img.fuel_fraction);
   o.f64(BT_HDR_TOTAL_MASS, img.total_mass_kg);
@@ -322,30 +383,48 @@ std::size_t pair_section_bytes(std::size_t n_i, std::size_t n_j) {
   return std::size_t(bt_fmt_pair_bytes(n_i, n_j));
 }
 
+std::size_t compact_pairs_bytes(const TableImage& img) {
+  std::size_t n = 0;
+  for (const CompactPair& g : img.compact_pairs)
+    n += std::size_t(bt_fmt_compact_bytes(g.rank(), img.booms[g.boom_i].knots_m.size(),
+                                          img.booms[g.boom_j].knots_m.size())) +
+         BT_DIR_ENTRY_BYTES;
+  return img.compact_pairs.empty() ? 0 : n + BT_HDR_BYTES_V11 - BT_HDR_BYTES_V1;
+}
+
 std::vector<uint8_t> table_bytes(const TableImage& img) {
   check_image(img);
-  const std::size_t nb = img.booms.size(), np = img.pairs.size();
-  std::vector<std::size_t> size(nb + np);
+  check_compact(img);
+  const uint32_t kHeaderBytes = header_bytes(img);
+  const std::size_t nb = img.booms.size(), np = img.pairs.size(), nc = img.compact_pairs.size();
+  std::vector<std::size_t> size(nb + np + nc);
   for (std::size_t i = 0; i < nb; i++)
     size[i] = boom_section_bytes(img.booms[i].knots_m.size(), img.booms[i].part_ends_m.size());
   for (std::size_t i = 0; i < np; i++)
     size[nb + i] = pair_section_bytes(img.pairs[i].xi_m.size(), img.pairs[i].xj_m.size());
-  std::size_t total = std::size_t(bt_fmt_frame_bytes(kHeaderBytes, nb + np));
+  for (std::size_t i = 0; i < nc; i++) {
+    const CompactPair& g = img.compact_pairs[i];
+    size[nb + np + i] = std::size_t(bt_fmt_compact_bytes(
+        g.rank(), img.booms[g.boom_i].knots_m.size(), img.booms[g.boom_j].knots_m.size()));
+  }
+  std::size_t total = std::size_t(bt_fmt_frame_bytes(kHeaderBytes, nb + np + nc));
   for (std::size_t v : size) total += v;
   if (total > 0xFFFFFFF0u) bad("table", "larger than 4 GiB");
   Out o;
   o.b.assign(total, 0);
   write_header(o, img, total);
   // Directory, then the sections back to back in its order, booms first.
-  std::size_t at = kHeaderBytes + BT_DIR_ENTRY_BYTES * (nb + np);
-  for (std::size_t i = 0; i < nb + np; i++) {
+  std::size_t at = kHeaderBytes + BT_DIR_ENTRY_BYTES * (nb + np + nc);
+  for (std::size_t i = 0; i < nb + np + nc; i++) {
     const std::size_t entry = kHeaderBytes + BT_DIR_ENTRY_BYTES * i;
     o.u32(entry + BT_DIR_OFFSET, uint32_t(at));
     o.u32(entry + BT_DIR_SIZE, uint32_t(size[i]));
     if (i < nb)
       write_boom(o, at, img.booms[i], idx("booms", i));
-    else
+    else if (i < nb + np)
       write_pair(o, at, img.pairs[i - nb], idx("pairs", i - nb));
+    else
+      write_compact(o, at, img, img.compact_pairs[i - nb - np], idx("compact_pairs", i - nb - np));
     at += size[i];
   }
   if (at + BT_CRC_BYTES != total) throw std::logic_error("table writer: size bookkeeping is wrong");

@@ -11,15 +11,20 @@
 
 namespace boomtab {
 
-// Format version written (FORMAT.md sec. 1).
+// Format version written (FORMAT.md sec. 1): 1.1 with compact pair sections,
+// else 1.0.
 constexpr uint16_t kTableFormatMajor = 1;
-constexpr uint16_t kTableFormatMinor = 0;
+constexpr uint16_t kTableFormatMinor = 1;
 
 // The image validated and laid out per FORMAT.md. Coefficients are stored
 // as float32; monotone-flagged curves are rounded so that the stored data
 // obey the loader's monotone rules exactly (sec. 5). Deterministic: the
 // same image always gives the same bytes. Throws std::invalid_argument
 // naming the offending field (e.g. "booms[1].severed.PHI.dy[4]") and rule.
+// What the compact pair sections add to a table: their sections, their
+// directory entries and the 1.1 header words.
+std::size_t compact_pairs_bytes(const TableImage& img);
+
 std::vector<uint8_t> table_bytes(const TableImage& img);
 
 // `const unsigned char <symbol>[] = {...}; const unsigned long <symbol>_len`

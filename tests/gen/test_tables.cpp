@@ -32,15 +32,23 @@ static std::vector<uint8_t> read_file(const std::string& path) {
 
 static GenReport g_report;
 
+// The options of `make tables`: with the compact pair grids.
+static GenOptions shipped_options() {
+  GenOptions o;
+  o.compact_pairs = true;
+  return o;
+}
+
 static const TableImage& image() {
-  static const TableImage img = build_table(default_spacecraft(), 0.3, GenOptions{}, &g_report);
+  static const TableImage img =
+      build_table(default_spacecraft(), 0.3, shipped_options(), &g_report);
   return img;
 }
 
 static void test_shipped_table_regenerates_identically(void**) {
   const std::vector<uint8_t> fresh = table_bytes(image());
   const std::vector<uint8_t> again =
-      table_bytes(build_table(default_spacecraft(), 0.3, GenOptions{}));
+      table_bytes(build_table(default_spacecraft(), 0.3, shipped_options()));
   assert_true(fresh == again);  // deterministic
   const std::vector<uint8_t> shipped = read_file("tables/mms-like-f0.30.btab");
   assert_int_equal(shipped.size(), fresh.size());
@@ -343,6 +351,55 @@ static void test_pair_section(void**) {
 
 // A spacecraft's tables in a directory: exactly the names table_stem gives,
 // whatever the fuels, sorted by fuel; everything else is left alone.
+// The shipped table's compact pair grids (every pair, both modes) through
+// the library's bt_pair_tilt against the full model, at points the
+// generator did not check: random inside the boom, and 0.5 um and 0.5 mm
+// on both sides of every part boundary of either boom.
+static void test_compact_pairs_shipped(void**) {
+  const Spacecraft sc = default_spacecraft();
+  const std::vector<uint8_t> bytes = read_file("tables/mms-like-f0.30.btab");
+  bt_table t;
+  assert_int_equal(bt_table_load(&t, bytes.data(), bytes.size()), BT_OK);
+  assert_int_equal(t.compact_count, 24);
+  assert_true(bytes.size() <= 65536);
+  assert_true(t.budget.pair_tilt_deg <= 5e-4);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0;
+  int n = 0;
+  for (uint32_t c = 0; c < t.compact_count; ++c) {
+    const bt_compact_view& v = t.compact[c];
+    const int bi = v.boom_i, bj = v.boom_j;
+    std::vector<double> xi, xj;
+    for (int k = 0; k < 6; ++k) {
+      xi.push_back(u(rng) * sc.booms[bi].parts.length());
+      xj.push_back(u(rng) * sc.booms[bj].parts.length());
+    }
+    for (double b : sc.booms[bi].parts.boundaries())
+      for (double d : {-5e-4, -5e-7, 5e-7, 5e-4})
+        if (b + d > 0 && b + d < sc.booms[bi].parts.length()) xi.push_back(b + d);
+    for (size_t k = 0; k < xi.size(); ++k) {
+      const double a = xi[k], b = xj[k % xj.size()];
+      State st = intact_state(sc, 0.3);
+      st.booms[bi] = {a / sc.booms[bi].parts.length(),
+                      v.mode_i ? BoomMode::Undeployed : BoomMode::Severed};
+      st.booms[bj] = {b / sc.booms[bj].parts.length(),
+                      v.mode_j ? BoomMode::Undeployed : BoomMode::Severed};
+      SolveOptions so;
+      so.tol_rad = 1e-11;
+      const MassProps mp = solve(sc, st, so);
+      double tilt[2];
+      assert_int_equal(bt_pair_tilt(&t, bi, v.mode_i, a, bj, v.mode_j, b, tilt), BT_OK);
+      const Vector3d m(tilt[0], tilt[1], 1);
+      worst = std::max(worst, angle_between(m, mp.mpa) * 180 / M_PI);
+      ++n;
+    }
+  }
+  print_message("compact pairs: %zu B table, worst tilt %.2e deg at %d new points (goal 5e-4)\n",
+                bytes.size(), worst, n);
+  assert_true(worst <= 5e-4);
+}
+
 static void test_fuel_table_paths(void**) {
   namespace fs = std::filesystem;
   char tmpl[] = "/tmp/bt_tables_XXXXXX";
@@ -378,6 +435,7 @@ int main(void) {
       cmocka_unit_test(test_library_matches_model_between_knots),
       cmocka_unit_test(test_inverse_reproduces_paper_uncertainties),
       cmocka_unit_test(test_pair_section),
+      cmocka_unit_test(test_compact_pairs_shipped),
       cmocka_unit_test(test_fuel_table_paths),
   };
   return cmocka_run_group_tests_name("tables", tests, NULL, NULL);

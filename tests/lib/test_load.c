@@ -158,7 +158,8 @@ static void header_fields(void **state) {
   expect_u32(20, 0, BT_E_COUNT);
   expect_u32(20, 9, BT_E_COUNT);
   expect_u32(24, 33, BT_E_COUNT);
-  expect_u32(28, 1, BT_E_RESERVED);
+  expect_u32(28, 2, BT_E_RESERVED);
+  expect_u32(28, 1, BT_E_SIZE_MISMATCH); /* 1.1 compact pairs need a 328-byte header */
   expect_u32(28, 0x8000u, BT_E_RESERVED);
   expect_u32(28, 0x10000u, BT_OK);    /* optional flag bits are ignored */
   expect_u32(32, 0xDEADBEEFu, BT_OK); /* hash: any value */
