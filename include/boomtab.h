@@ -243,6 +243,7 @@ typedef struct bt_compact_view {
   uint32_t rank;           /* 0 .. BT_MAX_RANK terms per tilt component */
   uint32_t section_offset; /* data of term (q, k) at section_offset +
                               bt_fmt_compact_term(q, k, rank, n_i, n_j) */
+  uint32_t section_bytes;
 } bt_compact_view;
 
 typedef struct bt_table {

@@ -327,6 +327,7 @@ static int check_compact(bt_table *t, uint32_t c, uint32_t off, uint32_t size) {
   cv->mode_i = (uint8_t)mi;
   cv->mode_j = (uint8_t)mj;
   cv->section_offset = off;
+  cv->section_bytes = size;
   rc = check_floats(t, off + BT_CPAIR_FIXED_BYTES, (size - BT_CPAIR_FIXED_BYTES) / 4u, w);
   if (rc != BT_OK) return rc;
   for (k = 0; k < c; k++) {

@@ -1,5 +1,6 @@
 // `boomtab inspect T`: what a table holds, read through the C library so the
 // tool shows exactly what flight code would see.
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "model/spacecraft.hpp"
 #include "tables/budget.hpp"
+#include "tables/pair_compact.hpp"
 #include "tables/table_file.hpp"
 
 namespace boomtab::cli {
@@ -25,12 +27,16 @@ nlohmann::json budget_json(const bt_table& t) {
                                 t.budget.pair_tilt_deg};
   nlohmann::json b = nlohmann::json::array();
   for (int c = 0; c < BC_COUNT; ++c) {
-    if (c == BC_PAIR_TILT && t.pair_count == 0) continue;
+    if (c == BC_PAIR_TILT && t.pair_count == 0 && t.compact_count == 0) continue;
+    // compact pair grids are built to the tighter goal of CompactPairOptions
+    const double goal = c == BC_PAIR_TILT && t.compact_count > 0
+                            ? std::min(budget_goal(g, c), CompactPairOptions{}.tilt_goal_deg)
+                            : budget_goal(g, c);
     b.push_back({{"quantity", budget_class_name(c)},
                  {"unit", budget_class_unit(c)},
                  {"achieved", got[c]},
-                 {"goal", budget_goal(g, c)},
-                 {"met", got[c] <= budget_goal(g, c)}});
+                 {"goal", goal},
+                 {"met", got[c] <= goal}});
   }
   return b;
 }
@@ -78,6 +84,18 @@ nlohmann::json describe(const bt_table& t, const std::string& path) {
                           {"offset", v.section_offset},
                           {"bytes", v.section_bytes}});
   }
+  std::size_t compact = 0;
+  j["compact_pairs"] = nlohmann::json::array();
+  for (uint32_t p = 0; p < t.compact_count; p++) {
+    const bt_compact_view& v = t.compact[p];
+    compact += v.section_bytes;
+    j["compact_pairs"].push_back({{"booms", {v.boom_i + 1, v.boom_j + 1}},
+                                  {"modes", {kModeName[v.mode_i], kModeName[v.mode_j]}},
+                                  {"rank", v.rank},
+                                  {"offset", v.section_offset},
+                                  {"bytes", v.section_bytes}});
+  }
+  j["compact_pair_bytes"] = compact;
   j["single_break_bytes"] = single;
   // The size goal is the shipped spacecraft's; other spacecraft have none.
   const bool shipped = t.spacecraft_hash == spacecraft_hash(default_spacecraft());
@@ -125,6 +143,13 @@ void print_text(const nlohmann::json& j) {
                 s["modes"][0].get<std::string>().c_str(), s["modes"][1].get<std::string>().c_str(),
                 s["grid"][0].get<unsigned>(), s["grid"][1].get<unsigned>(),
                 s["bytes"].get<unsigned>(), s["offset"].get<unsigned>());
+  std::printf("compact pair grids %zu (%zu bytes; two-boom tilt only)\n", j["compact_pairs"].size(),
+              j["compact_pair_bytes"].get<std::size_t>());
+  for (const auto& s : j["compact_pairs"])
+    std::printf("  booms %u,%u %-10s/%-10s rank %u %6u bytes at %u\n",
+                s["booms"][0].get<unsigned>(), s["booms"][1].get<unsigned>(),
+                s["modes"][0].get<std::string>().c_str(), s["modes"][1].get<std::string>().c_str(),
+                s["rank"].get<unsigned>(), s["bytes"].get<unsigned>(), s["offset"].get<unsigned>());
 }
 
 }  // namespace

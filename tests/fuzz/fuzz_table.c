@@ -309,9 +309,31 @@ static void exercise_boom(const bt_table *t, uint32_t b, uint32_t m, const uint8
   }
 }
 
+/* bt_pair_tilt on every compact section (and a pair without one): finite
+ * where it answers, the same state whichever boom comes first. */
+static void exercise_compact(const bt_table *t, const uint8_t *d, size_t n) {
+  uint32_t c;
+  double a[2], b[2];
+  for (c = 0; c < t->compact_count; c++) {
+    const bt_compact_view *v = &t->compact[c];
+    const double xi = pick(d, n, c + 40u) * t->boom[v->boom_i].length_m;
+    const double xj = pick(d, n, c + 41u) * t->boom[v->boom_j].length_m;
+    CHECK(bt_pair_tilt(t, v->boom_i, v->mode_i, xi, v->boom_j, v->mode_j, xj, a) == BT_OK);
+    CHECK(isfinite(a[0]) && isfinite(a[1]));
+    CHECK(bt_pair_tilt(t, v->boom_j, v->mode_j, xj, v->boom_i, v->mode_i, xi, b) == BT_OK);
+    CHECK(a[0] == b[0] && a[1] == b[1]);
+  }
+  if (t->boom_count >= 2u) {
+    const int rc = bt_pair_tilt(t, 0, 0, 0.5 * t->boom[0].length_m, 1, 1, 0.0, a);
+    CHECK(rc == BT_OK || rc == BT_E_NO_PAIR_GRID);
+    if (rc == BT_OK) CHECK(isfinite(a[0]) && isfinite(a[1]));
+  }
+}
+
 static void exercise(const bt_table *t, const uint8_t *d, size_t n) {
   bt_state s;
   uint32_t b, m;
+  exercise_compact(t, d, n);
   bt_state_init(&s, t->boom_count);
   check_eval(t, &s);
   check_eigen(d, n);
@@ -337,6 +359,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (rc == BT_OK)
     exercise(&t, data, size);
   else
-    CHECK(t.loaded == 0 && t.fail_section <= BT_SECTION_PAIR);
+    CHECK(t.loaded == 0 && t.fail_section <= BT_SECTION_COMPACT);
   return 0;
 }
