@@ -196,7 +196,7 @@ const char *bt_strerror(int status);
 uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len);
 
 /* ------------------------------------------------------------ table view
- * Filled by bt_table_load; plain data the caller allocates (2.7 KiB on
+ * Filled by bt_table_load; plain data the caller allocates (4.4 KiB on
  * LP64).  Fields are documented so tools may read them; only bt_table_load
  * writes them.  Byte offsets are into the caller's buffer `bytes`. */
 

@@ -53,10 +53,11 @@ static int interaction(const bt_table *t, const uint32_t b[2], const uint32_t m[
   const uint32_t c = bti_compact_find(t, b[0], b[1], m[0], m[1]);
   const bt_pair_view *g;
   bti_seg si, sj;
-  uint32_t q, k;
+  uint32_t q;
   if (c != BT_NO_INDEX) {
     const bt_compact_view *v = &t->compact[c];
     double u[2 * BT_MAX_RANK], w[2 * BT_MAX_RANK];
+    uint32_t k;
     si = bti_find_seg(t->bytes + t->boom[b[0]].knots_offset, t->boom[b[0]].n_knots, x[0]);
     sj = bti_find_seg(t->bytes + t->boom[b[1]].knots_offset, t->boom[b[1]].n_knots, x[1]);
     bti_compact_side(t, v, 0u, &si, u);
