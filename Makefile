@@ -149,16 +149,16 @@ check-layers: $(foreach L,$(GEN_LAYERS),$(BUILD)/inc/$(L)/.view)
 # sanitized archive.
 TEST_LIB_SRC := $(wildcard tests/lib/test_*.c)
 TEST_LIB_BIN := $(TEST_LIB_SRC:tests/lib/%.c=$(BUILD)/tests/lib/%)
-# test_crc once more on the byte-wise CRC (lib/crc32.c built with
+# test_crc once more on the nibble-wise CRC (lib/crc32.c built with
 # -DBT_CRC_SMALL, as on the Cortex-M4): both code paths against the bit-wise
-# definition.  nm checks the object holds the one 1 KiB table, so the define
+# definition.  nm checks the object holds the one 64 B table, so the define
 # cannot silently miss.
 CRC_SMALL_O  := $(BUILD)/tests/lib/crc32_small.o
 TEST_LIB_BIN += $(BUILD)/tests/lib/test_crc_small
 $(CRC_SMALL_O): lib/crc32.c include/boomtab.h
 	@mkdir -p $(@D)
 	$(CC) $(LIB_CFLAGS) $(SAN_FLAGS) -DBT_CRC_SMALL -c $< -o $@
-	@nm -S $@ | grep -Eq '^[0-9a-f]+ 0+400 r crc_table$$' || { echo "$@: not the 1 KiB table"; rm -f $@; exit 1; }
+	@nm -S $@ | grep -Eq '^[0-9a-f]+ 0+40 r crc_nibble$$' || { echo "$@: not the 64 B nibble table"; rm -f $@; exit 1; }
 $(BUILD)/tests/lib/test_crc_small: tests/lib/test_crc.c $(CRC_SMALL_O)
 	$(CC) $(TEST_CFLAGS) $(SAN_FLAGS) $^ $(CMOCKA) -lm -o $@
 TEST_GEN_SRC := $(wildcard tests/gen/test_*.cpp)

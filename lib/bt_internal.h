@@ -157,13 +157,17 @@ double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const
 /* Compact pair section of booms i < j in modes mi, mj, or BT_NO_INDEX
  * (lib/pair_compact.c). */
 uint32_t bti_compact_find(const bt_table *t, uint32_t i, uint32_t j, uint32_t mi, uint32_t mj);
-/* Every term of one side of compact section c on segment s of that side's
- * boom (side 0: u on boom_i, 1: v on boom_j): out[q rank + k]. */
-void bti_compact_side(const bt_table *t, const bt_compact_view *c, uint32_t side, const bti_seg *s,
-                      double out[2 * BT_MAX_RANK]);
-/* Single-break OCS tilt (tx, ty) of boom k in `mode` on segment s of its knots. */
-void bti_single_tilt(const bt_table *t, uint32_t k, uint32_t mode, const bti_seg *s,
-                     double tilt[2]);
+/* Boom k's side of an OCS tilt at x (clamped to its knots) in `mode`, on
+ * one segment search and one Hermite basis: its single-break tilt (tx, ty)
+ * and, when c is not NULL, compact section c's terms on k's side (u when
+ * k = c->boom_i, v when k = c->boom_j): terms[q rank + r].  Shared by
+ * bt_pair_tilt and bt_locate's single-break shifts. */
+void bti_tilt_side(const bt_table *t, uint32_t k, uint32_t mode, double x, const bt_compact_view *c,
+                   double tilt[2], double terms[2 * BT_MAX_RANK]);
+/* bt_pair_tilt on checked arguments, booms b[0] < b[1] (lib/pair_compact.c):
+ * BT_OK or BT_E_NO_PAIR_GRID. */
+int bti_pair_tilt(const bt_table *t, const uint32_t b[2], const uint32_t m[2], const double x[2],
+                  double tilt[2]);
 
 /* The tabulated quantities of state s in pair-grid order (enum
  * bt_pair_quantity: OCS tilt, CM, inertia xx yy zz xy xz yz) and how many

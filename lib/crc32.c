@@ -12,19 +12,15 @@
  * result does not depend on the host's endianness or alignment.
  *
  * Build option BT_CRC_SMALL (-DBT_CRC_SMALL; the Cortex-M4 build of
- * mk/target.mk uses it, where flash is the constraint): only T[0], one
- * look-up per byte, no slicing and no two-stream split, for 1 KiB of
- * tables instead of 8 KiB; same results, a slower loader (docs/api.md,
- * "Build options").  tests/lib/test_crc_small runs test_crc on it. */
+ * mk/target.mk uses it, where flash is the constraint): none of these
+ * tables but 16 entries of T[0], two nibble look-ups per byte, no slicing
+ * and no two-stream split, for 64 B of table instead of 8 KiB; same
+ * results, a slower loader (docs/api.md, "Build options").  tests/lib/test_crc_small runs test_crc
+ * on it. */
 #include "boomtab.h"
 
-#ifdef BT_CRC_SMALL
-#define CRC_TABLES 1
-#else
-#define CRC_TABLES 8
-#endif
-
-static const uint32_t crc_table[CRC_TABLES][256] = {
+#ifndef BT_CRC_SMALL
+static const uint32_t crc_table[8][256] = {
     {
         0x00000000u, 0x77073096u, 0xEE0E612Cu, 0x990951BAu, 0x076DC419u, 0x706AF48Fu, 0xE963A535u,
         0x9E6495A3u, 0x0EDB8832u, 0x79DCB8A4u, 0xE0D5E91Eu, 0x97D2D988u, 0x09B64C2Bu, 0x7EB17CBDu,
@@ -64,7 +60,6 @@ static const uint32_t crc_table[CRC_TABLES][256] = {
         0xCDD70693u, 0x54DE5729u, 0x23D967BFu, 0xB3667A2Eu, 0xC4614AB8u, 0x5D681B02u, 0x2A6F2B94u,
         0xB40BBE37u, 0xC30C8EA1u, 0x5A05DF1Bu, 0x2D02EF8Du,
     },
-#ifndef BT_CRC_SMALL
     {
         0x00000000u, 0x191B3141u, 0x32366282u, 0x2B2D53C3u, 0x646CC504u, 0x7D77F445u, 0x565AA786u,
         0x4F4196C7u, 0xC8D98A08u, 0xD1C2BB49u, 0xFAEFE88Au, 0xE3F4D9CBu, 0xACB54F0Cu, 0xB5AE7E4Du,
@@ -338,10 +333,8 @@ static const uint32_t crc_table[CRC_TABLES][256] = {
         0xB78B1A2Eu, 0x39041DCDu, 0xF5AE1D53u, 0x2C8E0FFFu, 0xE0240F61u, 0x6EAB0882u, 0xA201081Cu,
         0xA8C40105u, 0x646E019Bu, 0xEAE10678u, 0x264B06E6u,
     },
-#endif
 };
 
-#ifndef BT_CRC_SMALL
 /* x^(2^k) mod P, k = 0 .. 31 (bit 31 is x^0, reflected as the CRC), for
  * shifting a CRC over n zero bytes as zlib's crc32_combine does. */
 static const uint32_t x2n_table[32] = {
@@ -414,12 +407,22 @@ uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len) {
   return ~crc;
 }
 #else
-/* BT_CRC_SMALL: one look-up per byte in table 0, nothing else. */
+/* BT_CRC_SMALL: two look-ups per byte, one per nibble, in the 16 entries
+ * T[0][16 n] (the CRC of nibble n; 64 B of table). */
+static const uint32_t crc_nibble[16] = {0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu,
+                                        0x76DC4190u, 0x6B6B51F4u, 0x4DB26158u, 0x5005713Cu,
+                                        0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
+                                        0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu};
+
 uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len) {
   const unsigned char *p = (const unsigned char *)buf;
   if (p == NULL) return crc;
   crc = ~crc;
-  for (; len > 0u; len--, p++) crc = (crc >> 8) ^ crc_table[0][(crc ^ *p) & 0xFFu];
+  for (; len > 0u; len--, p++) {
+    crc ^= *p;
+    crc = (crc >> 4) ^ crc_nibble[crc & 0xFu];
+    crc = (crc >> 4) ^ crc_nibble[crc & 0xFu];
+  }
   return ~crc;
 }
 #endif

@@ -34,18 +34,13 @@ typedef struct loc_sample {
   double slope2; /* |dd/dfuel|^2 */
 } loc_sample;
 
-/* Boom k's predicted shift at X from one table: the two tilt curves on
- * one segment search, values only (bt_curve_eval's values bit for bit;
- * boom, mode and X were checked by the callers). */
+/* Boom k's predicted shift at X from one table: its single-break tilt
+ * (bti_tilt_side, bt_curve_eval's values bit for bit) less the intact one;
+ * boom, mode and X were checked by the callers. */
 static void shift_of(const bt_table *t, uint32_t k, uint32_t mode, double x, double d[2]) {
-  const bt_boom_view *b = &t->boom[k];
-  const bti_seg s = bti_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
-  const bti_basis h = bti_basis_at(&s);
-  const unsigned char *c = t->bytes + bti_coef_at(b, mode, BT_Q_TAU1, s.k);
-  const double t1 = bti_value(c, &h);
-  const double t2 = bti_value(t->bytes + bti_coef_at(b, mode, BT_Q_TAU2, s.k), &h);
-  d[0] = t1 * b->u[0] + t2 * b->v[0] - t->intact_tilt[0];
-  d[1] = t1 * b->u[1] + t2 * b->v[1] - t->intact_tilt[1];
+  bti_tilt_side(t, k, mode, x, NULL, d, NULL);
+  d[0] -= t->intact_tilt[0];
+  d[1] -= t->intact_tilt[1];
 }
 
 /* Predicted shift at the nominal fuel (d) and its fuel slope (g). */

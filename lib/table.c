@@ -250,22 +250,44 @@ static int check_boom(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   return BT_OK;
 }
 
+/* Booms and modes, the 16 leading bytes a pair and a compact pair section
+ * share: boom_i < boom_j < B, both modes valid. */
+static int check_ids(bt_table *t, uint32_t off, where w, uint32_t id[4]) {
+  uint32_t k;
+  for (k = 0; k < 4; k++) id[k] = bti_rd_u32(t->bytes + off + 4u * k);
+  if (!(id[0] < id[1] && id[1] < t->boom_count)) return fail_in(t, BT_E_RANGE, off, w);
+  if (!bti_mode_ok(id[2]) || !bti_mode_ok(id[3]))
+    return fail_in(t, BT_E_RANGE, off + BT_PAIR_MODE_I, w);
+  return BT_OK;
+}
+
+/* A section of directory entries [first, e) with the same booms and modes
+ * as the section at off (the ids are validated words, so bytes compare). */
+static int duplicate(bt_table *t, uint32_t first, uint32_t e, uint32_t off, where w) {
+  uint32_t k;
+  for (k = first; k < e; k++) {
+    const uint32_t o = bti_rd_u32(t->bytes + t->header_bytes + BT_DIR_ENTRY_BYTES * k);
+    if (memcmp(t->bytes + o, t->bytes + off, 16u) == 0)
+      return fail_in(t, BT_E_DUPLICATE_PAIR, off, w);
+  }
+  return BT_OK;
+}
+
 /* The fixed part of pair section i: booms, modes, node counts, size. */
 static int check_pair_fixed(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   bt_pair_view *pv = &t->pair[i];
   const unsigned char *p = t->bytes + off;
   const where w = {BT_SECTION_PAIR, i};
+  uint32_t id[4];
+  int rc;
   if (size < BT_PAIR_FIXED_BYTES) return fail_in(t, BT_E_SIZE_MISMATCH, off, w);
-  pv->boom_i = bti_rd_u32(p + BT_PAIR_BOOM_I);
-  pv->boom_j = bti_rd_u32(p + BT_PAIR_BOOM_J);
-  pv->mode_i = bti_rd_u32(p + BT_PAIR_MODE_I);
-  pv->mode_j = bti_rd_u32(p + BT_PAIR_MODE_J);
+  if ((rc = check_ids(t, off, w, id)) != BT_OK) return rc;
+  pv->boom_i = id[0];
+  pv->boom_j = id[1];
+  pv->mode_i = id[2];
+  pv->mode_j = id[3];
   pv->n_i = bti_rd_u32(p + BT_PAIR_N_I);
   pv->n_j = bti_rd_u32(p + BT_PAIR_N_J);
-  if (!(pv->boom_i < pv->boom_j && pv->boom_j < t->boom_count))
-    return fail_in(t, BT_E_RANGE, off + BT_PAIR_BOOM_I, w);
-  if (!bti_mode_ok(pv->mode_i) || !bti_mode_ok(pv->mode_j))
-    return fail_in(t, BT_E_RANGE, off + BT_PAIR_MODE_I, w);
   if (pv->n_i < 2u || pv->n_i > BT_MAX_GRID || pv->n_j < 2u || pv->n_j > BT_MAX_GRID)
     return fail_in(t, BT_E_COUNT, off + BT_PAIR_N_I, w);
   if (bt_fmt_pair_bytes(pv->n_i, pv->n_j) != size) return fail_in(t, BT_E_SIZE_MISMATCH, off, w);
@@ -281,7 +303,6 @@ static int check_pair_fixed(bt_table *t, uint32_t i, uint32_t off, uint32_t size
 static int check_pair(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
   const bt_pair_view *pv = &t->pair[i];
   const where w = {BT_SECTION_PAIR, i};
-  uint32_t j;
   int rc;
   if ((rc = check_pair_fixed(t, i, off, size)) != BT_OK) return rc;
   if ((rc = check_nodes(t, pv->xi_offset, pv->n_i, t->boom[pv->boom_i].length_m, w)) != BT_OK)
@@ -290,13 +311,7 @@ static int check_pair(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
     return rc;
   rc = check_floats(t, pv->d_offset, 4u * (uint32_t)BT_PQ_COUNT * pv->n_i * pv->n_j, w);
   if (rc != BT_OK) return rc;
-  for (j = 0; j < i; j++) {
-    const bt_pair_view *o = &t->pair[j];
-    if (o->boom_i == pv->boom_i && o->boom_j == pv->boom_j && o->mode_i == pv->mode_i &&
-        o->mode_j == pv->mode_j)
-      return fail_in(t, BT_E_DUPLICATE_PAIR, off, w);
-  }
-  return BT_OK;
+  return duplicate(t, t->boom_count, t->boom_count + i, off, w);
 }
 
 /* Compact pair section c at [off, off + size): booms, modes, rank, the
@@ -305,37 +320,27 @@ static int check_pair(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
  * validated knots, so each u, v and sum of BT_MAX_RANK products is finite. */
 static int check_compact(bt_table *t, uint32_t c, uint32_t off, uint32_t size) {
   bt_compact_view *cv = &t->compact[c];
-  const unsigned char *p = t->bytes + off;
   const where w = {BT_SECTION_COMPACT, c};
-  uint32_t bi, bj, mi, mj, k;
+  const uint32_t first = t->boom_count + t->pair_count;
+  uint32_t id[4];
   int rc;
   if (size < BT_CPAIR_FIXED_BYTES) return fail_in(t, BT_E_SIZE_MISMATCH, off, w);
-  bi = bti_rd_u32(p + BT_CPAIR_BOOM_I);
-  bj = bti_rd_u32(p + BT_CPAIR_BOOM_J);
-  mi = bti_rd_u32(p + BT_CPAIR_MODE_I);
-  mj = bti_rd_u32(p + BT_CPAIR_MODE_J);
-  cv->rank = bti_rd_u32(p + BT_CPAIR_RANK);
-  if (!(bi < bj && bj < t->boom_count)) return fail_in(t, BT_E_RANGE, off + BT_CPAIR_BOOM_I, w);
-  if (!bti_mode_ok(mi) || !bti_mode_ok(mj)) return fail_in(t, BT_E_RANGE, off + BT_CPAIR_MODE_I, w);
+  if ((rc = check_ids(t, off, w, id)) != BT_OK) return rc;
+  cv->rank = bti_rd_u32(t->bytes + off + BT_CPAIR_RANK);
   if (cv->rank > BT_MAX_RANK) return fail_in(t, BT_E_COUNT, off + BT_CPAIR_RANK, w);
-  if (bti_rd_u32(p + BT_CPAIR_RESERVED) != 0u)
+  if (bti_rd_u32(t->bytes + off + BT_CPAIR_RESERVED) != 0u)
     return fail_in(t, BT_E_RESERVED, off + BT_CPAIR_RESERVED, w);
-  if (bt_fmt_compact_bytes(cv->rank, t->boom[bi].n_knots, t->boom[bj].n_knots) != size)
+  if (bt_fmt_compact_bytes(cv->rank, t->boom[id[0]].n_knots, t->boom[id[1]].n_knots) != size)
     return fail_in(t, BT_E_SIZE_MISMATCH, off, w);
-  cv->boom_i = (uint8_t)bi;
-  cv->boom_j = (uint8_t)bj;
-  cv->mode_i = (uint8_t)mi;
-  cv->mode_j = (uint8_t)mj;
+  cv->boom_i = (uint8_t)id[0];
+  cv->boom_j = (uint8_t)id[1];
+  cv->mode_i = (uint8_t)id[2];
+  cv->mode_j = (uint8_t)id[3];
   cv->section_offset = off;
   cv->section_bytes = size;
   rc = check_floats(t, off + BT_CPAIR_FIXED_BYTES, (size - BT_CPAIR_FIXED_BYTES) / 4u, w);
   if (rc != BT_OK) return rc;
-  for (k = 0; k < c; k++) {
-    const bt_compact_view *o = &t->compact[k];
-    if (o->boom_i == bi && o->boom_j == bj && o->mode_i == mi && o->mode_j == mj)
-      return fail_in(t, BT_E_DUPLICATE_PAIR, off, w);
-  }
-  return BT_OK;
+  return duplicate(t, first, first + c, off, w);
 }
 
 /* Section i of the directory: boom, pair or compact pair. */

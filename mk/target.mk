@@ -19,11 +19,13 @@ TARGET_TABLE_C ?= $(TARGET_FIXTURE)
 TARGET_TABLE_SYM ?=
 TARGET_REL     ?= 1e-12
 TARGET_TIMEOUT ?= 120
+# Flash goal of the whole Cortex-M4 library (.text, bytes): over it fails.
+TARGET_TEXT_MAX ?= 32768
 # Functions whose stack bound target-check prints (all of the API).
 TARGET_STACK_FNS := bt_eval bt_invert bt_table_load bt_curve_eval bt_eigen_sym3 \
                     bt_phi_from_mpa bt_crc32 bt_strerror bt_state_init bt_locate \
                     bt_locate_neg2ll bt_locate_options_init bt_eval_fuel bt_fuel_select \
-                    bt_table_set_check bt_phi_sigma_from_mpa_sigma
+                    bt_table_set_check bt_phi_sigma_from_mpa_sigma bt_pair_tilt
 
 ARM_CC    := arm-none-eabi-gcc
 ARM_CPU   := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
@@ -111,5 +113,5 @@ target-build: $(ARM_ELF) $(TGT)/arm/stackprobe.elf $(PPC_BIN) $(HOST_VEC) $(TGT_
 target-check: target-deps
 	@$(MAKE) --no-print-directory -s target-build >$(BUILD)/target-build.log 2>&1 || { cat $(BUILD)/target-build.log; exit 1; }
 	@ARM_CC=$(ARM_CC) ARM_CPU="$(ARM_CPU)" OPT="$(filter -O%,$(LIB_CFLAGS))" ROOTS="$(TARGET_STACK_FNS)" \
-	  TIMEOUT=$(TARGET_TIMEOUT) REL=$(TARGET_REL) TABLE_C=$(TARGET_TABLE_C) \
+	  TIMEOUT=$(TARGET_TIMEOUT) REL=$(TARGET_REL) TABLE_C=$(TARGET_TABLE_C) TEXT_MAX=$(TARGET_TEXT_MAX) \
 	  bash mk/target-check.sh $(TGT) $(ARM_LIB_A) $(TGT)/arm/stackprobe.elf $(ARM_ELF) $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)

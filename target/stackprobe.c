@@ -25,7 +25,8 @@ static bt_eval_result er;
 static bt_invert_result ir;
 static bt_locate_result lr;
 static bt_locate_options lo;
-static int which, arg_boom, arg_mode;
+static int which, arg_boom, arg_mode, arg_m2;
+static unsigned arg_b2;
 static double arg_x, arg_y, before[3], after[3], nll_x[4], nll_f[4];
 
 #define BT_TABLE_LEN BT_CAT(BT_TABLE_SYM, _len)
@@ -48,6 +49,7 @@ enum {
   F_STATE_INIT,
   F_OPTIONS_INIT,
   F_PHI_SIGMA,
+  F_PAIR_TILT,
   F_COUNT
 };
 static const char *names[F_COUNT] = {"bt_table_load",
@@ -65,7 +67,8 @@ static const char *names[F_COUNT] = {"bt_table_load",
                                      "bt_strerror",
                                      "bt_state_init",
                                      "bt_locate_options_init",
-                                     "bt_phi_sigma_from_mpa_sigma"};
+                                     "bt_phi_sigma_from_mpa_sigma",
+                                     "bt_pair_tilt"};
 
 /* The calls, out of line so their frames start below the probe's. */
 __attribute__((noinline)) static int call(void) {
@@ -107,6 +110,11 @@ __attribute__((noinline)) static int call(void) {
     case F_OPTIONS_INIT:
       bt_locate_options_init(&lo);
       return 0;
+    case F_PAIR_TILT: {
+      double tl[2];
+      return bt_pair_tilt(&tab, (unsigned)arg_boom, (uint32_t)arg_mode, arg_x, arg_b2,
+                          (uint32_t)arg_m2, arg_y, tl);
+    }
     default:
       return bt_phi_sigma_from_mpa_sigma(arg_y) > 0.0;
   }
@@ -207,6 +215,17 @@ int main(void) {
       arg_mode = m;
       run(F_NEG2LL);
     }
+  /* bt_pair_tilt: every pair and modes (compact section, full grid or none) */
+  for (b = 0; b < tab.boom_count; b++)
+    for (arg_b2 = b + 1u; arg_b2 < tab.boom_count; arg_b2++)
+      for (m = 0; m < BT_MODE_COUNT * BT_MODE_COUNT; m++) {
+        arg_boom = (int)b;
+        arg_mode = m / BT_MODE_COUNT;
+        arg_m2 = m % BT_MODE_COUNT;
+        arg_x = 0.37 * tab.boom[b].length_m;
+        arg_y = 0.81 * tab.boom[arg_b2].length_m;
+        run(F_PAIR_TILT);
+      }
   for (f = 0; f < 64; f++) {
     arg_mode = f;
     run(F_STRERROR);

@@ -29,7 +29,7 @@ extern const unsigned long BT_TABLE_LEN;
 
 #define N_ELEMS(a) (sizeof(a) / sizeof((a)[0]))
 
-static bt_table tab; /* 2.7 KiB: static, not on a small target stack */
+static bt_table tab; /* 4.4 KiB: static, not on a small target stack */
 static unsigned long n_cases;
 
 #include "table_set.h"
@@ -149,6 +149,28 @@ static void curve_cases(void) {
           n_cases++;
           printf("curve%u.%d.%d.%lu rc %d %.17g %.17g\n", b, m, q, (unsigned long)i, rc, y, dy);
         }
+}
+
+/* bt_pair_tilt for every ordered pair of booms and both modes each: the
+ * compact sections of a 1.1 table, the full grids of a 1.0 one, and
+ * BT_E_NO_PAIR_GRID where the table has neither (printed as a case too). */
+static void pair_tilt_cases(void) {
+  static const double fr[][2] = {{0.0, 0.0}, {0.3, 0.7}, {0.55, 0.12}, {0.9, 0.99}, {1.0, 0.5}};
+  unsigned a, b;
+  int ma, mb;
+  size_t i;
+  for (a = 0; a < tab.boom_count; a++)
+    for (b = 0; b < tab.boom_count; b++)
+      for (ma = 0; ma < BT_MODE_COUNT; ma++)
+        for (mb = 0; mb < BT_MODE_COUNT; mb++)
+          for (i = 0; i < N_ELEMS(fr); i++) {
+            double tl[2] = {0.0, 0.0};
+            const int rc = bt_pair_tilt(&tab, a, (uint32_t)ma, fr[i][0] * tab.boom[a].length_m, b,
+                                        (uint32_t)mb, fr[i][1] * tab.boom[b].length_m, tl);
+            n_cases++;
+            printf("ptilt%u.%d.%u.%d.%lu rc %d %.17g %.17g\n", a, ma, b, mb, (unsigned long)i, rc,
+                   tl[0], tl[1]);
+          }
 }
 
 static void eval_cases(void) {
@@ -430,6 +452,7 @@ int main(void) {
   phi_cases();
   curve_cases();
   eval_cases();
+  pair_tilt_cases();
   invert_cases();
   if (make_set()) {
     set_check_cases();

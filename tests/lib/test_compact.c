@@ -183,6 +183,32 @@ static void pair_tilt_arguments(void **state) {
   assert_int_equal(bt_pair_tilt(&t, 0, 0, 1, 1, 1, 1, out), BT_OK);
 }
 
+/* Without a compact section the full grid answers: the tilt bt_eval's MPA
+ * has for the same two-boom state (its unit MPA is (tx, ty, 1) normalised). */
+static void pair_tilt_full_grid_is_bt_eval(void **state) {
+  bt_table t;
+  int n;
+  (void)state;
+  assert_int_equal(bt_table_load(&t, buf, len), BT_OK);
+  for (n = 0; n < 12; n++) {
+    const double fi = (n % 4) / 4.0 + 0.1, fj = ((n * 5) % 7) / 7.0 + 0.05;
+    bt_state s;
+    bt_eval_result r;
+    double got[2];
+    bt_state_init(&s, t.boom_count);
+    s.boom[0].fraction = fi;
+    s.boom[0].mode = BT_MODE_SEVERED;
+    s.boom[1].fraction = fj;
+    s.boom[1].mode = BT_MODE_UNDEPLOYED;
+    assert_int_equal(bt_eval(&t, &s, &r), BT_OK);
+    assert_int_equal(bt_pair_tilt(&t, 1, BT_MODE_UNDEPLOYED, fj * t.boom[1].length_m, 0,
+                                  BT_MODE_SEVERED, fi * t.boom[0].length_m, got),
+                     BT_OK);
+    assert_near(got[0], r.mpa[0] / r.mpa[2], 1e-14);
+    assert_near(got[1], r.mpa[1] / r.mpa[2], 1e-14);
+  }
+}
+
 static void refuses_header_rules(void **state) {
   const uint32_t hdr = BT_SECTION_HEADER, none = BT_NO_INDEX;
   (void)state;
@@ -268,9 +294,10 @@ static void refuses_bytes(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(loads_and_views),       cmocka_unit_test(pair_tilt_known_terms),
-      cmocka_unit_test(pair_tilt_arguments),   cmocka_unit_test(refuses_header_rules),
-      cmocka_unit_test(refuses_section_rules), cmocka_unit_test(refuses_bytes),
+      cmocka_unit_test(loads_and_views),      cmocka_unit_test(pair_tilt_known_terms),
+      cmocka_unit_test(pair_tilt_arguments),  cmocka_unit_test(pair_tilt_full_grid_is_bt_eval),
+      cmocka_unit_test(refuses_header_rules), cmocka_unit_test(refuses_section_rules),
+      cmocka_unit_test(refuses_bytes),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }
