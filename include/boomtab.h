@@ -589,6 +589,106 @@ int bt_locate_neg2ll(const bt_table *const tables[], uint32_t n_tables, const do
                      const double after[3], const bt_locate_options *opt, uint32_t boom,
                      uint32_t mode, uint32_t n_x, const double *x_m, double *neg2ll);
 
+/* ------------------------------------------------------------ two booms at once
+ * Both break locations (X_i, X_j) of two booms shortened in one event, from
+ * the same observation and noise as bt_locate, on the tables' pair
+ * sections (compact or full: bt_pair_tilt's two-boom tilt).  Per
+ * hypothesis (boom_i < boom_j, mode_i, mode_j): -2 ln L on a grid of each
+ * boom's parts (BT_PAIR_MAIN_CELLS cells on the first part, the main wire,
+ * BT_PAIR_PART_CELLS on each other), Gauss-Newton refinement of the
+ * profiles' minima, the Fisher information at the best, and the consistent
+ * set traced as the profile along the weak axis.  The method is the
+ * generator's (gen/locate/two_boom.hpp), on the tables instead of the full
+ * model; docs/api.md. */
+#define BT_PAIR_MAIN_CELLS 24u  /* grid cells on a boom's first part */
+#define BT_PAIR_PART_CELLS 4u   /* grid cells on each other part */
+#define BT_PAIR_MAX_NODES 64u   /* grid nodes per boom (more parts: BT_E_UNSUPPORTED) */
+#define BT_PAIR_CURVE_REFINE 3u /* profile slices per grid cell when refined */
+#define BT_PAIR_MAX_STARTS 8u   /* profile minima refined */
+#define BT_PAIR_MAX_CURVE (BT_PAIR_MAX_NODES * BT_PAIR_CURVE_REFINE)
+#define BT_PAIR_DCHI2 11.829158  /* likelihood-ratio level: 99.73 %, 2 dof */
+#define BT_PAIR_IDENT_EXTENT 0.1 /* identifiable: 3-sigma weak extent <= this x shorter L */
+
+/* A point of the (X_i, X_j) plane with its -2 ln L. */
+typedef struct bt_pair_point {
+  double x_m[2];   /* X on boom_i, X on boom_j */
+  double neg2ll;   /* -2 ln L, bt_locate's constant */
+  double fisher_w; /* curve points: Fisher information across the curve, 1/m^2 */
+} bt_pair_point;
+
+/* bt_locate_pair's memory of one boom's last side of a two-boom tilt on
+ * one table (kept in the caller's candidate, not on the stack; most
+ * evaluations move one boom only).  Not a result. */
+typedef struct bt_pair_side {
+  const bt_table *table; /* NULL: empty */
+  double x;
+  double tilt[2];
+  double terms[2 * BT_MAX_RANK];
+} bt_pair_side;
+
+typedef struct bt_pair_candidate {
+  uint32_t boom_i, boom_j; /* boom_i < boom_j */
+  uint32_t mode_i, mode_j;
+  double x_m[2], f_b[2];          /* maximum likelihood, and X / L */
+  double chi2_min, neg2ll_min;    /* at x_m */
+  double fisher[2][2];            /* J^T C^-1 J at x_m, 1/m^2 */
+  double eigenvalues[2];          /* of fisher, ascending */
+  double weak_axis[2];            /* unit eigenvector of eigenvalues[0] */
+  uint32_t rank;                  /* 0, 1 or 2 (2: smaller > 1e-12 larger) */
+  double condition;               /* larger / smaller eigenvalue (inf below rank 2) */
+  double sigma_m[2], correlation; /* from fisher^-1 (inf, 0 below rank 2) */
+  double weak_extent_m;           /* sqrt(BT_PAIR_DCHI2 / eigenvalues[0]) */
+  double interval_m[2][2];        /* x_m -+ sqrt(DCHI2 (F^-1)_aa), clipped to [0, L] */
+  uint32_t identifiable;          /* 1: rank 2, weak extent and curve span small */
+  uint32_t n_solutions;           /* distinct minima inside the set, best first */
+  bt_pair_point solution[BT_PAIR_MAX_STARTS];
+  uint32_t curve_along_first; /* 1: the curve is parameterised by X_i */
+  uint32_t n_curve;           /* profile slices inside the set, by u ascending */
+  bt_pair_point curve[BT_PAIR_MAX_CURVE];
+  double log_evidence;  /* ln (1/(L_i L_j)) int int L, bt_locate's constant */
+  double probability;   /* set by bt_pair_posterior */
+  uint32_t evaluations; /* likelihood evaluations */
+  /* The grid, kept as its two profiles: for node k of axis a (0: boom_i),
+   * the other axis' node with the lowest -2 ln L and that value. */
+  uint32_t n_nodes[2];
+  uint32_t grid_best[2][BT_PAIR_MAX_NODES];
+  double grid_f[2][BT_PAIR_MAX_NODES];
+  double grid_x[2][BT_PAIR_MAX_NODES]; /* the nodes, m */
+  bt_pair_side side[4][2];             /* scratch: per table read (up to 4) and boom */
+} bt_pair_candidate;
+
+/* bt_locate_pair — one two-boom hypothesis.
+ *
+ * Same observation, options and checks as bt_locate, for booms boom_a and
+ * boom_b (either order; out holds them ascending) in modes mode_a, mode_b.
+ * Every table of the set must hold a pair section for them.
+ *
+ * Returns: BT_OK; the codes of bt_locate except BT_E_NO_FIT;
+ * BT_E_BOOM_INDEX (also for equal booms), BT_E_MODE, BT_E_NO_PAIR_GRID,
+ * BT_E_UNSUPPORTED (a boom whose parts need more than BT_PAIR_MAX_NODES
+ * grid nodes), BT_E_DEGENERATE (no finite likelihood on the grid).
+ * Bounds: a grid of <= BT_PAIR_MAX_NODES^2 evaluations, <= 2
+ * BT_PAIR_MAX_STARTS Gauss-Newton refinements of <= 30 steps, <=
+ * BT_PAIR_MAX_CURVE profile slices of one scan and <= 40 golden steps;
+ * stack: docs/api.md. */
+int bt_locate_pair(const bt_table *const tables[], uint32_t n_tables, const double before[3],
+                   const double after[3], const bt_locate_options *opt, uint32_t boom_a,
+                   uint32_t mode_a, uint32_t boom_b, uint32_t mode_b, bt_pair_candidate *out);
+
+/* bt_pair_posterior — two booms against no break and single breaks.
+ *
+ * Each pair candidate's probability among the n pairs (their evidences
+ * with equal priors), and into *two_boom (if not NULL) the probability of
+ * "two booms" against bt_locate's mixture of no break and every single
+ * break, with prior prior_two_boom for two booms spread equally over the n
+ * pair hypotheses, and single->no_break's prior prior_no_break (as given to
+ * bt_locate).  The generator's `locate` combines them the same way.
+ *
+ * Returns: BT_OK; BT_E_NULL; BT_E_PRIOR (a prior outside (0, 1), n = 0);
+ * BT_E_DEGENERATE (no finite evidence).  Bounds: 2 n + candidates sums. */
+int bt_pair_posterior(const bt_locate_result *single, double prior_no_break, double prior_two_boom,
+                      bt_pair_candidate *pairs, uint32_t n, double *two_boom);
+
 #ifdef __cplusplus
 }
 #endif

@@ -157,6 +157,10 @@ double bti_pair_term(const bt_table *t, const bt_pair_view *p, uint32_t q, const
 /* Compact pair section of booms i < j in modes mi, mj, or BT_NO_INDEX
  * (lib/pair_compact.c). */
 uint32_t bti_compact_find(const bt_table *t, uint32_t i, uint32_t j, uint32_t mi, uint32_t mj);
+/* Interaction terms (tx, ty) of the full pair grid for booms b[0] < b[1]
+ * in modes m at x (lib/pair_compact.c): BT_OK or BT_E_NO_PAIR_GRID. */
+int bti_pair_grid(const bt_table *t, const uint32_t b[2], const uint32_t m[2], const double x[2],
+                  double d[2]);
 /* Boom k's side of an OCS tilt at x (clamped to its knots) in `mode`, on
  * one segment search and one Hermite basis: its single-break tilt (tx, ty)
  * and, when c is not NULL, compact section c's terms on k's side (u when
@@ -168,6 +172,27 @@ void bti_tilt_side(const bt_table *t, uint32_t k, uint32_t mode, double x, const
  * BT_OK or BT_E_NO_PAIR_GRID. */
 int bti_pair_tilt(const bt_table *t, const uint32_t b[2], const uint32_t m[2], const double x[2],
                   double tilt[2]);
+
+/* Everything -2 ln L of one single-break hypothesis (boom, mode) needs
+ * (lib/locate.c); the two-boom search (lib/locate_pair.c) takes the
+ * hypothesis-independent part. */
+typedef struct bti_loc_model {
+  const bt_table *t_lo, *t_hi;         /* tables bracketing the fuel (t_hi may be t_lo) */
+  double w_lo, w_hi;                   /* their weights at the nominal fuel */
+  const bt_table *slope_lo, *slope_hi; /* tables for the fuel slope (equal: none) */
+  double inv_dfuel;                    /* 1 / (their fuel difference), 0 without a slope */
+  uint32_t boom, mode;
+  double shift[2];  /* observed shift s */
+  double var_noise; /* 2 mpa_sigma^2 + model_sigma^2, per axis */
+  double var_fuel;  /* fuel_sigma^2 (0 without a slope) */
+} bti_loc_model;
+
+/* Checks bt_locate's inputs and fills the hypothesis-independent part of
+ * *c (fuel tables and weights, shift, noise); lo/hi: the tables used.
+ * BT_OK or bt_locate's input codes (lib/locate.c). */
+int bti_loc_setup(const bt_table *const tables[], uint32_t n_tables, const double before[3],
+                  const double after[3], const bt_locate_options *opt, bti_loc_model *c,
+                  uint32_t *lo, uint32_t *hi);
 
 /* The tabulated quantities of state s in pair-grid order (enum
  * bt_pair_quantity: OCS tilt, CM, inertia xx yy zz xy xz yz) and how many

@@ -14,17 +14,7 @@
  * the mass: they are skipped. */
 #define LOC_ACTIVE 40.0
 
-/* Everything one hypothesis (boom, mode) needs to evaluate -2 ln L(X). */
-typedef struct loc_model {
-  const bt_table *t_lo, *t_hi;         /* tables bracketing the fuel (t_hi may be t_lo) */
-  double w_lo, w_hi;                   /* their weights at the nominal fuel */
-  const bt_table *slope_lo, *slope_hi; /* tables for the fuel slope (equal: none) */
-  double inv_dfuel;                    /* 1 / (their fuel difference), 0 without a slope */
-  uint32_t boom, mode;
-  double shift[2];  /* observed shift s */
-  double var_noise; /* 2 mpa_sigma^2 + model_sigma^2, per axis */
-  double var_fuel;  /* fuel_sigma^2 (0 without a slope) */
-} loc_model;
+typedef bti_loc_model loc_model;
 
 /* The likelihood at one X, with what the chord bounds need. */
 typedef struct loc_sample {
@@ -424,11 +414,9 @@ static void fuel_model(const bt_table *const tables[], uint32_t n, double fuel, 
   }
 }
 
-/* Checks the inputs and fills the hypothesis-independent part of *c (the
- * fuel tables and weights, the shift, the noise); lo/hi: tables used. */
-static int loc_setup(const bt_table *const tables[], uint32_t n_tables, const double before[3],
-                     const double after[3], const bt_locate_options *opt, loc_model *c,
-                     uint32_t *lo, uint32_t *hi) {
+int bti_loc_setup(const bt_table *const tables[], uint32_t n_tables, const double before[3],
+                  const double after[3], const bt_locate_options *opt, bti_loc_model *c,
+                  uint32_t *lo, uint32_t *hi) {
   double t_before[2], t_after[2];
   int rc;
   if (!tables || !before || !after || !opt) return BT_E_NULL;
@@ -495,7 +483,7 @@ int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double be
   int rc;
   bt_locate_result *r = out; /* written in place: a local copy would double the stack */
   if (!out) return BT_E_NULL;
-  rc = loc_setup(tables, n_tables, before, after, opt, &c, &lo, &hi);
+  rc = bti_loc_setup(tables, n_tables, before, after, opt, &c, &lo, &hi);
   if (rc != BT_OK) return rc;
   r->table_lo = lo;
   r->table_hi = hi;
@@ -539,7 +527,7 @@ int bt_locate_neg2ll(const bt_table *const tables[], uint32_t n_tables, const do
   int rc;
   double L;
   if (!x_m || !neg2ll) return BT_E_NULL;
-  rc = loc_setup(tables, n_tables, before, after, opt, &c, &lo, &hi);
+  rc = bti_loc_setup(tables, n_tables, before, after, opt, &c, &lo, &hi);
   if (rc != BT_OK) return rc;
   if (boom >= tables[0]->boom_count) return BT_E_BOOM_INDEX;
   if (!bti_mode_ok(mode)) return BT_E_MODE;

@@ -47,8 +47,8 @@ void bti_tilt_side(const bt_table *t, uint32_t k, uint32_t mode, double x, const
 }
 
 /* Interaction terms (tx, ty) of the full pair grid for booms b[0] < b[1]. */
-static int grid_term(const bt_table *t, const uint32_t b[2], const uint32_t m[2], const double x[2],
-                     double d[2]) {
+int bti_pair_grid(const bt_table *t, const uint32_t b[2], const uint32_t m[2], const double x[2],
+                  double d[2]) {
   uint32_t p, q;
   for (p = 0; p < t->pair_count; p++) {
     const bt_pair_view *g = &t->pair[p];
@@ -69,7 +69,7 @@ int bti_pair_tilt(const bt_table *t, const uint32_t b[2], const uint32_t m[2], c
   double u[2 * BT_MAX_RANK], v[2 * BT_MAX_RANK], ti[2], tj[2], d[2];
   uint32_t q, r;
   int rc;
-  if (cv == NULL && (rc = grid_term(t, b, m, x, d)) != BT_OK) return rc;
+  if (cv == NULL && (rc = bti_pair_grid(t, b, m, x, d)) != BT_OK) return rc;
   bti_tilt_side(t, b[0], m[0], x[0], cv, ti, u);
   bti_tilt_side(t, b[1], m[1], x[1], cv, tj, v);
   for (q = 0; q < 2; q++) {

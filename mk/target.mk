@@ -25,7 +25,8 @@ TARGET_TEXT_MAX ?= 32768
 TARGET_STACK_FNS := bt_eval bt_invert bt_table_load bt_curve_eval bt_eigen_sym3 \
                     bt_phi_from_mpa bt_crc32 bt_strerror bt_state_init bt_locate \
                     bt_locate_neg2ll bt_locate_options_init bt_eval_fuel bt_fuel_select \
-                    bt_table_set_check bt_phi_sigma_from_mpa_sigma bt_pair_tilt
+                    bt_table_set_check bt_phi_sigma_from_mpa_sigma bt_pair_tilt bt_locate_pair \
+                    bt_pair_posterior
 
 ARM_CC    := arm-none-eabi-gcc
 ARM_CPU   := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
@@ -64,10 +65,14 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 	$(TGT_MKTABLE) fixture_table > $@
 
 # ---- Cortex-M4: the library with its own flags, frames and call graph.
-# The flight-like target, where flash is the constraint: the byte-wise CRC
-# (BT_CRC_SMALL, lib/crc32.c) keeps the library under 32 KiB of .text.
+# The flight-like target, where flash is the constraint: the nibble-wise
+# CRC (BT_CRC_SMALL, lib/crc32.c).  Two builds: the whole library (the
+# vectors, the stack figures), and the flight build without the two-boom
+# estimate (BT_NO_PAIR_LOCATE, lib/locate_pair.c: its soft-double code
+# alone is about 10 KiB), whose .text the 32 KiB goal applies to.
 ARM_LIB_DEFS := -DBT_CRC_SMALL
 $(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) $$(ARM_LIB_DEFS) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
+$(eval $(call lib_variant,ARM_FLIGHT_LIB,$(TGT)/arm-flight,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) $$(ARM_LIB_DEFS) -DBT_NO_PAIR_LOCATE,arm-none-eabi-ar))
 
 $(ARM_ELF): target/vectors.c target/table_set.h $(TGT)/table.stamp target/startup.c target/mps2-an386.ld $(TARGET_TABLE_C) $(ARM_LIB_A)
 	@mkdir -p $(@D)
@@ -105,7 +110,7 @@ $(TGT_COMPARE): target/compare.c
 	@mkdir -p $(@D)
 	$(CC) $(VEC_CFLAGS) $< -lm -o $@
 
-target-build: $(ARM_ELF) $(TGT)/arm/stackprobe.elf $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)
+target-build: $(ARM_ELF) $(TGT)/arm/stackprobe.elf $(ARM_FLIGHT_LIB_A) $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)
 
 # Steps run in order (tools first, then builds, then runs); each prints its
 # time (mk/target-check.sh).  QEMU is wrapped in `timeout`: a fault on the
@@ -114,4 +119,4 @@ target-check: target-deps
 	@$(MAKE) --no-print-directory -s target-build >$(BUILD)/target-build.log 2>&1 || { cat $(BUILD)/target-build.log; exit 1; }
 	@ARM_CC=$(ARM_CC) ARM_CPU="$(ARM_CPU)" OPT="$(filter -O%,$(LIB_CFLAGS))" ROOTS="$(TARGET_STACK_FNS)" \
 	  TIMEOUT=$(TARGET_TIMEOUT) REL=$(TARGET_REL) TABLE_C=$(TARGET_TABLE_C) TEXT_MAX=$(TARGET_TEXT_MAX) \
-	  bash mk/target-check.sh $(TGT) $(ARM_LIB_A) $(TGT)/arm/stackprobe.elf $(ARM_ELF) $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE)
+	  bash mk/target-check.sh $(TGT) $(ARM_LIB_A) $(TGT)/arm/stackprobe.elf $(ARM_ELF) $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE) $(ARM_FLIGHT_LIB_A)

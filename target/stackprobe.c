@@ -25,6 +25,7 @@ static bt_eval_result er;
 static bt_invert_result ir;
 static bt_locate_result lr;
 static bt_locate_options lo;
+static bt_pair_candidate pcand; /* 11 KB: static */
 static int which, arg_boom, arg_mode, arg_m2;
 static unsigned arg_b2;
 static double arg_x, arg_y, before[3], after[3], nll_x[4], nll_f[4];
@@ -50,6 +51,8 @@ enum {
   F_OPTIONS_INIT,
   F_PHI_SIGMA,
   F_PAIR_TILT,
+  F_LOCATE_PAIR,
+  F_PAIR_POSTERIOR,
   F_COUNT
 };
 static const char *names[F_COUNT] = {"bt_table_load",
@@ -68,7 +71,9 @@ static const char *names[F_COUNT] = {"bt_table_load",
                                      "bt_state_init",
                                      "bt_locate_options_init",
                                      "bt_phi_sigma_from_mpa_sigma",
-                                     "bt_pair_tilt"};
+                                     "bt_pair_tilt",
+                                     "bt_locate_pair",
+                                     "bt_pair_posterior"};
 
 /* The calls, out of line so their frames start below the probe's. */
 __attribute__((noinline)) static int call(void) {
@@ -110,6 +115,13 @@ __attribute__((noinline)) static int call(void) {
     case F_OPTIONS_INIT:
       bt_locate_options_init(&lo);
       return 0;
+    case F_LOCATE_PAIR:
+      return bt_locate_pair(set, SET_N, before, after, &lo, (unsigned)arg_boom, (uint32_t)arg_mode,
+                            arg_b2, (uint32_t)arg_m2, &pcand);
+    case F_PAIR_POSTERIOR: {
+      double two;
+      return bt_pair_posterior(&lr, lo.prior_no_break, 0.05, &pcand, 1, &two);
+    }
     case F_PAIR_TILT: {
       double tl[2];
       return bt_pair_tilt(&tab, (unsigned)arg_boom, (uint32_t)arg_mode, arg_x, arg_b2,
@@ -226,6 +238,30 @@ int main(void) {
         arg_y = 0.81 * tab.boom[arg_b2].length_m;
         run(F_PAIR_TILT);
       }
+  /* bt_locate_pair: a two-boom shift of booms 0 and 1, every mode pair of
+   * them and of 0 with the last boom, known fuel and a fuel error */
+  {
+    double tl[2];
+    if (bt_pair_tilt(&tab, 0, 0, 0.4 * tab.boom[0].length_m, 1, 0, 0.7 * tab.boom[1].length_m,
+                     tl) == BT_OK) {
+      before[0] = tab.intact_tilt[0], before[1] = tab.intact_tilt[1], before[2] = 1.0;
+      after[0] = tl[0], after[1] = tl[1], after[2] = 1.0;
+      for (j = 0; j < 2; j++)
+        for (m = 0; m < BT_MODE_COUNT * BT_MODE_COUNT; m++) {
+          bt_locate_options_init(&lo);
+          lo.fuel_fraction = j == 0 ? tab.fuel_fraction : 0.45;
+          lo.fuel_sigma = j == 0 ? 0.0 : 0.02;
+          arg_boom = 0;
+          arg_mode = m / BT_MODE_COUNT;
+          arg_m2 = m % BT_MODE_COUNT;
+          arg_b2 = 1;
+          run(F_LOCATE_PAIR);
+          arg_b2 = tab.boom_count - 1u;
+          run(F_LOCATE_PAIR);
+          run(F_PAIR_POSTERIOR);
+        }
+    }
+  }
   for (f = 0; f < 64; f++) {
     arg_mode = f;
     run(F_STRERROR);

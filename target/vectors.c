@@ -439,6 +439,74 @@ static void locate_cases(void) {
   n_cases++;
 }
 
+static bt_pair_candidate pc[BT_MODE_COUNT * BT_MODE_COUNT]; /* 11 KB each: static */
+
+/* One two-boom candidate: its summary.  `exact`: a known fuel, where the
+ * likelihood is plain arithmetic and every step of the search is the same
+ * on every target (counts printed); otherwise libm's last bit may move
+ * the searches, so only the minimisers and values at them, to 1e-6 (~). */
+static void put_pair(const char *c, int rc, const bt_pair_candidate *r, int exact) {
+  n_cases++;
+  printf("%s rc %d\n", c, rc);
+  if (rc != BT_OK) return;
+  /* chi2 and -2 ln L at a perfect fit are rounding noise near 0, where a
+   * relative comparison means nothing: printed as 1 + the value */
+  printf("%s booms %lu %lu modes %lu %lu x~ %.17g y~ %.17g 1+chi2~ %.17g 1+f~ %.17g\n", c,
+         (unsigned long)r->boom_i, (unsigned long)r->boom_j, (unsigned long)r->mode_i,
+         (unsigned long)r->mode_j, r->x_m[0], r->x_m[1], 1.0 + r->chi2_min, 1.0 + r->neg2ll_min);
+  printf("%s ev~ %.17g l0~ %.17g l1~ %.17g p %.17g\n", c, r->log_evidence, r->eigenvalues[0],
+         r->eigenvalues[1], r->probability);
+  if (!exact) return;
+  printf("%s rank %lu ident %lu along %lu curve %lu sol %lu evals %lu\n", c, (unsigned long)r->rank,
+         (unsigned long)r->identifiable, (unsigned long)r->curve_along_first,
+         (unsigned long)r->n_curve, (unsigned long)r->n_solutions, (unsigned long)r->evaluations);
+  if (r->n_curve > 0)
+    printf("%s curve0 x~ %.17g y~ %.17g last x~ %.17g y~ %.17g\n", c, r->curve[0].x_m[0],
+           r->curve[0].x_m[1], r->curve[r->n_curve - 1u].x_m[0], r->curve[r->n_curve - 1u].x_m[1]);
+}
+
+/* bt_locate_pair on booms 0 and 1 (every mode pair) and 0 and the last
+ * boom, from a two-boom shift of the linked table (compact sections or a
+ * full grid; BT_E_NO_PAIR_GRID where there is neither), on the set at a
+ * known fuel and between tables with a fuel error; bt_pair_posterior. */
+static void pair_locate_cases(void) {
+  const uint32_t last = tab.boom_count - 1u;
+  bt_locate_options o;
+  double before[3], after[3], t[2] = {0.0, 0.0}, two = 0.0;
+  char c[48];
+  uint32_t m;
+  int rc;
+  rc = bt_pair_tilt(&tab, 0, BT_MODE_SEVERED, 0.4 * tab.boom[0].length_m, 1, BT_MODE_SEVERED,
+                    0.7 * tab.boom[1].length_m, t);
+  printf("lpair.observe rc %d\n", rc);
+  n_cases++;
+  if (rc != BT_OK) return;
+  before[0] = tab.intact_tilt[0], before[1] = tab.intact_tilt[1], before[2] = 1.0;
+  after[0] = t[0], after[1] = t[1], after[2] = 1.0;
+  bt_locate_options_init(&o);
+  o.fuel_fraction = tab.fuel_fraction;
+  for (m = 0; m < BT_MODE_COUNT * BT_MODE_COUNT; m++) {
+    sprintf(c, "lpair.0.1.%lu", (unsigned long)m);
+    rc = bt_locate_pair(set, SET_N, before, after, &o, 0, m / 2u, 1, m % 2u, &pc[m]);
+    put_pair(c, rc, &pc[m], 1);
+  }
+  put_locate("lpair.single", bt_locate(set, SET_N, before, after, &o, &loc), &loc);
+  rc = bt_pair_posterior(&loc, o.prior_no_break, 0.05, pc, BT_MODE_COUNT * BT_MODE_COUNT, &two);
+  printf("lpair.posterior rc %d two~ %.17g p0~ %.17g\n", rc, two, pc[0].probability);
+  n_cases++;
+  rc = bt_locate_pair(set, SET_N, before, after, &o, last, 1, 0, 0, &pc[0]);
+  put_pair("lpair.last", rc, &pc[0], 1);
+  o.fuel_fraction = 0.45;
+  o.fuel_sigma = 0.02;
+  rc = bt_locate_pair(set, SET_N, before, after, &o, 0, 0, 1, 0, &pc[0]);
+  put_pair("lpair.fuel", rc, &pc[0], 0);
+  printf("lpairerr.same rc %d\n",
+         bt_locate_pair(set, SET_N, before, after, &o, 1, 0, 1, 0, &pc[0]));
+  printf("lpairerr.mode rc %d\n",
+         bt_locate_pair(set, SET_N, before, after, &o, 0, 2, 1, 0, &pc[0]));
+  n_cases += 2;
+}
+
 int main(void) {
   int rc = bt_table_load(&tab, BT_TABLE_SYM, (size_t)BT_TABLE_LEN);
   printf("vectors: boomtab %s, table %lu bytes\n", BT_VERSION_STRING, (unsigned long)BT_TABLE_LEN);
@@ -458,6 +526,7 @@ int main(void) {
     set_check_cases();
     fuel_cases();
     locate_cases();
+    pair_locate_cases();
   }
   printf("end cases %lu\n", n_cases);
   return 0;

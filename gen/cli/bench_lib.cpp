@@ -129,8 +129,12 @@ Rounds time_fast_ops(const Spacecraft& sc, const bt_table& t,
 }
 
 // Break location: one bt_locate call (16 hypotheses scanned) on a mid-boom
-// break, and one two-boom hypothesis on the full model; ns each.
-std::pair<double, double> time_locate(const Spacecraft& sc, const bt_table& t) {
+// break, one two-boom hypothesis on the full model, and every two-boom
+// hypothesis (6 pairs x 4 mode pairs) in the library; ns each.
+struct LocateTimes {
+  double single, pair_model, pairs_library;
+};
+LocateTimes time_locate(const Spacecraft& sc, const bt_table& t) {
   const State st0 = intact_state(sc, t.fuel_fraction);
   State st1 = st0;
   st1.booms[0].fraction = 0.5;
@@ -160,7 +164,22 @@ std::pair<double, double> time_locate(const Spacecraft& sc, const bt_table& t) {
         g_sink = locate_pair(sc, obs, to, {0, 2, BoomMode::Severed, BoomMode::Severed}).x_m(0);
       },
       1, 3);
-  return {loc_ns, pair_ns};
+  static bt_pair_candidate cand;  // 11 KB: not on the stack
+  lo.fuel_sigma = 0.01;
+  const double pairs_ns = median_ns_per_op(
+      [&] {
+        for (uint32_t i = 0; i < t.boom_count; i++)
+          for (uint32_t j = i + 1; j < t.boom_count; j++)
+            for (uint32_t m = 0; m < 4; m++) {
+              if (bt_locate_pair(&tp, 1, mb.data(), obs.after[0].data(), &lo, i, m / 2, j, m % 2,
+                                 &cand) != BT_OK)
+                throw InputError("library bench: bt_locate_pair failed on " +
+                                 std::string(t.spacecraft_name));
+              g_sink = cand.x_m[0];
+            }
+      },
+      1, 5);
+  return {loc_ns, pair_ns, pairs_ns};
 }
 
 }  // namespace
@@ -174,7 +193,8 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
   const Rounds rounds = time_fast_ops(sc, t, bytes, make_inputs(sc, t, 2000));
   const double eval_ns = rounds.ns[0], inv_ns = rounds.ns[1], load_ns = rounds.ns[2];
   const double solve_ns = rounds.ns[3];
-  const auto [loc_ns, pair_ns] = time_locate(sc, t);
+  const LocateTimes lt = time_locate(sc, t);
+  const double loc_ns = lt.single, pair_ns = lt.pair_model, pairs_ns = lt.pairs_library;
   const auto g0 = Clock::now();
   GenReport rep;
   build_table(sc, t.fuel_fraction, GenOptions{}, &rep);
@@ -193,6 +213,9 @@ void bench_library(const Spacecraft& sc, const std::string& table_path) {
               loc_ns / solve_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "two-boom, one pair+modes (model)", pair_ns,
               pair_ns / solve_ns);
+  std::printf("  %-34s %10.0f %14.4f  < 20 ms; %.1f x faster than the model's\n",
+              "bt_locate_pair, all pairs+modes", pairs_ns, pairs_ns / solve_ns,
+              pair_ns * 4.0 * t.boom_count * (t.boom_count - 1) / 2.0 / pairs_ns);
   std::printf("  %-34s %10.0f %14.4f\n", "full model solve (fast solver)", solve_ns, 1.0);
   std::printf("  table generation for one fuel state: %.2f s (%d model solves; goal < 1 s)\n",
               gen_s, rep.solves);

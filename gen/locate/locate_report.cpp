@@ -114,6 +114,7 @@ nlohmann::json locate_json(const LocateResult& r) {
       j["pairs"].push_back(pair_json(p));
   if (r.two_boom_run || !r.two_boom_reason.empty()) {
     j["two_boom_reason"] = r.two_boom_reason;
+    j["two_boom_source"] = r.two_boom_source;
     j["sequence"] = r.sequence;
   }
   if (std::isfinite(r.two_boom_probability)) j["two_boom_probability"] = r.two_boom_probability;
@@ -184,7 +185,8 @@ std::string locate_text(const LocateResult& r) {
   }
   if (std::isfinite(r.two_boom_probability))
     add("two booms     p = %.4g  (prior %.3g)\n", r.two_boom_probability, r.req.prior_two_boom);
-  if (r.two_boom_run) add("two booms     estimated: %s\n", r.two_boom_reason.c_str());
+  if (r.two_boom_run)
+    add("two booms     estimated (%s): %s\n", r.two_boom_source.c_str(), r.two_boom_reason.c_str());
   for (const auto& p : r.pairs)
     if (p.probability >= r.req.min_probability || &p == &r.pairs.front()) text_pair(o, p);
   for (const auto& w : r.warnings) add("warning       %s\n", w.c_str());

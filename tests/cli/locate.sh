@@ -51,12 +51,13 @@ else bad "single boom text: $(head -c 600 "$tmp/one.txt")"; fi
 # two-boom estimate runs by itself and finds the pair.
 "$B" locate "${T[@]}" --before "$M0" --after "$M13" --json > "$tmp/adj.json" || bad "adjacent pair failed"
 if jq -e '(.consistent == false or .status != "ok") and (.two_boom_reason | length) > 0
-          and (.pairs[0].booms == [1,3]) and .two_boom_probability > 0.5' "$tmp/adj.json" >/dev/null; then
-  ok "two booms 90 degrees apart: single boom flagged, the pair found by itself"
+          and (.pairs[0].booms == [1,3]) and .two_boom_probability > 0.5
+          and (.two_boom_source | startswith("library"))' "$tmp/adj.json" >/dev/null; then
+  ok "two booms 90 degrees apart: single boom flagged, the pair found by itself (in the library)"
 else bad "adjacent pair: $(jq -c '{consistent, status, two_boom_reason, p: .two_boom_probability, b: .pairs[0].booms}' "$tmp/adj.json")"; fi
 
 "$B" locate "${T[@]}" --before "$M0" --after "$M1" --after "$M2" --json > "$tmp/seq.json" || bad "sequence failed"
-if jq -e --argjson L "$L" '.sequence and ([.pairs[] | select(.booms == [1,2] and .modes == ["severed","severed"])][0]
+if jq -e --argjson L "$L" '.sequence and .two_boom_source == "full model" and ([.pairs[] | select(.booms == [1,2] and .modes == ["severed","severed"])][0]
           | .identifiable and (.x_m[0] - 30.0 | fabs) < 0.05 and (.x_m[1] - 40.0 | fabs) < 0.05
           and .fisher.rank == 2 and (.interval_m | length) == 2)' "$tmp/seq.json" >/dev/null; then
   ok "sequence: booms 1 then 2 identified at (30, 40) m"
@@ -65,8 +66,8 @@ else bad "sequence: $(jq -c '.pairs[0]' "$tmp/seq.json" | head -c 400)"; fi
 "$B" locate "${T[@]}" --before "$M0" --after "$M2" --pair 2,1 --json > "$tmp/opp.json" || bad "opposite pair failed"
 if jq -e '(.pairs | length) == 4 and all(.pairs[]; .identifiable == false and (.consistent_curve | length) >= 20
           and .x_m == null and (.best_on_curve_m | length) == 2)
-          and .two_boom_probability > 0.5' "$tmp/opp.json" >/dev/null; then
-  ok "opposite pair, one observation: consistent curves (no point answer), two booms preferred"
+          and .two_boom_probability > 0.5 and (.two_boom_source | startswith("library"))' "$tmp/opp.json" >/dev/null; then
+  ok "opposite pair, one observation: consistent curves (no point answer), two booms preferred (library)"
 else bad "opposite pair: $(jq -c '{p: .two_boom_probability, i: [.pairs[].identifiable]}' "$tmp/opp.json")"; fi
 
 refuse() { # what expected-substring args...
