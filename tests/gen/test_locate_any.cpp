@@ -176,13 +176,19 @@ static void locate_fuel_provenance_consistency(void**) {
   assert_string_equal(r.fuel_source.c_str(), "the one table's");
   q1.fuel = 0.35;
   assert_true(refused([&] { run_locate(one, nullptr, q1); }, {"--fuel", "one table"}));
-  // Two booms 90 degrees apart: no single boom explains the shift; without
-  // the model the answer says what it would need.
+  // Two booms 90 degrees apart: no single boom explains the shift; the
+  // tables carry pair grids, so the library estimates the pair without the
+  // model, and finds it.
   q.after = {mpa_of(sc, 0.3, {{0, 0.5}, {2, 0.7}})};
   r = run_locate(L, nullptr, q);
   assert_false(r.consistent && r.status == BT_OK);
-  assert_false(r.two_boom_run);
-  assert_true(!r.warnings.empty() && r.warnings.back().find("--spacecraft") != std::string::npos);
+  assert_true(r.two_boom_run);
+  assert_true(r.two_boom_source.rfind("library", 0) == 0);
+  assert_true(!r.pairs.empty() && r.pairs[0].h.first == 0 && r.pairs[0].h.second == 2);
+  assert_true(r.two_boom_probability > 0.5);
+  // A sequence still needs the full model: without it, the answer says so.
+  q.after = {mpa_of(sc, 0.3, {{0, 0.5}}), mpa_of(sc, 0.3, {{0, 0.5}, {2, 0.7}})};
+  assert_true(refused([&] { run_locate(L, nullptr, q); }, {"sequence", "--spacecraft"}));
 }
 
 static void validation_counts_failures(void**) {
