@@ -312,8 +312,19 @@ static bool dbg() {
     if (dbg()) std::fprintf(stderr, __VA_ARGS__); \
   } while (0)
 
+double predicted_nutation_rate(const Eigen::Matrix3d& inertia, double spin) {
+  if (!inertia.allFinite()) return NAN;
+  const Eigen::Vector3d m =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (inertia + inertia.transpose()),
+                                                     Eigen::EigenvaluesOnly)
+          .eigenvalues();  // ascending: A <= B <= C
+  if (!(m(0) > 0)) return NAN;
+  return spin * std::sqrt((m(2) - m(0)) * (m(2) - m(1)) / (m(0) * m(1)));
+}
+
 Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
   Work w(d, opt, prepare(d));
+  w.p.lambda_model = predicted_nutation_rate(opt.inertia, w.p.spin);
   DBG("prepare: n %zu dt %.4g spin %.6g rad/s ref (%.6f %.6f %.6f) gaps %zu\n", w.p.n,
       w.p.median_dt, w.p.spin, w.p.tf.ref.x(), w.p.tf.ref.y(), w.p.tf.ref.z(),
       w.p.gap_after.size());

@@ -54,7 +54,18 @@ struct EstimateOptions {
   // When set (a validation knowing the truth): each segment's Cramer-Rao
   // bound of the MPA at this noise per axis, all fitted parameters unknown.
   double crb_noise_arcsec = NAN;
+  // The first segment's inertia tensor (kg m^2, body frame, about the CM)
+  // when the spacecraft is known (NAN: unknown).  It predicts the body-frame
+  // nutation rate, which chooses among the aliases of a nutation faster
+  // than the sampling's Nyquist limit; without it the best fit chooses.
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Constant(NAN);
 };
+
+// Torque-free body-frame nutation rate of a rigid body spinning at `spin`
+// (rad/s) about its major axis: spin sqrt((C - A)(C - B) / (A B)), which is
+// spin (C - I_t) / I_t for an axisymmetric body.  NAN for an inertia that
+// is not finite and positive definite.
+double predicted_nutation_rate(const Eigen::Matrix3d& inertia, double spin);
 
 struct Nutation {
   std::string kind;  // "event", "pulse" (no MPA change) or "initial" (present at the start)
@@ -64,6 +75,15 @@ struct Nutation {
   double tau_s = 0, tau_sigma_s = 0;  // amplitude e-folding time
   double frequency_rad_s = 0, frequency_sigma_rad_s = 0;  // body-frame nutation frequency
   double kappa_rad = 0;                                   // amplitude-dependent phase drift
+  // The frequency's aliases at the sampling rate (|+-f + k 2 pi / dt|):
+  // how many were compared, the chi2 of the next best minus the chosen
+  // one's (NAN: no other; below ~25 the samples hardly tell them apart),
+  // what chose it ("fit", or "model": the spacecraft's predicted rate), and
+  // whether it lies above the Nyquist limit pi / dt.
+  int aliases = 1;
+  double alias_dchi2 = NAN;
+  std::string chosen_by = "fit";
+  bool above_nyquist = false;
   Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();  // coefficients
 };
 

@@ -163,6 +163,12 @@ void nutations(Work& w) {
     u.frequency_rad_s = n.lambda;
     u.frequency_sigma_rad_s = w.nfit.size() > j ? w.nfit[j].sigma_lambda : NAN;
     u.kappa_rad = n.kappa;
+    if (w.nfit.size() > j) {
+      u.aliases = w.nfit[j].aliases;
+      u.alias_dchi2 = w.nfit[j].alias_dchi2;
+      u.chosen_by = w.nfit[j].alias_by_model ? "model" : "fit";
+    }
+    u.above_nyquist = n.lambda > kPi / w.p.median_dt;
     w.out.nutations.push_back(u);
     w.out.segments[seg].nutations.push_back(static_cast<int>(w.out.nutations.size()) - 1);
   }

@@ -74,9 +74,19 @@ double linear(const std::vector<Obs>& obs, const NutationTerm* n, Eigen::Matrix<
   return chi2;
 }
 
+// What samples at angular rate w see of lambda: its distance from the
+// nearest multiple of w (lambda and every |+-lambda + k w| give the same
+// samples on a regular grid).
+double folded(double lambda, double w) {
+  return std::abs(lambda - w * std::round(lambda / w));
+}
+
 // Peak of the two-sided periodogram of the residuals z = r1 + i r2, each
-// weighted by the decay envelope, over [lo, hi].
-double periodogram_peak(const std::vector<Obs>& obs, double tau, double lo, double hi) {
+// weighted by the decay envelope, over [lo, hi], leaving out every
+// frequency the samples (at angular rate w) see as slower than lo: above
+// the Nyquist limit a frequency next to a multiple of w is a slow drift of
+// the samples, not a nutation.
+double periodogram_peak(const std::vector<Obs>& obs, double tau, double lo, double hi, double w) {
   Eigen::Matrix<double, 10, 1> c;
   linear(obs, nullptr, &c);
   Eigen::Matrix<double, 2, 10> X;
@@ -101,6 +111,7 @@ double periodogram_peak(const std::vector<Obs>& obs, double tau, double lo, doub
   const double step = 2 * 3.14159265358979323846 / (8 * span);
   double best = lo, bp = -1;
   for (double lam = lo; lam <= hi; lam += step) {
+    if (folded(lam, w) < lo) continue;
     const double pw = power(lam);
     if (pw > bp) bp = pw, best = lam;
   }
@@ -176,9 +187,13 @@ namespace {
 // Sampled at dt, lambda and its aliases |+-lambda + 2 pi k / dt| fit the
 // samples alike but for the time tags' irregularity: each alias is
 // refined over one resolution step either side (golden section on the
-// linear fit's chi2) and the best on the whole block is kept.
-double pick_lambda(const std::vector<Obs>& obs, double span, double lambda_max, NutationTerm& n,
-                   Eigen::Matrix<double, 10, 1>* lin_out) {
+// linear fit's chi2).  With the spacecraft model's prediction the alias
+// nearest it is kept, unless it is not clearly the nearest (closer than
+// half the distance to the next) or the samples reject it (chi2 25 above
+// the best); otherwise the best chi2 on the whole block is kept.  Either
+// way the chi2 margin to the next best alias is reported.
+double pick_lambda(const std::vector<Obs>& obs, double span, double lambda_max, double lambda_model,
+                   NutationTerm& n, Eigen::Matrix<double, 10, 1>* lin_out, NutationFit* out) {
   Eigen::Matrix<double, 10, 1>& lin = *lin_out;
   auto chi2_at = [&](double lam) {
     NutationTerm c = n;
@@ -198,17 +213,34 @@ double pick_lambda(const std::vector<Obs>& obs, double span, double lambda_max, 
     return 0.5 * (a + b);
   };
   const double base = n.lambda, w = 2 * kPi / mean_step(obs);
-  double best = chi2_at(base);
+  std::vector<std::pair<double, double>> cand{{chi2_at(base), base}};  // (chi2, lambda)
   for (int k = -3; k <= 3; ++k)
     for (double sgn : {-1.0, 1.0}) {
       double lam = std::abs(sgn * base + k * w);
       if (std::abs(lam - base) < 1e-6 * w || lam < 4 * kPi / span || lam > 1.2 * lambda_max)
         continue;
       lam = refine(lam);
-      const double chi2 = chi2_at(lam);
-      if (chi2 < best) best = chi2, n.lambda = lam;
+      cand.emplace_back(chi2_at(lam), lam);
     }
-  return best;
+  std::sort(cand.begin(), cand.end());
+  size_t pick = 0;
+  if (std::isfinite(lambda_model) && cand.size() > 1) {
+    std::vector<std::pair<double, size_t>> near;  // (distance to the model, candidate)
+    for (size_t k = 0; k < cand.size(); ++k)
+      near.emplace_back(std::abs(cand[k].second - lambda_model), k);
+    std::sort(near.begin(), near.end());
+    if (near[0].first < 0.5 * near[1].first && cand[near[0].second].first < cand[0].first + 25) {
+      pick = near[0].second;
+      out->alias_by_model = true;
+    }
+  }
+  n.lambda = cand[pick].second;
+  out->aliases = static_cast<int>(cand.size());
+  double next = INFINITY;
+  for (size_t k = 0; k < cand.size(); ++k)
+    if (k != pick) next = std::min(next, cand[k].first);
+  out->alias_dchi2 = cand.size() > 1 ? next - cand[pick].first : NAN;
+  return cand[pick].first;
 }
 
 // Covariance of (lambda, ln tau) from the Jacobian at the solution,
@@ -249,7 +281,9 @@ NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1
   if (obs.size() < 20) return out;
   NutationTerm n = start;
   const double span = obs.back().dton - obs.front().dton;
-  if (!(n.lambda > 0)) {
+  const double w = 2 * kPi / mean_step(obs), lo = 4 * kPi / span;
+  // A start the samples see as a slow drift is no nutation: search afresh.
+  if (!(n.lambda > 0) || folded(n.lambda, w) < lo) {
     // The periodogram looks at the start of the nutation, at most 2000 samples.
     const double t_p = std::min({span, 2 * n.tau, 2000.0});
     std::vector<Obs> head;
@@ -258,10 +292,10 @@ NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1
     std::vector<Obs> sub;
     const size_t st = std::max<size_t>(1, head.size() / 2000);
     for (size_t k = 0; k < head.size(); k += st) sub.push_back(head[k]);
-    n.lambda = periodogram_peak(sub, n.tau, 4 * kPi / t_p, lambda_max);
+    n.lambda = periodogram_peak(sub, n.tau, 4 * kPi / t_p, lambda_max, w);
   }
   Eigen::Matrix<double, 10, 1> lin;
-  pick_lambda(obs, span, lambda_max, n, &lin);
+  pick_lambda(obs, span, lambda_max, p.lambda_model, n, &lin, &out);
   const double chi2_none = linear(obs, nullptr, &lin);
   linear(obs, &n, &lin);
   double nl[3] = {n.lambda, std::log(n.tau), n.kappa};
@@ -270,8 +304,11 @@ NutationFit fit_nutation(const Prepared& p, const Block& b, size_t i0, size_t i1
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NutCost, 2, 10, 3>(new NutCost{o}),
                              nullptr, lin.data(), nl);
   const double tau_lo = std::max(2 * p.median_dt, 1.0), tau_hi = 1e3 * std::max(span, 1.0);
-  problem.SetParameterLowerBound(nl, 0, 1e-3 * lambda_max);
-  problem.SetParameterUpperBound(nl, 0, 1.2 * lambda_max);
+  // lambda stays between the multiples of the sampling rate either side of
+  // the chosen alias: next to one the samples would see a slow drift.
+  const double cell = std::floor(n.lambda / w) * w, guard = std::min(0.5 * lo, 0.25 * w);
+  problem.SetParameterLowerBound(nl, 0, std::max(1e-3 * lambda_max, cell + guard));
+  problem.SetParameterUpperBound(nl, 0, std::min(1.2 * lambda_max, cell + w - guard));
   problem.SetParameterLowerBound(nl, 1, std::log(tau_lo));
   problem.SetParameterUpperBound(nl, 1, std::log(tau_hi));
   ceres::Solver::Options so;

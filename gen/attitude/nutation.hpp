@@ -23,6 +23,13 @@ struct NutationFit {
   double sigma_lambda = NAN, sigma_tau = NAN;
   double chi2_gain = 0;  // chi2 without the nutation minus with it
   int used = 0;          // samples in the fit
+  // Aliases compared (the fitted frequency and every |+-lambda + k 2 pi / dt|
+  // below the search limit), the chi2 of the next best minus the chosen
+  // one's (NAN with one candidate; small: the samples cannot tell them
+  // apart), and whether the spacecraft model's prediction chose it.
+  int aliases = 1;
+  double alias_dchi2 = NAN;
+  bool alias_by_model = false;
   bool ok = false;
 };
 

@@ -20,6 +20,9 @@ struct Prepared {
   bool sigma_given = false;       // every row has sigma_arcsec
   std::vector<double> sigma_rad;  // per row when given
   bool gyro_spin = false;         // the spin rate came from the gyro
+  // Body-frame nutation rate the spacecraft model predicts at this spin,
+  // rad/s (NAN: no spacecraft given); chooses among a nutation's aliases.
+  double lambda_model = NAN;
 };
 
 // Spin rate from the relative rotation of consecutive samples, taken as a

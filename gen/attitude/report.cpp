@@ -50,7 +50,11 @@ nlohmann::json nutation_json(const Nutation& n) {
           {"tau_sigma_s", fin(n.tau_sigma_s)},
           {"frequency_rad_s", n.frequency_rad_s},
           {"frequency_sigma_rad_s", fin(n.frequency_sigma_rad_s)},
-          {"kappa_rad", n.kappa_rad}};
+          {"kappa_rad", n.kappa_rad},
+          {"aliases", n.aliases},
+          {"alias_dchi2", fin(n.alias_dchi2)},
+          {"frequency_chosen_by", n.chosen_by},
+          {"above_nyquist", n.above_nyquist}};
 }
 
 }  // namespace
@@ -158,6 +162,14 @@ std::string estimate_text(const Estimate& e) {
                     u.kind.c_str(), time_tag(e, u.onset_s).c_str(), u.amplitude_deg, u.tau_s,
                     u.tau_sigma_s, u.frequency_rad_s);
       o += b;
+      if (u.above_nyquist || u.alias_dchi2 < 25) {
+        std::snprintf(b, sizeof b,
+                      "    frequency%s: %d aliases compared, next best chi2 +%.3g, chosen by the "
+                      "%s\n",
+                      u.above_nyquist ? " above the Nyquist limit" : "", u.aliases, u.alias_dchi2,
+                      u.chosen_by == "model" ? "spacecraft model's predicted rate" : "fit");
+        o += b;
+      }
     }
   }
   for (const auto& v : e.events) {

@@ -221,6 +221,8 @@ TrialResult run_trial(const TrialSpec& t, TableCache& tables) {
     EstimateOptions eo;
     eo.alignment_sigma_deg = t.sim.misalign_arcsec / 3600;
     eo.crb_noise_arcsec = t.sim.sigma_arcsec;
+    // What an operator knows: the spacecraft intact at the nominal fuel.
+    eo.inertia = solve(s, intact_state(s, t.fuel_nominal)).inertia;
     const Estimate e = estimate_attitude(d, eo);
     r.samples = e.n_samples;
     const double offset = d.epoch - (t.sim.iso_time ? t.sim.epoch : 0);

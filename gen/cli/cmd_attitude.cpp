@@ -85,7 +85,21 @@ void run(const Args& a) {
       std::fprintf(stderr, "  %s\n", d.dropped[i].c_str());
     if (d.dropped.size() > 50) std::fprintf(stderr, "  ... (%zu more)\n", d.dropped.size() - 50);
   }
-  const att::Estimate e = att::estimate_attitude(d, a.opt);
+  att::EstimateOptions opt = a.opt;
+  if (!a.spacecraft.empty()) {
+    // The first segment's inertia predicts the nutation rate (it chooses
+    // among aliases above the Nyquist limit); it needs the fuel.
+    const double fuel = !std::isnan(a.fuel) ? a.fuel : d.has_fuel ? d.fuel.front() : NAN;
+    if (std::isnan(fuel))
+      std::fprintf(stderr,
+                   "attitude: --spacecraft without --fuel or a fuel_fraction column: no "
+                   "predicted nutation rate; aliases are chosen by the fit alone\n");
+    else {
+      const Spacecraft sc = load_spacecraft(a.spacecraft);
+      opt.inertia = solve(sc, state_from(sc, fuel, a.booms, a.undeployed, "--booms")).inertia;
+    }
+  }
+  const att::Estimate e = att::estimate_attitude(d, opt);
   if (a.json)
     std::printf("%s\n", att::estimate_json(e).dump(2).c_str());
   else
