@@ -214,11 +214,14 @@ double pick_lambda(const std::vector<Obs>& obs, double span, double lambda_max, 
   };
   const double base = n.lambda, w = 2 * kPi / mean_step(obs);
   std::vector<std::pair<double, double>> cand{{chi2_at(base), base}};  // (chi2, lambda)
+  std::vector<double> seen{base};  // each alias once: |l - k w| = |-l + k w|
   for (int k = -3; k <= 3; ++k)
     for (double sgn : {-1.0, 1.0}) {
       double lam = std::abs(sgn * base + k * w);
-      if (std::abs(lam - base) < 1e-6 * w || lam < 4 * kPi / span || lam > 1.2 * lambda_max)
-        continue;
+      bool dup = false;
+      for (double x : seen) dup = dup || std::abs(lam - x) < 1e-6 * w;
+      if (dup || lam < 4 * kPi / span || lam > 1.2 * lambda_max) continue;
+      seen.push_back(lam);
       lam = refine(lam);
       cand.emplace_back(chi2_at(lam), lam);
     }
