@@ -47,7 +47,9 @@ void check_request(const LocateRequest& q) {
   if (!(q.prior_no_break > 0 && q.prior_no_break < 1)) fail("--prior-no-break: must be in (0, 1)");
 }
 
-void single_boom(const Loaded& L, const LocateRequest& q, LocateResult& r) {
+// The library's locate options for one observation: the request's noise
+// and prior, the fuel and model sigma the result was prepared with.
+bt_locate_options locate_options(const LocateRequest& q, const LocateResult& r) {
   bt_locate_options o;
   bt_locate_options_init(&o);
   o.mpa_sigma_rad = q.sigma_rad;
@@ -55,6 +57,11 @@ void single_boom(const Loaded& L, const LocateRequest& q, LocateResult& r) {
   o.fuel_sigma = r.fuel_sigma;
   o.prior_no_break = q.prior_no_break;
   o.model_sigma_rad = r.model_sigma_rad;
+  return o;
+}
+
+void single_boom(const Loaded& L, const LocateRequest& q, LocateResult& r) {
+  const bt_locate_options o = locate_options(q, r);
   r.status = bt_locate(L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), q.before.data(),
                        q.after[0].data(), &o, &r.single);
   if (r.status != BT_OK && r.status != BT_E_NO_FIT)
@@ -131,13 +138,7 @@ PairResult from_library(const bt_pair_candidate& c) {
 // One observation on tables with pair sections: bt_locate_pair for every
 // hypothesis and bt_pair_posterior, as the generator's estimate below.
 void two_booms_library(const Loaded& L, const LocateRequest& q, LocateResult& r) {
-  bt_locate_options o;
-  bt_locate_options_init(&o);
-  o.mpa_sigma_rad = q.sigma_rad;
-  o.fuel_fraction = r.fuel;
-  o.fuel_sigma = r.fuel_sigma;
-  o.prior_no_break = q.prior_no_break;
-  o.model_sigma_rad = r.model_sigma_rad;
+  const bt_locate_options o = locate_options(q, r);
   const int nb = static_cast<int>(L.t[0].boom_count);
   const std::vector<PairHypothesis> hs = pair_hypotheses(nb, false, q.pair_i, q.pair_j);
   std::vector<bt_pair_candidate> c(hs.size());
