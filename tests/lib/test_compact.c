@@ -177,6 +177,12 @@ static void pair_tilt_arguments(void **state) {
   assert_int_equal(bt_pair_tilt(&t, 0, 0, NAN, 1, 0, 1, out), BT_E_INPUT_NONFINITE);
   assert_int_equal(bt_pair_tilt(&t, 0, 0, -1e-9, 1, 0, 1, out), BT_E_LOCATION);
   assert_int_equal(bt_pair_tilt(&t, 0, 0, 1, 1, 0, FX_L * (1 + 1e-12), out), BT_E_LOCATION);
+  /* each rule on the other argument too */
+  assert_int_equal(bt_pair_tilt(&t, 4, 0, 1, 0, 0, 1, out), BT_E_BOOM_INDEX);
+  assert_int_equal(bt_pair_tilt(&t, 0, 0, 1, 1, 2, 1, out), BT_E_MODE);
+  assert_int_equal(bt_pair_tilt(&t, 0, 0, 1, 1, 0, INFINITY, out), BT_E_INPUT_NONFINITE);
+  assert_int_equal(bt_pair_tilt(&t, 0, 0, FX_L * (1 + 1e-12), 1, 0, 1, out), BT_E_LOCATION);
+  assert_int_equal(bt_pair_tilt(&t, 0, 0, 1, 1, 0, -1e-9, out), BT_E_LOCATION);
   /* no compact section for (2, 3); the fixture's full grids are (0, 1) only */
   assert_int_equal(bt_pair_tilt(&t, 2, 0, 1, 3, 0, 1, out), BT_E_NO_PAIR_GRID);
   /* (0, 1, severed, undeployed): the fixture's full grid answers */

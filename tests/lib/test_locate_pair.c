@@ -93,6 +93,43 @@ static void adjacent_identifiable(void **state) {
   }
 }
 
+/* A fuel between two tables: the observation is the fuel-weighted blend of
+ * the 0.3 and 0.4 tables' two-boom tilts (bt_locate's shift model between
+ * tables), so the search must give the truth back at chi2 ~ 0; read at
+ * the 0.3 table's own fuel the same observation gives another point. */
+static void between_tables(void **state) {
+  static const double xa = 30.0, xb = 40.0, w = 0.25; /* fuel 0.325 */
+  bt_locate_options o;
+  double t3[2], t4[2], before[3], after[3];
+  bt_pair_candidate *r = &cand[0];
+  uint32_t a;
+  (void)state;
+  opts(&o);
+  o.fuel_fraction = 0.3 + w * 0.1;
+  assert_int_equal(bt_pair_tilt(&tab[1], 0, BT_MODE_SEVERED, xa, 2, BT_MODE_SEVERED, xb, t3),
+                   BT_OK);
+  assert_int_equal(bt_pair_tilt(&tab[2], 0, BT_MODE_SEVERED, xa, 2, BT_MODE_SEVERED, xb, t4),
+                   BT_OK);
+  for (a = 0; a < 2; a++) {
+    before[a] = (1.0 - w) * tab[1].intact_tilt[a] + w * tab[2].intact_tilt[a];
+    after[a] = (1.0 - w) * t3[a] + w * t4[a];
+  }
+  before[2] = after[2] = 1.0;
+  assert_int_equal(
+      bt_locate_pair(tp, 3, before, after, &o, 0, BT_MODE_SEVERED, 2, BT_MODE_SEVERED, r), BT_OK);
+  assert_true(r->identifiable);
+  assert_near(r->chi2_min, 0.0, 1e-6);
+  assert_near(r->x_m[0], xa, 1e-3);
+  assert_near(r->x_m[1], xb, 1e-3);
+  /* read at the 0.3 table's own fuel, the same observation gives another
+   * point, 0.13 m from the truth here (two shift components, two unknowns:
+   * it still fits) */
+  o.fuel_fraction = 0.3;
+  assert_int_equal(
+      bt_locate_pair(tp, 3, before, after, &o, 0, BT_MODE_SEVERED, 2, BT_MODE_SEVERED, r), BT_OK);
+  assert_true(hypot(r->x_m[0] - xa, r->x_m[1] - xb) > 0.01);
+}
+
 /* Opposite booms: the two tilts nearly cancel along a curve; the truth
  * lies on the consistent curve, every sample of it inside the set. */
 static void opposite_curve(void **state) {
@@ -184,21 +221,46 @@ static void input_rules(void **state) {
   o.fuel_fraction = f.fuel_fraction;
   o.fuel_sigma = 0.0;
   assert_int_equal(bt_locate_pair(fp, 1, before, after, &o, 2, 0, 3, 0, cand), BT_E_NO_PAIR_GRID);
+  { /* its full pair grid (0, 1, severed, severed): the search reads it,
+     * not compact terms, and gives the truth back */
+    double t[2];
+    assert_int_equal(
+        bt_pair_tilt(&f, 0, 0, 0.4 * f.boom[0].length_m, 1, 0, 0.7 * f.boom[1].length_m, t), BT_OK);
+    before[0] = f.intact_tilt[0];
+    before[1] = f.intact_tilt[1];
+    after[0] = t[0];
+    after[1] = t[1];
+    assert_int_equal(bt_locate_pair(fp, 1, before, after, &o, 0, 0, 1, 0, cand), BT_OK);
+    assert_true(cand[0].chi2_min < 1e-6);
+    assert_true(isfinite(cand[0].log_evidence));
+    opts(&o);
+    observe(0, 0, 30.0, 2, 0, 40.0, before, after);
+  }
+  assert_int_equal(bt_locate_pair(tp, 3, before, after, &o, 4, 0, 5, 0, cand), BT_E_BOOM_INDEX);
+  assert_int_equal(bt_locate_pair(tp, 3, before, after, &o, 4, 0, 0, 0, cand), BT_E_BOOM_INDEX);
+  assert_int_equal(bt_locate_pair(tp, 3, before, after, &o, 0, 0, 1, 7, cand), BT_E_MODE);
   /* posterior rules */
   assert_int_equal(bt_pair_posterior(NULL, 0.5, 0.05, cand, 1, &two), BT_E_NULL);
   assert_int_equal(bt_pair_posterior(&single, 0.5, 0.05, NULL, 1, &two), BT_E_NULL);
   assert_int_equal(bt_pair_posterior(&single, 0.5, 0.05, cand, 0, &two), BT_E_PRIOR);
   assert_int_equal(bt_pair_posterior(&single, 1.0, 0.05, cand, 1, &two), BT_E_PRIOR);
   assert_int_equal(bt_pair_posterior(&single, 0.5, 0.0, cand, 1, &two), BT_E_PRIOR);
+  assert_int_equal(bt_pair_posterior(&single, 0.0, 0.05, cand, 1, &two), BT_E_PRIOR);
+  assert_int_equal(bt_pair_posterior(&single, NAN, 0.05, cand, 1, &two), BT_E_PRIOR);
+  assert_int_equal(bt_pair_posterior(&single, 0.5, 1.0, cand, 1, &two), BT_E_PRIOR);
+  assert_int_equal(bt_pair_posterior(&single, 0.5, NAN, cand, 1, &two), BT_E_PRIOR);
+  /* without two_boom only the pairs' own probabilities: one pair has all */
+  cand[0].log_evidence = -3.0;
+  assert_int_equal(bt_pair_posterior(&single, 0.5, 0.05, cand, 1, NULL), BT_OK);
+  assert_near(cand[0].probability, 1.0, 1e-15);
   cand[0].log_evidence = -HUGE_VAL;
   assert_int_equal(bt_pair_posterior(&single, 0.5, 0.05, cand, 1, &two), BT_E_DEGENERATE);
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(adjacent_identifiable),
-      cmocka_unit_test(opposite_curve),
-      cmocka_unit_test(posterior_against_single),
+      cmocka_unit_test(adjacent_identifiable), cmocka_unit_test(opposite_curve),
+      cmocka_unit_test(between_tables),        cmocka_unit_test(posterior_against_single),
       cmocka_unit_test(input_rules),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
