@@ -148,6 +148,41 @@ static void check_locate_result(const bt_table *const set[], uint32_t n_set,
   CHECK(fabs(sum - 1.0) < 1e-9);
 }
 
+/* One two-boom hypothesis on the set (the first compact section's booms and
+ * modes, else booms 0 and 1): inside the booms, finite where it answers,
+ * and a posterior in [0, 1] against the single-break result. */
+static void check_locate_pair(const bt_table *const set[], uint32_t n_set,
+                              const bt_locate_options *o, const double before[3],
+                              const double after[3], const bt_locate_result *single,
+                              const uint8_t *d, size_t n) {
+  static bt_pair_candidate c; /* 10 KiB: off the fuzzer's stack */
+  const bt_table *t = set[0];
+  uint32_t bi = 0, bj = 1, mi = 0, mj = (uint32_t)(n ? d[(n / 3) % n] & 1u : 0u), a;
+  double two;
+  int rc;
+  if (t->compact_count > 0u) {
+    bi = t->compact[0].boom_i;
+    bj = t->compact[0].boom_j;
+    mi = t->compact[0].mode_i;
+    mj = t->compact[0].mode_j;
+  }
+  rc = bt_locate_pair(set, n_set, before, after, o, bi, mi, bj, mj, &c);
+  CHECK(bt_strerror(rc)[0] != 0);
+  if (rc != BT_OK) return;
+  CHECK(c.boom_i < c.boom_j && c.rank <= 2u && c.n_curve <= BT_PAIR_MAX_CURVE &&
+        c.n_solutions <= BT_PAIR_MAX_STARTS);
+  for (a = 0; a < 2; a++) {
+    const double len = t->boom[a == 0 ? c.boom_i : c.boom_j].length_m;
+    CHECK(c.x_m[a] >= 0.0 && c.x_m[a] <= len);
+    CHECK(c.interval_m[a][0] <= c.x_m[a] && c.x_m[a] <= c.interval_m[a][1]);
+  }
+  CHECK(isfinite(c.neg2ll_min) && c.chi2_min >= 0.0 && !isnan(c.log_evidence));
+  if (single == NULL) return;
+  rc = bt_pair_posterior(single, 0.5, 0.05, &c, 1, &two);
+  CHECK(rc == BT_OK || rc == BT_E_DEGENERATE);
+  if (rc == BT_OK) CHECK(two >= 0.0 && two <= 1.0 && c.probability == 1.0);
+}
+
 /* Break location on a set: a shift from the input around the intact tilt. */
 static void check_locate(const bt_table *const set[], uint32_t n_set, double fuel, const uint8_t *d,
                          size_t n) {
@@ -169,6 +204,8 @@ static void check_locate(const bt_table *const set[], uint32_t n_set, double fue
   rc = bt_locate(set, n_set, before, after, &o, &r);
   CHECK(bt_strerror(rc)[0] != 0);
   if (rc == BT_OK || rc == BT_E_NO_FIT) check_locate_result(set, n_set, &o, before, after, &r);
+  if (t->boom_count >= 2u)
+    check_locate_pair(set, n_set, &o, before, after, rc == BT_OK ? &r : NULL, d, n);
 }
 
 /* Fuel interpolation on a set at `fuel`: weights summing to 1 over tables
