@@ -289,6 +289,10 @@ void outlook(const FitData& d, const Selection& S, double floor_deg, Diagnosis& 
     if (P.unsolved > 0)
       D.domain.warnings.push_back(std::to_string(P.unsolved) +
                                   " probe state(s) left out: the model does not solve there");
+    if (P.unsolved_nodes > 0)
+      D.domain.warnings.push_back(std::to_string(P.unsolved_nodes) +
+                                  " fuel-band node(s) left out: the model does not solve there;"
+                                  " those probes are planned at their band centre");
     D.next = next_observation(S, P);
     extrapolate(S, P, floor_deg, D.domain);
   } catch (const ConvergenceError& e) {

@@ -150,6 +150,7 @@ ProbeSet make_probes(const FitData& d, const Domain& dom, const Point& final_poi
         states.push_back(s);
         more.push_back(states.size() - 1);
       } catch (const std::runtime_error&) {
+        ++P.unsolved_nodes;  // the probe keeps its centre alone (reported)
       }
       d.solves += 1;
     }

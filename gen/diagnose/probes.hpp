@@ -37,6 +37,7 @@ struct ProbeSet {
   Linearization L;                 // at the final model, columns of `effects`
   std::vector<double> change_deg;  // final against nominal MPA at each probe
   int unsolved = 0;                // probe states either model could not solve (left out)
+  int unsolved_nodes = 0;  // band nodes the final model could not solve (probe at its centre)
 };
 
 // The data's domain (fuel range, boom states, time span).
