@@ -51,14 +51,7 @@ std::array<double, TQ_COUNT> from_massprops(const Spacecraft& sc, int boom, cons
   q[TQ_TAU1] = std::tan(t.phi1_deg / kRad2Deg);
   q[TQ_TAU2] = std::tan(t.phi2_deg / kRad2Deg);
   q[TQ_PHI] = angle_between(mp.mpa, intact_mpa);
-  for (int c = 0; c < 3; ++c) q[TQ_CMX + c] = mp.cm[c];
-  const Matrix3d& J = mp.inertia;
-  q[TQ_JXX] = J(0, 0);
-  q[TQ_JYY] = J(1, 1);
-  q[TQ_JZZ] = J(2, 2);
-  q[TQ_JXY] = J(0, 1);
-  q[TQ_JXZ] = J(0, 2);
-  q[TQ_JYZ] = J(1, 2);
+  put_cm_inertia(mp, &q[TQ_CMX]);
   return q;
 }
 

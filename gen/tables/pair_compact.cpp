@@ -139,18 +139,26 @@ std::vector<CompactTerm> truncate(const Eigen::HouseholderQR<Eigen::MatrixXd>& q
 
 }  // namespace
 
+static_assert(TQ_JXX - TQ_CMX == 3 && TQ_JYZ - TQ_CMX == 8 && PQ_JXX - PQ_CMX == 3 &&
+                  PQ_JYZ - PQ_CMX == 8,
+              "put_cm_inertia writes CM then J in the same order for both");
+
+void put_cm_inertia(const MassProps& mp, double* cmx) {
+  const Matrix3d& J = mp.inertia;
+  for (int c = 0; c < 3; ++c) cmx[c] = mp.cm[c];
+  cmx[3] = J(0, 0);
+  cmx[4] = J(1, 1);
+  cmx[5] = J(2, 2);
+  cmx[6] = J(0, 1);
+  cmx[7] = J(0, 2);
+  cmx[8] = J(1, 2);
+}
+
 PairVec pair_vec(const MassProps& mp) {
   PairVec v{};
   v[PQ_TX] = mp.mpa.x() / mp.mpa.z();
   v[PQ_TY] = mp.mpa.y() / mp.mpa.z();
-  for (int c = 0; c < 3; ++c) v[PQ_CMX + c] = mp.cm[c];
-  const Matrix3d& J = mp.inertia;
-  v[PQ_JXX] = J(0, 0);
-  v[PQ_JYY] = J(1, 1);
-  v[PQ_JZZ] = J(2, 2);
-  v[PQ_JXY] = J(0, 1);
-  v[PQ_JXZ] = J(0, 2);
-  v[PQ_JYZ] = J(1, 2);
+  put_cm_inertia(mp, &v[PQ_CMX]);
   return v;
 }
 

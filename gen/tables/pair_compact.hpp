@@ -23,6 +23,10 @@ using PairVec = std::array<double, PQ_COUNT>;
 // Pair quantities (OCS tilt, CM, J) of a solved state.
 PairVec pair_vec(const MassProps& mp);
 
+// A solved state's CM (3) and inertia (xx, yy, zz, xy, xz, yz) into the nine
+// values from `cmx` on: TQ_CMX..TQ_JYZ and PQ_CMX..PQ_JYZ keep that order.
+void put_cm_inertia(const MassProps& mp, double* cmx);
+
 // Model pair quantities with boom i at X = xi in mode mi and boom j at xj in
 // mode mj (TM_* modes), every other boom intact.
 PairVec pair_model(const Spacecraft& sc, double fuel, int i, int mi, double xi, int j, int mj,
