@@ -176,6 +176,15 @@ void round_curve(const HermiteCurve& c, const std::vector<double>& x, bool is_ph
   }
 }
 
+// A pair section's booms and modes (full or compact): 0 <= i < j < count.
+template <class Pair>
+void check_pair_ids(const Pair& g, std::size_t boom_count, const std::string& f) {
+  if (!(g.boom_i >= 0 && g.boom_i < g.boom_j && std::size_t(g.boom_j) < boom_count))
+    bad(f, "needs 0 <= boom_i < boom_j < boom count");
+  if (g.mode_i < 0 || g.mode_i >= TM_COUNT || g.mode_j < 0 || g.mode_j >= TM_COUNT)
+    bad(f, "mode must be 0 or 1");
+}
+
 void check_image(const TableImage& img) {
   text_field(img.spacecraft_name, "spacecraft_name");
   text_field(img.generator_version, "generator_version");
@@ -215,10 +224,7 @@ void check_image(const TableImage& img) {
   for (std::size_t p = 0; p < img.pairs.size(); p++) {
     const PairGrid& g = img.pairs[p];
     const std::string f = idx("pairs", p);
-    if (!(g.boom_i >= 0 && g.boom_i < g.boom_j && std::size_t(g.boom_j) < img.booms.size()))
-      bad(f, "needs 0 <= boom_i < boom_j < boom count");
-    if (g.mode_i < 0 || g.mode_i >= TM_COUNT || g.mode_j < 0 || g.mode_j >= TM_COUNT)
-      bad(f, "mode must be 0 or 1");
+    check_pair_ids(g, img.booms.size(), f);
     check_nodes(g.xi_m, img.booms[g.boom_i].length_m, BT_MAX_GRID, f + ".xi_m");
     check_nodes(g.xj_m, img.booms[g.boom_j].length_m, BT_MAX_GRID, f + ".xj_m");
     for (int q = 0; q < PQ_COUNT; q++)
@@ -238,10 +244,7 @@ void check_compact(const TableImage& img) {
   for (std::size_t p = 0; p < img.compact_pairs.size(); p++) {
     const CompactPair& g = img.compact_pairs[p];
     const std::string f = idx("compact_pairs", p);
-    if (!(g.boom_i >= 0 && g.boom_i < g.boom_j && std::size_t(g.boom_j) < img.booms.size()))
-      bad(f, "needs 0 <= boom_i < boom_j < boom count");
-    if (g.mode_i < 0 || g.mode_i >= TM_COUNT || g.mode_j < 0 || g.mode_j >= TM_COUNT)
-      bad(f, "mode must be 0 or 1");
+    check_pair_ids(g, img.booms.size(), f);
     if (g.rank() > int(BT_MAX_RANK) || g.q[1].size() != g.q[0].size())
       bad(f, "needs the same rank <= " + std::to_string(BT_MAX_RANK) + " for tx and ty");
     const std::size_t ni = img.booms[g.boom_i].knots_m.size(),
