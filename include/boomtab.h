@@ -63,6 +63,8 @@ extern "C" {
 #define BT_MAX_TABLES 64u       /* tables in one table set (fuel states) */
 #define BT_MAX_LENGTH_M 1.0e6   /* boom length bound, m */
 #define BT_MIN_SPACING_M 1.0e-6 /* smallest knot / grid-node step, m */
+#define BT_SEG_CELLS 64u        /* cells of a boom's knot index (bt_boom_view) */
+#define BT_SEG_CROWDED 0x8000u  /* seg_cell flag: two or more knots in the cell */
 #define BT_NAME_BYTES 64u       /* spacecraft name field, NUL included */
 #define BT_VERSION_BYTES 64u    /* generator version field, NUL included */
 #define BT_NO_INDEX 0xFFFFFFFFu /* "no index" where an index field has none */
@@ -215,6 +217,14 @@ typedef struct bt_boom_view {
   uint32_t knots_offset;                      /* n_knots float64 */
   uint32_t coef_offset;                       /* float32 [mode][quantity][knot][y, dy] */
   int8_t monotone[BT_MODE_COUNT][BT_Q_COUNT]; /* +1, -1, 0 */
+  /* Knot index (library 0.3.0), built by bt_table_load from the knots: X in
+   * [0, L] lies in cell (uint32_t)(X * seg_scale), the last cell taking
+   * what lands past it; seg_cell[c] is how many of knots 1 .. n_knots-1
+   * lie in earlier cells, | BT_SEG_CROWDED when two or more lie in cell c.
+   * A curve look-up reads its segment from the cell with one knot compare
+   * (a crowded cell searches the knots instead). */
+  double seg_scale; /* BT_SEG_CELLS / length_m */
+  uint16_t seg_cell[BT_SEG_CELLS];
 } bt_boom_view;
 
 typedef struct bt_pair_view {

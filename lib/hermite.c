@@ -8,9 +8,8 @@
 #define BTI_LINEAR_KNOTS 40u
 
 bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
-  bti_seg s;
   uint32_t base = 0, len = n; /* x[base] <= x; the answer is in [base, base + len) */
-  double x0 = bti_rd_f64(knots), xn = bti_rd_f64(knots + 8u * (n - 1u));
+  const double x0 = bti_rd_f64(knots), xn = bti_rd_f64(knots + 8u * (n - 1u));
   if (!(x > x0)) x = x0; /* also maps NaN to the first knot */
   if (x > xn) x = xn;
   if (n <= BTI_LINEAR_KNOTS) {
@@ -40,17 +39,24 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
       len -= half;
     }
   }
-  /* x = x[n-1] lands on the last knot: its segment is the one before */
-  s.k = base < n - 1u ? base : n - 2u;
-  x0 = bti_rd_f64(knots + 8u * s.k);
-  s.h = bti_rd_f64(knots + 8u * (s.k + 1u)) - x0;
-  s.ih = 1.0 / s.h;
-  /* x[k] <= x <= x[k + 1], and rounded subtraction is monotone, so
-   * 0 <= x - x0 <= h; the rounded reciprocal may put the product an ulp
-   * above 1, which the clamp takes back (t stays in [0, 1] exactly). */
-  s.t = (x - x0) * s.ih;
-  if (s.t > 1.0) s.t = 1.0;
-  return s;
+  /* x = x[n-1] lands on the last knot: its segment is the one before.
+   * x[k] <= x <= x[k + 1], and rounded subtraction is monotone, so
+   * 0 <= x - x[k] <= h: t stays in [0, 1] exactly. */
+  return bti_seg_of(knots, base < n - 1u ? base : n - 2u, x);
+}
+
+/* One pass over the knots in cell order: knot j's cell never decreases
+ * with j, so the knots of cell c follow those of every earlier cell and
+ * the inner loop, bounded by n, consumes each knot once over all cells. */
+void bti_seg_index(bt_boom_view *b, const unsigned char *knots) {
+  const uint32_t n = b->n_knots;
+  uint32_t c, j = 1;
+  b->seg_scale = (double)BT_SEG_CELLS / b->length_m;
+  for (c = 0; c < BT_SEG_CELLS; c++) {
+    const uint32_t before = j - 1u; /* knots 1 .. j-1: earlier cells */
+    while (j < n && bti_seg_cell(b, bti_rd_f64(knots + 8u * j)) == c) j++;
+    b->seg_cell[c] = (uint16_t)(before | (j - 1u - before >= 2u ? BT_SEG_CROWDED : 0u));
+  }
 }
 
 /* |d| > 3 |dy / h|, evaluated as the rule states it, 3.0 * (|dy| / h) in
