@@ -63,8 +63,8 @@ extern "C" {
 #define BT_MAX_TABLES 64u       /* tables in one table set (fuel states) */
 #define BT_MAX_LENGTH_M 1.0e6   /* boom length bound, m */
 #define BT_MIN_SPACING_M 1.0e-6 /* smallest knot / grid-node step, m */
-#define BT_SEG_CELLS 64u        /* cells of a boom's knot index (bt_boom_view) */
-#define BT_SEG_CROWDED 0x8000u  /* seg_cell flag: two or more knots in the cell */
+#define BT_SEG_CELLS 64u        /* cells of a boom's knot index (bt_seg_index) */
+#define BT_SEG_CROWDED 0x8000u  /* bt_seg_index.cell flag: two or more knots */
 #define BT_NAME_BYTES 64u       /* spacecraft name field, NUL included */
 #define BT_VERSION_BYTES 64u    /* generator version field, NUL included */
 #define BT_NO_INDEX 0xFFFFFFFFu /* "no index" where an index field has none */
@@ -217,14 +217,6 @@ typedef struct bt_boom_view {
   uint32_t knots_offset;                      /* n_knots float64 */
   uint32_t coef_offset;                       /* float32 [mode][quantity][knot][y, dy] */
   int8_t monotone[BT_MODE_COUNT][BT_Q_COUNT]; /* +1, -1, 0 */
-  /* Knot index (library 0.3.0), built by bt_table_load from the knots: X in
-   * [0, L] lies in cell (uint32_t)(X * seg_scale), the last cell taking
-   * what lands past it; seg_cell[c] is how many of knots 1 .. n_knots-1
-   * lie in earlier cells, | BT_SEG_CROWDED when two or more lie in cell c.
-   * A curve look-up reads its segment from the cell with one knot compare
-   * (a crowded cell searches the knots instead). */
-  double seg_scale; /* BT_SEG_CELLS / length_m */
-  uint16_t seg_cell[BT_SEG_CELLS];
 } bt_boom_view;
 
 typedef struct bt_pair_view {
@@ -235,6 +227,18 @@ typedef struct bt_pair_view {
   uint32_t xi_offset, xj_offset; /* float64 nodes */
   uint32_t d_offset;             /* float32 [quantity][a][b][v, di, dj, dij] */
 } bt_pair_view;
+
+/* The knot index of one boom, built by bt_table_load from its knots: X in
+ * [0, L] lies in cell (uint32_t)(X * scale), the last cell taking what
+ * lands past it; cell[c] is how many of knots 1 .. n_knots-1 lie in
+ * earlier cells, | BT_SEG_CROWDED when two or more lie in cell c.  A
+ * curve look-up reads its segment from the cell with one knot compare (a
+ * crowded cell searches the knots instead).  Last in bt_table, so the
+ * fields before it keep short offsets on small targets. */
+typedef struct bt_seg_index {
+  double scale; /* BT_SEG_CELLS / length_m */
+  uint16_t cell[BT_SEG_CELLS];
+} bt_seg_index;
 
 /* Which part of a table a load failure lies in (bt_table.fail_section). */
 enum bt_section {
@@ -277,12 +281,13 @@ typedef struct bt_table {
   uint32_t compact_count; /* compact pair sections (format 1.1; 0 in 1.0) */
   bt_compact_view compact[BT_MAX_COMPACT];
   /* Where a load failed (for messages only; BT_NO_INDEX where none). */
-  uint32_t fail_offset;   /* byte offset of the field that broke the rule,
-                             or the buffer length for BT_E_TRUNCATED */
-  uint32_t fail_section;  /* enum bt_section */
-  uint32_t fail_index;    /* which boom or pair section (0-based) */
-  uint32_t fail_mode;     /* the curve's enum bt_mode ... */
-  uint32_t fail_quantity; /* ... and enum bt_quantity */
+  uint32_t fail_offset;           /* byte offset of the field that broke the rule,
+                                     or the buffer length for BT_E_TRUNCATED */
+  uint32_t fail_section;          /* enum bt_section */
+  uint32_t fail_index;            /* which boom or pair section (0-based) */
+  uint32_t fail_mode;             /* the curve's enum bt_mode ... */
+  uint32_t fail_quantity;         /* ... and enum bt_quantity */
+  bt_seg_index seg[BT_MAX_BOOMS]; /* boom i's knot index (library 0.3.0) */
 } bt_table;
 
 #define BT_TABLE_LOADED 0x42544142u /* "BTAB" */

@@ -52,13 +52,19 @@ static inline int bti_mode_ok(uint32_t mode) {
   return mode < (uint32_t)BT_MODE_COUNT;
 }
 
-/* Inlined even where the compiler's cost model would make a call of it:
- * for the look-ups on the evaluation paths, a call and its struct return
- * through memory cost as much as the look-up itself. */
-#if defined(__GNUC__)
-#define BTI_HOT_INLINE static inline __attribute__((always_inline))
+/* The knot look-up of the evaluation paths (bti_boom_seg).  Where double
+ * arithmetic is hardware it is inlined even where the compiler's cost
+ * model would make a call of it: a call and its struct return through
+ * memory cost as much as the look-up.  Where it is itself library calls
+ * (the Cortex-M4's single-precision FPU) an inlined copy costs about
+ * 450 B of flash a call site, and a call next to nothing beside the
+ * soft-double work: one copy then. */
+#if defined(__GNUC__) && defined(__arm__) && !(defined(__ARM_FP) && (__ARM_FP & 8))
+#define BTI_SEG_INLINE static __attribute__((noinline, unused))
+#elif defined(__GNUC__)
+#define BTI_SEG_INLINE static inline __attribute__((always_inline))
 #else
-#define BTI_HOT_INLINE static inline
+#define BTI_SEG_INLINE static inline
 #endif
 
 /* Position inside one Hermite segment: knots x[k] <= x <= x[k+1]. */
@@ -72,15 +78,15 @@ typedef struct bti_seg {
 /* Segment of x (clamped to [x[0], x[n-1]]) in n >= 2 float64 knots at p. */
 bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x);
 
-/* Builds boom b's knot index (bt_boom_view.seg_cell) from its n_knots
- * validated knots at `knots` (x[0] = 0, x[n-1] = length_m, increasing). */
-void bti_seg_index(bt_boom_view *b, const unsigned char *knots);
+/* Builds boom i's knot index (bt_table.seg[i]) from its validated view
+ * and knots (x[0] = 0, x[n-1] = length_m, increasing). */
+void bti_seg_index(bt_table *t, uint32_t i);
 
-/* The index cell of x in [x[0], L] of boom b; the index is built with the
+/* The index cell of x in [x[0], L] of a boom; the index is built with the
  * same function, so a knot and an X in the same cell compare as the cells
  * do (x -> cell is monotone: a rounded product, then truncation). */
-static inline uint32_t bti_seg_cell(const bt_boom_view *b, double x) {
-  const uint32_t c = (uint32_t)(x * b->seg_scale);
+static inline uint32_t bti_seg_cell(const bt_seg_index *ix, double x) {
+  const uint32_t c = (uint32_t)(x * ix->scale);
   return c < BT_SEG_CELLS ? c : BT_SEG_CELLS - 1u;
 }
 
@@ -97,19 +103,21 @@ static inline bti_seg bti_seg_of(const unsigned char *knots, uint32_t k, double 
   return s;
 }
 
-/* bti_find_seg over boom b's knots, through its index: the same segment
+/* bti_find_seg over the knots of boom `boom`, through its index: the same segment
  * and the same t, h, 1/h for every x, NaN included (it maps to x[0]).
  * x[n-1] = L exactly (the loader checks).  In a cell with at most one
  * knot, knots 1 .. e lie in earlier cells (so below x) and knots past
  * e + 1 in later ones (so above x): the segment is e or e + 1, one
  * compare; x = L may count knot n-1, whose segment is n-2.  A crowded
  * cell (near the tip, where the part ends put their knots) searches. */
-BTI_HOT_INLINE bti_seg bti_boom_seg(const bt_table *t, const bt_boom_view *b, double x) {
+BTI_SEG_INLINE bti_seg bti_boom_seg(const bt_table *t, uint32_t boom, double x) {
+  const bt_boom_view *b = &t->boom[boom];
+  const bt_seg_index *ix = &t->seg[boom];
   const unsigned char *kn = t->bytes + b->knots_offset;
   uint32_t e, k;
   if (!(x > bti_rd_f64(kn))) x = bti_rd_f64(kn);
   if (x > b->length_m) x = b->length_m;
-  e = b->seg_cell[bti_seg_cell(b, x)];
+  e = ix->cell[bti_seg_cell(ix, x)];
   if (e & BT_SEG_CROWDED) return bti_find_seg(kn, b->n_knots, x);
   k = e + (bti_rd_f64(kn + 8u * (e + 1u)) <= x);
   return bti_seg_of(kn, k < b->n_knots - 1u ? k : b->n_knots - 2u, x);

@@ -30,7 +30,7 @@ int bt_curve_eval(const bt_table *t, uint32_t boom, uint32_t mode, uint32_t quan
   if (quantity >= (uint32_t)BT_Q_COUNT) return BT_E_QUANTITY;
   if (!isfinite(x_m)) return BT_E_INPUT_NONFINITE;
   b = &t->boom[boom];
-  s = bti_boom_seg(t, b, x_m);
+  s = bti_boom_seg(t, boom, x_m);
   bti_curve_on_seg(t, b, mode, quantity, &s, &yy, &dd);
   *y = yy;
   *dy = dd;
@@ -51,7 +51,7 @@ static void intact_values(const bt_table *t, double v[NV]) {
  * in the same order (CM, then J). */
 static void boom_values(const bt_table *t, uint32_t k, uint32_t mode, double x, double v[NV]) {
   const bt_boom_view *b = &t->boom[k];
-  const bti_seg s = bti_boom_seg(t, b, x);
+  const bti_seg s = bti_boom_seg(t, k, x);
   const bti_basis h = bti_basis_at(&s);
   /* curve q's pair at knot s.k: stride n_knots pairs between curves */
   const unsigned char *c = t->bytes + bti_coef_at(b, mode, 0, s.k);

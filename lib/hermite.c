@@ -48,14 +48,17 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
 /* One pass over the knots in cell order: knot j's cell never decreases
  * with j, so the knots of cell c follow those of every earlier cell and
  * the inner loop, bounded by n, consumes each knot once over all cells. */
-void bti_seg_index(bt_boom_view *b, const unsigned char *knots) {
+void bti_seg_index(bt_table *t, uint32_t i) {
+  const bt_boom_view *b = &t->boom[i];
+  const unsigned char *knots = t->bytes + b->knots_offset;
+  bt_seg_index *ix = &t->seg[i];
   const uint32_t n = b->n_knots;
   uint32_t c, j = 1;
-  b->seg_scale = (double)BT_SEG_CELLS / b->length_m;
+  ix->scale = (double)BT_SEG_CELLS / b->length_m;
   for (c = 0; c < BT_SEG_CELLS; c++) {
     const uint32_t before = j - 1u; /* knots 1 .. j-1: earlier cells */
-    while (j < n && bti_seg_cell(b, bti_rd_f64(knots + 8u * j)) == c) j++;
-    b->seg_cell[c] = (uint16_t)(before | (j - 1u - before >= 2u ? BT_SEG_CROWDED : 0u));
+    while (j < n && bti_seg_cell(ix, bti_rd_f64(knots + 8u * j)) == c) j++;
+    ix->cell[c] = (uint16_t)(before | (j - 1u - before >= 2u ? BT_SEG_CROWDED : 0u));
   }
 }
 

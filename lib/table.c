@@ -243,7 +243,7 @@ static int check_boom(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
                          bti_rd_f64(t->bytes + b->knots_offset - 8u) > b->length_m))
     return fail_in(t, BT_E_KNOTS, b->parts_offset, w);
   if ((rc = check_nodes(t, b->knots_offset, b->n_knots, b->length_m, w)) != BT_OK) return rc;
-  bti_seg_index(&t->boom[i], t->bytes + b->knots_offset);
+  bti_seg_index(t, i);
   rc = check_floats(t, b->coef_offset, 2u * BT_CURVES_PER_BOOM * b->n_knots, w);
   if (rc != BT_OK) return rc;
   for (c = 0; c < BT_CURVES_PER_BOOM; c++)

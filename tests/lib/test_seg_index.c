@@ -1,4 +1,4 @@
-/* The knot index of a boom (bt_boom_view.seg_cell, bti_boom_seg): for
+/* The knot index of a boom (bt_table.seg, bti_boom_seg): for
  * every X the segment of a plain binary search over the knots, and t, h,
  * 1/h bit for bit those of bti_find_seg (the search it replaces on the
  * evaluation paths).  X: every knot and the doubles either side of it,
@@ -59,7 +59,9 @@ static void assert_same_bits(double a, double b) {
 
 typedef struct probe {
   const bt_table *t;
+  uint32_t boom;
   const bt_boom_view *b;
+  const bt_seg_index *ix;
   const double *x; /* the boom's knots as doubles */
   long checked, fast;
 } probe;
@@ -67,7 +69,7 @@ typedef struct probe {
 static void check_at(probe *p, double v) {
   const unsigned char *kn = p->t->bytes + p->b->knots_offset;
   const uint32_t n = p->b->n_knots;
-  const bti_seg s = bti_boom_seg(p->t, p->b, v);
+  const bti_seg s = bti_boom_seg(p->t, p->boom, v);
   const bti_seg r = bti_find_seg(kn, n, v);
   double c = v;
   if (!(c > p->x[0])) c = p->x[0];
@@ -79,11 +81,11 @@ static void check_at(probe *p, double v) {
   assert_same_bits(s.ih, r.ih);
   assert_true(s.t >= 0.0 && s.t <= 1.0);
   p->checked++;
-  if (!(p->b->seg_cell[bti_seg_cell(p->b, c)] & BT_SEG_CROWDED)) p->fast++;
+  if (!(p->ix->cell[bti_seg_cell(p->ix, c)] & BT_SEG_CROWDED)) p->fast++;
 }
 
 /* Every knot and its neighbouring doubles, every cell boundary (as the
- * cell function sees it: X = c / seg_scale) and its neighbours, random X
+ * cell function sees it: X = c / scale) and its neighbours, random X
  * over [-L/10, 1.1 L], and the special values. */
 static void check_boom(probe *p, uint64_t *seed) {
   const uint32_t n = p->b->n_knots;
@@ -98,7 +100,7 @@ static void check_boom(probe *p, uint64_t *seed) {
     for (i = 0; i < 3; i++) v = nextafter(v, HUGE_VAL), check_at(p, v);
   }
   for (c = 0; c <= BT_SEG_CELLS; c++) {
-    const double v = (double)c / p->b->seg_scale;
+    const double v = (double)c / p->ix->scale;
     check_at(p, v);
     check_at(p, nextafter(v, -HUGE_VAL));
     check_at(p, nextafter(v, HUGE_VAL));
@@ -112,7 +114,7 @@ static void check_boom(probe *p, uint64_t *seed) {
   check_at(p, HUGE_VAL);
   check_at(p, L);
   check_at(p, NAN);
-  assert_int_equal(bti_boom_seg(p->t, p->b, NAN).k, 0); /* NaN maps to the first knot */
+  assert_int_equal(bti_boom_seg(p->t, p->boom, NAN).k, 0); /* NaN maps to the first knot */
 }
 
 /* A one-boom view of kx[0 .. n-1] (kx[0] = 0, kx[n-1] = L), its index
@@ -130,9 +132,11 @@ static double check_vector(uint32_t n, uint64_t *seed) {
   t.boom[0].n_knots = n;
   t.boom[0].knots_offset = 0;
   t.boom[0].length_m = kx[n - 1u];
-  bti_seg_index(&t.boom[0], kbuf);
+  bti_seg_index(&t, 0);
   p.t = &t;
+  p.boom = 0;
   p.b = &t.boom[0];
+  p.ix = &t.seg[0];
   p.x = kx;
   p.checked = p.fast = 0;
   check_boom(&p, seed);
@@ -152,15 +156,16 @@ static void shipped_table(void **state) {
   for (i = 0; i < t.boom_count; i++) {
     probe p;
     p.t = &t;
+    p.boom = i;
     p.b = &t.boom[i];
+    p.ix = &t.seg[i];
     p.x = kx;
     p.checked = p.fast = 0;
     for (k = 0; k < p.b->n_knots; k++) kx[k] = bti_knot(&t, p.b, k);
     check_boom(&p, &seed);
     /* 19 knots: 7 even ones over the inner 97 % and 11 crowded into the
      * last 3 % (three cells of 64 at L/64 each) */
-    for (k = 0, crowded = 0; k < BT_SEG_CELLS; k++)
-      crowded += !!(p.b->seg_cell[k] & BT_SEG_CROWDED);
+    for (k = 0, crowded = 0; k < BT_SEG_CELLS; k++) crowded += !!(p.ix->cell[k] & BT_SEG_CROWDED);
     assert_in_range(crowded, 1, 4);
     assert_true(p.fast > p.checked / 2);
   }
