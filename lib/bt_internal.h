@@ -82,12 +82,17 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x);
  * and knots (x[0] = 0, x[n-1] = length_m, increasing). */
 void bti_seg_index(bt_table *t, uint32_t i);
 
-/* The index cell of x in [x[0], L] of a boom; the index is built with the
- * same function, so a knot and an X in the same cell compare as the cells
- * do (x -> cell is monotone: a rounded product, then truncation). */
+/* The index cell of x for a boom: x * scale truncated, saturating at both
+ * ends.  The index is built with it, so a knot and an X in the same cell
+ * compare as the cells do (the map is monotone: a rounded product, then
+ * truncation).  It saturates where the clamp to [x[0], L] does (L * scale
+ * is within two roundings of 64, so past 63), and NaN lands in cell 0 as
+ * it lands on x[0]: the cell of x is that of the clamped x, and the
+ * look-up need not wait for the clamp. */
 static inline uint32_t bti_seg_cell(const bt_seg_index *ix, double x) {
-  const uint32_t c = (uint32_t)(x * ix->scale);
-  return c < BT_SEG_CELLS ? c : BT_SEG_CELLS - 1u;
+  const double u = x * ix->scale;
+  if (!(u >= 1.0)) return 0;
+  return u < (double)BT_SEG_CELLS ? (uint32_t)u : BT_SEG_CELLS - 1u;
 }
 
 /* Segment k at clamped x: t = (x - x[k]) / h by the rounded reciprocal,
@@ -114,10 +119,9 @@ BTI_SEG_INLINE bti_seg bti_boom_seg(const bt_table *t, uint32_t boom, double x) 
   const bt_boom_view *b = &t->boom[boom];
   const bt_seg_index *ix = &t->seg[boom];
   const unsigned char *kn = t->bytes + b->knots_offset;
-  uint32_t e, k;
+  uint32_t e = ix->cell[bti_seg_cell(ix, x)], k;
   if (!(x > bti_rd_f64(kn))) x = bti_rd_f64(kn);
   if (x > b->length_m) x = b->length_m;
-  e = ix->cell[bti_seg_cell(ix, x)];
   if (e & BT_SEG_CROWDED) return bti_find_seg(kn, b->n_knots, x);
   k = e + (bti_rd_f64(kn + 8u * (e + 1u)) <= x);
   return bti_seg_of(kn, k < b->n_knots - 1u ? k : b->n_knots - 2u, x);
