@@ -198,7 +198,7 @@ const char *bt_strerror(int status);
 uint32_t bt_crc32(uint32_t crc, const void *buf, size_t len);
 
 /* ------------------------------------------------------------ table view
- * Filled by bt_table_load; plain data the caller allocates (4.4 KiB on
+ * Filled by bt_table_load; plain data the caller allocates (5.5 KiB on
  * LP64).  Fields are documented so tools may read them; only bt_table_load
  * writes them.  Byte offsets are into the caller's buffer `bytes`. */
 
@@ -305,7 +305,8 @@ typedef struct bt_table {
  *
  * Returns: BT_OK; BT_E_NULL; the first load failure, 10..39.
  * Bounds: linear in the table size (one CRC pass, one pass over the
- * values); stack 224 B / 320 B. */
+ * values, and one over each boom's knots for its index); stack 224 B /
+ * 320 B. */
 int bt_table_load(bt_table *t, const void *buf, size_t len);
 
 /* bt_curve_eval — one tabulated curve at one location.
@@ -315,8 +316,9 @@ int bt_table_load(bt_table *t, const void *buf, size_t len);
  *
  * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_QUANTITY, BT_E_INPUT_NONFINITE.
- * Bounds: one knot search (<= 40 knots: n compares; more: <= 32 halvings);
- * stack 112 B / 224 B. */
+ * Bounds: one index cell and one knot compare; in a cell holding two or
+ * more knots one knot search instead (<= 40 knots: n / 4 + 3 compares;
+ * more: <= 32 halvings); stack 112 B / 240 B. */
 int bt_curve_eval(const bt_table *t, uint32_t boom, uint32_t mode, uint32_t quantity, double x_m,
                   double *y, double *dy);
 
@@ -376,7 +378,7 @@ typedef struct bt_eval_result {
  * Bounds: BT_MAX_BOOMS state checks, BT_MAX_PAIRS grid look-ups, 4 knot
  * searches, the frame and moments in a fixed sequence (bt_eigen_sym3 for
  * the moments when the tilt is more than 1e-4 of the moment gap from an
- * eigenvector of J); stack 672 B / 688 B. */
+ * eigenvector of J); stack 672 B / 712 B. */
 int bt_eval(const bt_table *t, const bt_state *s, bt_eval_result *out);
 
 /* bt_pair_tilt — OCS tilt of the MPA with two booms shortened at once.
@@ -435,7 +437,7 @@ typedef struct bt_invert_result {
  * Returns: BT_OK; BT_E_NULL, BT_E_NOT_LOADED, BT_E_BOOM_INDEX, BT_E_MODE,
  * BT_E_INPUT_NONFINITE, BT_E_SIGMA, BT_E_NO_SOLUTION.
  * Bounds: 3 inversions of <= 32 bisection + 64 root steps, one curve look-up;
- * stack 288 B / 360 B. */
+ * stack 288 B / 376 B. */
 int bt_invert(const bt_table *t, uint32_t boom, uint32_t mode, double phi_rad, double phi_sigma_rad,
               bt_invert_result *out);
 
@@ -510,7 +512,7 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
  *
  * Returns: BT_OK; the codes of bt_fuel_select and of bt_eval.
  * Bounds: bt_fuel_select, <= 4 times bt_eval's look-ups, one principal
- * frame and moments as bt_eval's; stack 864 B / 880 B. */
+ * frame and moments as bt_eval's; stack 864 B / 904 B. */
 int bt_eval_fuel(const bt_table *const tables[], uint32_t n_tables, double fuel, const bt_state *s,
                  bt_eval_result *out);
 
