@@ -187,6 +187,13 @@ static void even(void **state) {
   }
   /* 2 knots: one segment, no cell crowded */
   assert_true(check_vector(2, &seed) == 1.0);
+  { /* a first knot of -0.0, which the loader's x[0] == 0 rule lets pass */
+    uint32_t k;
+    for (k = 0; k < 19u; k++) kx[k] = 58.901 * (double)k / 18.0;
+    kx[0] = -0.0;
+    kx[18] = 58.901;
+    check_vector(19u, &seed);
+  }
 }
 
 static int cmp_d(const void *a, const void *b) {
