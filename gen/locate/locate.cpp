@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "locate/pair_library.hpp"
 #include "tables/build_table.hpp"
 
 namespace boomtab {
@@ -91,76 +92,38 @@ double log_single_evidence(const bt_locate_result& r, double prior_no_break) {
   return log_sum_exp(t);
 }
 
-// Every table holds a pair section (compact or full) for every pair of
-// booms in both modes each: the library's two-boom estimate can run.
-bool tables_carry_pairs(const Loaded& L) {
-  for (const bt_table* t : L.ptr)
-    for (uint32_t i = 0; i < t->boom_count; i++)
-      for (uint32_t j = i + 1; j < t->boom_count; j++)
-        for (uint32_t m = 0; m < 4; m++) {
-          double tl[2];
-          if (bt_pair_tilt(t, i, m / 2, 0.0, j, m % 2, 0.0, tl) != BT_OK) return false;
-        }
-  return true;
-}
-
-// The library's answer as the generator's (the writers are shared).
-PairResult from_library(const bt_pair_candidate& c) {
-  PairResult p;
-  p.h = {static_cast<int>(c.boom_i), static_cast<int>(c.boom_j), static_cast<BoomMode>(c.mode_i),
-         static_cast<BoomMode>(c.mode_j)};
-  p.x_m = Vector2d(c.x_m[0], c.x_m[1]);
-  p.f_b = Vector2d(c.f_b[0], c.f_b[1]);
-  p.chi2_min = c.chi2_min;
-  p.neg2ll_min = c.neg2ll_min;
-  p.fisher << c.fisher[0][0], c.fisher[0][1], c.fisher[1][0], c.fisher[1][1];
-  p.eigenvalues = Vector2d(c.eigenvalues[0], c.eigenvalues[1]);
-  p.eigenvectors << c.weak_axis[0], -c.weak_axis[1], c.weak_axis[1], c.weak_axis[0];
-  p.rank = static_cast<int>(c.rank);
-  p.condition = c.condition;
-  p.sigma_m = Vector2d(c.sigma_m[0], c.sigma_m[1]);
-  p.correlation = c.correlation;
-  p.weak_extent_m = c.weak_extent_m;
-  p.interval_m << c.interval_m[0][0], c.interval_m[0][1], c.interval_m[1][0], c.interval_m[1][1];
-  p.identifiable = c.identifiable != 0;
-  for (uint32_t k = 0; k < c.n_solutions; k++)
-    p.solutions.push_back(
-        {Vector2d(c.solution[k].x_m[0], c.solution[k].x_m[1]), c.solution[k].neg2ll, NAN});
-  for (uint32_t k = 0; k < c.n_curve; k++)
-    p.curve.push_back({c.curve[k].x_m[0], c.curve[k].x_m[1], c.curve[k].neg2ll});
-  p.curve_along_first = c.curve_along_first != 0;
-  p.log_evidence = c.log_evidence;
-  p.probability = c.probability;
-  p.evaluations = static_cast<int>(c.evaluations);
-  return p;
-}
-
 // One observation on tables with pair sections: bt_locate_pair for every
 // hypothesis and bt_pair_posterior, as the generator's estimate below.
 void two_booms_library(const Loaded& L, const LocateRequest& q, LocateResult& r) {
-  const bt_locate_options o = locate_options(q, r);
   const int nb = static_cast<int>(L.t[0].boom_count);
-  const std::vector<PairHypothesis> hs = pair_hypotheses(nb, false, q.pair_i, q.pair_j);
-  std::vector<bt_pair_candidate> c(hs.size());
-  for (size_t k = 0; k < hs.size(); ++k) {
-    const int rc = bt_locate_pair(
-        L.ptr.data(), static_cast<uint32_t>(L.ptr.size()), q.before.data(), q.after[0].data(), &o,
-        static_cast<uint32_t>(hs[k].first), static_cast<uint32_t>(hs[k].mode_first),
-        static_cast<uint32_t>(hs[k].second), static_cast<uint32_t>(hs[k].mode_second), &c[k]);
-    if (rc != BT_OK)
-      fail(std::string(bt_strerror(rc)) + " (bt_locate_pair status " + std::to_string(rc) + ")");
+  try {
+    LibraryPairs lp =
+        library_pairs(L, q.before, q.after[0], locate_options(q, r),
+                      pair_hypotheses(nb, false, q.pair_i, q.pair_j), &r.single, q.prior_two_boom);
+    r.pairs = std::move(lp.pairs);
+    r.two_boom_probability = lp.two_boom_probability;
+  } catch (const InputError& e) {
+    fail(e.what());
   }
-  double two = NAN;
-  const int rc = bt_pair_posterior(&r.single, q.prior_no_break, q.prior_two_boom, c.data(),
-                                   static_cast<uint32_t>(c.size()), &two);
-  if (rc != BT_OK)
-    fail(std::string(bt_strerror(rc)) + " (bt_pair_posterior status " + std::to_string(rc) + ")");
-  for (const auto& k : c) r.pairs.push_back(from_library(k));
-  std::stable_sort(r.pairs.begin(), r.pairs.end(),
-                   [](const auto& a, const auto& b) { return a.probability > b.probability; });
   r.two_boom_run = true;
   r.two_boom_source = "library (pair sections of the tables)";
-  r.two_boom_probability = two;
+}
+
+// A sequence on tables with pair sections: the generator's search on the
+// library's tilts (bt_pair_tilt, the single-break curves).
+void two_booms_tables(const Loaded& L, const LocateRequest& q, LocateResult& r) {
+  TwoBoomObservation obs;
+  obs.before = q.before;
+  obs.after = q.after;
+  TwoBoomOptions to;
+  to.sigma_rad = q.sigma_rad;
+  to.model_sigma_rad = r.model_sigma_rad;
+  to.fuel = r.fuel;
+  to.fuel_sigma = r.fuel_sigma;
+  const int nb = static_cast<int>(L.t[0].boom_count);
+  r.pairs = locate_pairs(L, obs, to, pair_hypotheses(nb, true, q.pair_i, q.pair_j));
+  r.two_boom_run = true;
+  r.two_boom_source = "library tilts (bt_pair_tilt; the generator's search for a sequence)";
 }
 
 void two_booms(const Spacecraft& sc, const LocateRequest& q, LocateResult& r) {
@@ -213,17 +176,19 @@ LocateResult run_locate(const Loaded& L, const Spacecraft* sc, const LocateReque
                         : r.status == BT_E_NO_FIT
                             ? "no single-boom hypothesis fits the shift"
                             : "the most probable boom does not explain the shift";
-    // One observation on tables with pair sections: the library; a
-    // sequence, or tables without them: the full model.
-    if (!r.sequence && tables_carry_pairs(L))
+    // Tables with pair sections: the library (a sequence: the generator's
+    // search on the library's tilts); tables without them: the full model.
+    const bool carry = tables_carry_pairs(L);
+    if (carry && !r.sequence)
       two_booms_library(L, q, r);
+    else if (carry)
+      two_booms_tables(L, q, r);
     else if (sc)
       two_booms(*sc, q, r);
     else if (asked)
       fail(
-          std::string(r.sequence ? "a sequence of two observations" : "tables without pair grids") +
-          ": the two-boom estimate needs the full model: pass --spacecraft with the file the "
-          "tables were made from");
+          "tables without pair grids: the two-boom estimate needs the full model: pass "
+          "--spacecraft with the file the tables were made from");
     else
       r.warnings.push_back(r.two_boom_reason +
                            "; the two-boom estimate needs --spacecraft (the tables' own file) "

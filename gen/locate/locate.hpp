@@ -1,9 +1,10 @@
 // `boomtab locate` as a computation: the library's single-boom answer
 // (bt_locate), the consistency of the shift with each candidate boom
 // (consistency.hpp), and -- asked for, for a sequence, or when no single
-// boom explains the shift -- the two-boom estimate: the library's
-// (bt_locate_pair) for one observation on tables with pair sections, else
-// the full model's (two_boom.hpp); with everything the answer rests on (provenance: the
+// boom explains the shift -- the two-boom estimate: on tables with pair
+// sections the library's (bt_locate_pair) for one observation and the
+// generator's search on the library's tilts for a sequence, else the full
+// model's (two_boom.hpp); with everything the answer rests on (provenance: the
 // spacecraft, the tables, the fuel used and where it came from, the noise,
 // the tool version).  Writers for JSON and text sit beside it.
 #pragma once
@@ -51,7 +52,7 @@ struct LocateResult {
   // Two booms.
   bool two_boom_run = false, sequence = false;
   std::string two_boom_reason;  // why it ran (or why it could not)
-  std::string two_boom_source;  // "library (...)" or "full model"
+  std::string two_boom_source;  // "library (...)", "library tilts (...)" or "full model"
   std::vector<PairResult> pairs;
   double two_boom_probability = NAN;  // one observation: two booms against the rest
   std::vector<std::string> warnings;

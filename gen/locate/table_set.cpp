@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "tables/table_file.hpp"
 
@@ -21,7 +23,8 @@ std::string fuel_text(double f) {
   return b;
 }
 
-// Tilt shift of boom k's curves in one table at X.
+}  // namespace
+
 void table_shift(const bt_table& t, int k, int m, double x, double d[2]) {
   double t1, t2, dy;
   bt_curve_eval(&t, static_cast<unsigned>(k), m, BT_Q_TAU1, x, &t1, &dy);
@@ -31,7 +34,19 @@ void table_shift(const bt_table& t, int k, int m, double x, double d[2]) {
   d[1] = t1 * b.u[1] + t2 * b.v[1] - t.intact_tilt[1];
 }
 
-}  // namespace
+std::vector<double> table_boundaries(const bt_table& t, int k) {
+  const bt_boom_view& v = t.boom[k];
+  std::vector<double> b{0.0};
+  for (uint32_t p = 0; p + 1 < v.n_parts; p++) {  // the last part ends at the tip
+    uint64_t u = 0;
+    for (int i = 7; i >= 0; i--) u = (u << 8) | t.bytes[v.parts_offset + 8u * p + i];
+    double e;
+    std::memcpy(&e, &u, sizeof e);
+    b.push_back(e);
+  }
+  b.push_back(v.length_m);
+  return b;
+}
 
 double Loaded::fuel_min() const {
   double f = INFINITY;
@@ -111,8 +126,8 @@ void fuel_neighbours(const Loaded& L, double fuel, size_t& on, size_t& lo, size_
   }
 }
 
-void predicted_shift(const Loaded& L, double fuel, int k, int m, double x, double d[2],
-                     double g[2]) {
+void fuel_blend(const Loaded& L, double fuel, int n, const TableShift& shift, double* d,
+                double* g) {
   // The tables just below and just above the fuel (on a table: that one,
   // its neighbours for the slope only).
   size_t on, lo, hi;
@@ -124,18 +139,23 @@ void predicted_shift(const Loaded& L, double fuel, int k, int m, double x, doubl
     else
       a = lo;
   }
-  double da[2], db[2];
-  table_shift(L.t[a], k, m, x, da);
-  table_shift(L.t[b], k, m, x, db);
+  std::vector<double> da(n), db(n), ga(n), gb(n);
+  shift(L.t[a], da.data());
+  shift(L.t[b], db.data());
   const double fa = L.t[a].fuel_fraction, fb = L.t[b].fuel_fraction;
   const double w = b != a ? (fuel - fa) / (fb - fa) : 0.0;
-  for (int c = 0; c < 2; c++) d[c] = (1 - w) * da[c] + w * db[c];
-  double ga[2], gb[2];
+  for (int c = 0; c < n; c++) d[c] = (1 - w) * da[c] + w * db[c];
   const size_t sa = a == b ? lo : a, sb = a == b ? hi : b;
-  table_shift(L.t[sa], k, m, x, ga);
-  table_shift(L.t[sb], k, m, x, gb);
+  shift(L.t[sa], ga.data());
+  shift(L.t[sb], gb.data());
   const double df = L.t[sb].fuel_fraction - L.t[sa].fuel_fraction;
-  for (int c = 0; c < 2; c++) g[c] = df > 0 ? (gb[c] - ga[c]) / df : 0.0;
+  for (int c = 0; c < n; c++) g[c] = df > 0 ? (gb[c] - ga[c]) / df : 0.0;
+}
+
+void predicted_shift(const Loaded& L, double fuel, int k, int m, double x, double d[2],
+                     double g[2]) {
+  fuel_blend(
+      L, fuel, 2, [&](const bt_table& t, double* s) { table_shift(t, k, m, x, s); }, d, g);
 }
 
 void crb(const Loaded& L, size_t on, size_t lo, size_t hi, int k, int m, double x, double s2,

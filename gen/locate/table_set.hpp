@@ -5,6 +5,7 @@
 // budgets, the shift a boom's tables predict, and the Cramer-Rao width of a
 // break location.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,24 @@ double budget_sigma(const Loaded& L);
 // `on`: the table nearest `fuel`; lo/hi: its neighbours below/above (or
 // `on` itself at an end).
 void fuel_neighbours(const Loaded& L, double fuel, size_t& on, size_t& lo, size_t& hi);
+
+// The OCS tilt shift of boom k (0-based) broken at X in mode m, from one
+// table's curves (bt_locate's single-break shift).
+void table_shift(const bt_table& t, int k, int m, double x, double d[2]);
+
+// Part boundaries of boom k in a table: 0, each part's end, the boom's
+// length (as the model's BoomParts::boundaries()).
+std::vector<double> table_boundaries(const bt_table& t, int k);
+
+// A per-table prediction: n shift components from one table.
+using TableShift = std::function<void(const bt_table&, double*)>;
+
+// The fuel combination of the library's bt_locate for any per-table
+// prediction `shift` of n components: d at the nominal fuel (linear between
+// the tables that bracket it) and its slope g = dd/dfuel (between the
+// bracketing tables, or on a table between its neighbours; 0 with one
+// table).
+void fuel_blend(const Loaded& L, double fuel, int n, const TableShift& shift, double* d, double* g);
 
 // The OCS tilt shift d the tables predict for boom k (0-based), mode m, at
 // X, at the nominal fuel (linear between the tables that bracket it, as

@@ -26,8 +26,7 @@ void require(bool ok, const std::string& what) {
 
 // Coarse nodes along a boom: each part cut into cells (the main wire, the
 // first part, into main_cells; the hardware into part_cells).
-std::vector<double> nodes(const BoomParts& bp, int main_cells, int part_cells) {
-  const std::vector<double> b = bp.boundaries();
+std::vector<double> nodes(const std::vector<double>& b, int main_cells, int part_cells) {
   std::vector<double> x;
   for (size_t p = 0; p + 1 < b.size(); ++p) {
     const int n = p == 0 ? main_cells : part_cells;
@@ -165,12 +164,116 @@ Eigen::Vector2d ocs_tilt(const Vector3d& m, const char* what) {
   return Eigen::Vector2d(m.x() / m.z(), m.y() / m.z());
 }
 
-PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& obs,
-                               const TwoBoomOptions& opt, const PairHypothesis& h)
-    : sc_(&sc), opt_(opt), h_(h) {
-  const int nb = static_cast<int>(sc.booms.size());
-  require(h.first >= 0 && h.first < nb && h.second >= 0 && h.second < nb,
-          "boom index outside 1.." + std::to_string(nb));
+namespace {
+
+// The full model: tilts from solve() at the nominal fuel and at fuel +-
+// fuel_step, less the intact tilt at each.
+class ModelForward : public PairForward {
+ public:
+  ModelForward(const Spacecraft& sc, const TwoBoomOptions& opt, const PairHypothesis& h)
+      : sc_(&sc), opt_(opt), h_(h) {
+    require(std::isfinite(opt.fuel_step) && opt.fuel_step > 0 && opt.fuel_step <= 0.2,
+            "fuel step must be in (0, 0.2]");
+    bounds_[0] = sc.booms[h.first].parts.boundaries();
+    bounds_[1] = sc.booms[h.second].parts.boundaries();
+    fuel_lo_ = std::max(0.0, opt.fuel - opt.fuel_step);
+    fuel_hi_ = std::min(1.0, opt.fuel + opt.fuel_step);
+    t0_mid_ = model_tilt(intact_state(sc, opt.fuel));
+    t0_lo_ = model_tilt(intact_state(sc, fuel_lo_));
+    t0_hi_ = model_tilt(intact_state(sc, fuel_hi_));
+  }
+  const std::vector<double>& boundaries(int a) const override { return bounds_[a]; }
+  void predict(double xi, double xj, Eigen::VectorXd& d, Eigen::VectorXd* g) const override {
+    const int n = sequence_ ? 2 : 1;
+    d = tilts(xi, xj, opt_.fuel) - t0_mid_.replicate(n, 1);
+    if (!g) return;
+    if (opt_.fuel_sigma > 0 && fuel_hi_ > fuel_lo_)
+      *g = ((tilts(xi, xj, fuel_hi_) - t0_hi_.replicate(n, 1)) -
+            (tilts(xi, xj, fuel_lo_) - t0_lo_.replicate(n, 1))) /
+           (fuel_hi_ - fuel_lo_);
+    else
+      *g = Eigen::VectorXd::Zero(2 * n);
+  }
+  void set_sequence(bool s) { sequence_ = s; }
+
+ private:
+  Eigen::Vector2d model_tilt(const State& st) const {
+    SolveOptions so;
+    so.tol_rad = 1e-11;  // below the noise by 1e-6: smooth enough for differences
+    const MassProps p = solve(*sc_, st, so);
+    return Eigen::Vector2d(p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z());
+  }
+  Eigen::VectorXd tilts(double xi, double xj, double fuel) const {
+    State st = intact_state(*sc_, fuel);
+    st.booms[h_.first] = {std::clamp(xi / length(0), 0.0, 1.0), h_.mode_first};
+    Eigen::VectorXd t(sequence_ ? 4 : 2);
+    if (sequence_) t.head<2>() = model_tilt(st);
+    st.booms[h_.second] = {std::clamp(xj / length(1), 0.0, 1.0), h_.mode_second};
+    t.tail<2>() = model_tilt(st);
+    return t;
+  }
+  const Spacecraft* sc_;
+  TwoBoomOptions opt_;
+  PairHypothesis h_;
+  bool sequence_ = false;
+  std::vector<double> bounds_[2];
+  double fuel_lo_ = 0, fuel_hi_ = 0;
+  Eigen::Vector2d t0_lo_, t0_mid_, t0_hi_;  // intact tilts at the three fuels
+};
+
+// The tables through the library: per table, the first event's shift from
+// boom `first`'s single-break curves (table_shift, bt_locate's) and both
+// booms' from bt_pair_tilt, less the intact tilt; the fuel combined as
+// bt_locate and bt_locate_pair do (fuel_blend).  The tables must outlive it.
+class TableForward : public PairForward {
+ public:
+  TableForward(const Loaded& L, const TwoBoomOptions& opt, const PairHypothesis& h, bool sequence)
+      : L_(&L), fuel_(opt.fuel), h_(h), sequence_(sequence) {
+    bounds_[0] = table_boundaries(L.t[0], h.first);
+    bounds_[1] = table_boundaries(L.t[0], h.second);
+    for (size_t k = 0; k < L.t.size(); ++k) {
+      double tl[2];
+      require(bt_pair_tilt(&L.t[k], h.first, static_cast<uint32_t>(h.mode_first), 0.0, h.second,
+                           static_cast<uint32_t>(h.mode_second), 0.0, tl) == BT_OK,
+              L.files[k] + " holds no pair section for booms " + std::to_string(h.first + 1) +
+                  " and " + std::to_string(h.second + 1) + " in these modes");
+    }
+  }
+  const std::vector<double>& boundaries(int a) const override { return bounds_[a]; }
+  void predict(double xi, double xj, Eigen::VectorXd& d, Eigen::VectorXd* g) const override {
+    const int n = sequence_ ? 4 : 2;
+    const double x[2] = {std::clamp(xi, 0.0, length(0)), std::clamp(xj, 0.0, length(1))};
+    auto one = [&](const bt_table& t, double* s) {
+      if (sequence_) table_shift(t, h_.first, static_cast<int>(h_.mode_first), x[0], s);
+      double tl[2];
+      const int rc = bt_pair_tilt(&t, h_.first, static_cast<uint32_t>(h_.mode_first), x[0],
+                                  h_.second, static_cast<uint32_t>(h_.mode_second), x[1], tl);
+      if (rc != BT_OK) throw InputError(std::string("bt_pair_tilt: ") + bt_strerror(rc));
+      s[n - 2] = tl[0] - t.intact_tilt[0];
+      s[n - 1] = tl[1] - t.intact_tilt[1];
+    };
+    Eigen::VectorXd gg(n);
+    d.resize(n);
+    fuel_blend(*L_, fuel_, n, one, d.data(), gg.data());
+    if (g) *g = gg;
+  }
+
+ private:
+  const Loaded* L_;
+  double fuel_;
+  PairHypothesis h_;
+  bool sequence_;
+  std::vector<double> bounds_[2];
+};
+
+}  // namespace
+
+// The observed shifts and their noise covariance C0 (both shifts of a
+// sequence share the "before" observation).
+void PairLikelihood::observe(const TwoBoomObservation& obs, const PairHypothesis& h, int n_booms) {
+  const TwoBoomOptions& opt = opt_;
+  require(h.first >= 0 && h.first < n_booms && h.second >= 0 && h.second < n_booms,
+          "boom index outside 1.." + std::to_string(n_booms));
   require(h.first != h.second, "the two booms must differ");
   require(obs.after.size() == 1 || obs.after.size() == 2,
           "after: give one MPA (one event) or two (a sequence)");
@@ -179,8 +282,6 @@ PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& o
           "model sigma must be >= 0");
   require(std::isfinite(opt.fuel) && opt.fuel >= 0 && opt.fuel <= 1, "fuel must be in [0, 1]");
   require(std::isfinite(opt.fuel_sigma) && opt.fuel_sigma >= 0, "fuel sigma must be >= 0");
-  require(std::isfinite(opt.fuel_step) && opt.fuel_step > 0 && opt.fuel_step <= 0.2,
-          "fuel step must be in (0, 0.2]");
   const Eigen::Vector2d tb = ocs_tilt(obs.before, "before");
   const int n = static_cast<int>(obs.after.size());
   s_.resize(2 * n);
@@ -194,46 +295,31 @@ PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& o
     c0_.block<2, 2>(2, 0) = Eigen::Matrix2d::Identity() * v;
   }
   ln_det_c0_ = std::log(c0_.determinant());
-  len_[0] = sc.booms[h.first].parts.length();
-  len_[1] = sc.booms[h.second].parts.length();
-  fuel_lo_ = std::max(0.0, opt.fuel - opt.fuel_step);
-  fuel_hi_ = std::min(1.0, opt.fuel + opt.fuel_step);
-  t0_mid_ = model_tilt(intact_state(sc, opt.fuel));
-  t0_lo_ = model_tilt(intact_state(sc, fuel_lo_));
-  t0_hi_ = model_tilt(intact_state(sc, fuel_hi_));
 }
 
-Eigen::Vector2d PairLikelihood::model_tilt(const State& st) const {
-  SolveOptions so;
-  so.tol_rad = 1e-11;  // below the noise by 1e-6: smooth enough for differences
-  const MassProps p = solve(*sc_, st, so);
-  return Eigen::Vector2d(p.mpa.x() / p.mpa.z(), p.mpa.y() / p.mpa.z());
+PairLikelihood::PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& obs,
+                               const TwoBoomOptions& opt, const PairHypothesis& h)
+    : opt_(opt), h_(h) {
+  observe(obs, h, static_cast<int>(sc.booms.size()));
+  auto f = std::make_shared<ModelForward>(sc, opt, h);
+  f->set_sequence(obs.after.size() == 2);
+  fwd_ = f;
 }
 
-Eigen::VectorXd PairLikelihood::tilts(double xi, double xj, double fuel) const {
-  State st = intact_state(*sc_, fuel);
-  st.booms[h_.first] = {std::clamp(xi / len_[0], 0.0, 1.0), h_.mode_first};
-  Eigen::VectorXd t(s_.size());
-  if (s_.size() == 4) t.head<2>() = model_tilt(st);
-  st.booms[h_.second] = {std::clamp(xj / len_[1], 0.0, 1.0), h_.mode_second};
-  t.tail<2>() = model_tilt(st);
-  return t;
+PairLikelihood::PairLikelihood(const Loaded& L, const TwoBoomObservation& obs,
+                               const TwoBoomOptions& opt, const PairHypothesis& h)
+    : opt_(opt), h_(h) {
+  require(!L.t.empty(), "no tables");
+  observe(obs, h, static_cast<int>(L.t[0].boom_count));
+  require(opt.fuel >= L.fuel_min() && opt.fuel <= L.fuel_max(),
+          "fuel outside the tables' fuel fractions (no extrapolation)");
+  fwd_ = std::make_shared<TableForward>(L, opt, h, obs.after.size() == 2);
 }
 
 bool PairLikelihood::predict(double xi, double xj, Eigen::VectorXd& d, Eigen::VectorXd* g) const {
-  const int m = size();
-  auto minus = [m](const Eigen::Vector2d& t0) { return t0.replicate(m / 2, 1); };
   try {
-    d = tilts(xi, xj, opt_.fuel) - minus(t0_mid_);
-    if (g) {
-      if (opt_.fuel_sigma > 0 && fuel_hi_ > fuel_lo_)
-        *g = ((tilts(xi, xj, fuel_hi_) - minus(t0_hi_)) -
-              (tilts(xi, xj, fuel_lo_) - minus(t0_lo_))) /
-             (fuel_hi_ - fuel_lo_);
-      else
-        *g = Eigen::VectorXd::Zero(m);
-    }
-  } catch (const std::exception&) {  // ConvergenceError: no prediction here
+    fwd_->predict(xi, xj, d, g);
+  } catch (const std::exception&) {  // ConvergenceError, a library status: no prediction here
     return false;
   }
   return d.allFinite();
@@ -258,7 +344,7 @@ Eigen::MatrixXd PairLikelihood::jacobian(double xi, double xj) const {
   Eigen::MatrixXd J(size(), 2);
   const double x[2] = {xi, xj};
   for (int a = 0; a < 2; ++a) {
-    const double h = 1e-3, lo = std::max(0.0, x[a] - h), hi = std::min(len_[a], x[a] + h);
+    const double h = 1e-3, lo = std::max(0.0, x[a] - h), hi = std::min(length(a), x[a] + h);
     Eigen::VectorXd dp, dm;
     const bool ok = a == 0 ? predict(hi, xj, dp, nullptr) && predict(lo, xj, dm, nullptr)
                            : predict(xi, hi, dp, nullptr) && predict(xi, lo, dm, nullptr);
@@ -444,19 +530,13 @@ double log_evidence(const PairResult& r, const Profile& pr, const PairLikelihood
   return log_sum_exp(terms) - std::log(like.length(0) * like.length(1));
 }
 
-}  // namespace
-
-PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
-                       const TwoBoomOptions& opt, const PairHypothesis& h) {
-  require(
-      opt.main_cells >= 2 && opt.part_cells >= 1 && opt.curve_refine >= 1 && opt.max_starts >= 1,
-      "grid sizes must be positive");
-  require(std::isfinite(opt.dchi2) && opt.dchi2 > 0, "dchi2 must be > 0");
-  const PairLikelihood like(sc, obs, opt, h);
+// One hypothesis searched on its likelihood (probability left 0).
+PairResult search_pair(const PairLikelihood& like, const TwoBoomOptions& opt,
+                       const PairHypothesis& h) {
   Search s{like,
            opt,
-           nodes(sc.booms[h.first].parts, opt.main_cells, opt.part_cells),
-           nodes(sc.booms[h.second].parts, opt.main_cells, opt.part_cells),
+           nodes(like.boundaries(0), opt.main_cells, opt.part_cells),
+           nodes(like.boundaries(1), opt.main_cells, opt.part_cells),
            {},
            0};
   s.grid.resize(static_cast<Eigen::Index>(s.gi.size()), static_cast<Eigen::Index>(s.gj.size()));
@@ -498,9 +578,17 @@ PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
   return r;
 }
 
-std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservation& obs,
-                                     const TwoBoomOptions& opt,
-                                     const std::vector<PairHypothesis>& hyps) {
+void check_search(const TwoBoomOptions& opt) {
+  require(
+      opt.main_cells >= 2 && opt.part_cells >= 1 && opt.curve_refine >= 1 && opt.max_starts >= 1,
+      "grid sizes must be positive");
+  require(std::isfinite(opt.dchi2) && opt.dchi2 > 0, "dchi2 must be > 0");
+}
+
+// Every hypothesis by `one` (in parallel), probabilities among them, sorted.
+template <class One>
+std::vector<PairResult> search_all(const TwoBoomOptions& opt,
+                                   const std::vector<PairHypothesis>& hyps, One one) {
   require(!hyps.empty(), "no pair hypotheses");
   std::vector<PairResult> out(hyps.size());
   std::vector<std::string> errors(hyps.size());
@@ -509,7 +597,7 @@ std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservat
   parallel_for(n, std::min(n, opt.threads > 0 ? opt.threads : static_cast<int>(std::min(hw, 8u))),
                [&](int k) {
                  try {
-                   out[k] = locate_pair(sc, obs, opt, hyps[k]);
+                   out[k] = one(hyps[k]);
                  } catch (const std::exception& e) {
                    errors[k] = e.what();
                  }
@@ -523,6 +611,34 @@ std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservat
   std::stable_sort(out.begin(), out.end(),
                    [](const auto& p, const auto& q) { return p.probability > q.probability; });
   return out;
+}
+
+}  // namespace
+
+PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
+                       const TwoBoomOptions& opt, const PairHypothesis& h) {
+  check_search(opt);
+  return search_pair(PairLikelihood(sc, obs, opt, h), opt, h);
+}
+
+PairResult locate_pair(const Loaded& tables, const TwoBoomObservation& obs,
+                       const TwoBoomOptions& opt, const PairHypothesis& h) {
+  check_search(opt);
+  return search_pair(PairLikelihood(tables, obs, opt, h), opt, h);
+}
+
+std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservation& obs,
+                                     const TwoBoomOptions& opt,
+                                     const std::vector<PairHypothesis>& hyps) {
+  return search_all(opt, hyps,
+                    [&](const PairHypothesis& h) { return locate_pair(sc, obs, opt, h); });
+}
+
+std::vector<PairResult> locate_pairs(const Loaded& tables, const TwoBoomObservation& obs,
+                                     const TwoBoomOptions& opt,
+                                     const std::vector<PairHypothesis>& hyps) {
+  return search_all(opt, hyps,
+                    [&](const PairHypothesis& h) { return locate_pair(tables, obs, opt, h); });
 }
 
 }  // namespace boomtab

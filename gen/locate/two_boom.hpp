@@ -1,10 +1,11 @@
 // Two booms at once: the break locations (X_i, X_j) of a pair of booms from
 // the MPA shift (one observation after the event) or from a sequence (the
 // MPA after each of two events, boom i first).  The forward model is the
-// full nested fixed point (solve()), not the tables: the shipped tables
-// carry no pair grids and the interaction of two short booms is not
-// additive.  This part lives in the generator; the single-boom search is
-// the C library's bt_locate (README, "Break location").
+// full nested fixed point (solve()), or the tables' pair sections through
+// the library (bt_pair_tilt): the interaction of two short booms is not
+// additive.  For one observation on tables the library's own
+// bt_locate_pair is this method in C (pair_library.hpp); a sequence's
+// search runs here on the library's tilts (README, "Break location").
 //
 // Likelihood: residual r = s - d(X_i, X_j) with s the observed OCS tilt
 // shifts, covariance C = C0 + fuel_sigma^2 g g^T (C0: MPA noise of the 2 or
@@ -14,8 +15,10 @@
 // the same constant as bt_locate's, so evidences can be compared.
 #pragma once
 #include <Eigen/Dense>
+#include <memory>
 #include <vector>
 
+#include "locate/table_set.hpp"
 #include "model/solver.hpp"
 
 namespace boomtab {
@@ -82,36 +85,55 @@ struct PairResult {
   int evaluations = 0;                  // grid/profile likelihood evaluations (not Ceres')
 };
 
+// The forward model of one hypothesis: the predicted OCS tilt shifts d (2,
+// or 4 for a sequence: after the first event, then after both) at (xi, xj)
+// and their fuel slope g, with the fuel handled as the model or the tables
+// do.  Two kinds: the full model (ModelForward) and the tables through the
+// library's per-observation pieces (TableForward).
+class PairForward {
+ public:
+  virtual ~PairForward() = default;
+  // Throws if there is no prediction at (xi, xj) (the model does not converge).
+  virtual void predict(double xi, double xj, Eigen::VectorXd& d, Eigen::VectorXd* g) const = 0;
+  // Part boundaries of boom a (0: `first`, 1: `second`), 0 to its length.
+  virtual const std::vector<double>& boundaries(int a) const = 0;
+  double length(int a) const { return boundaries(a).back(); }
+};
+
 // -2 ln L for one hypothesis; immutable after construction.
 class PairLikelihood {
  public:
+  // On the full model of `sc` (fuel slope from the model at fuel +- fuel_step).
   PairLikelihood(const Spacecraft& sc, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
                  const PairHypothesis& h);
+  // On the tables: bt_pair_tilt (and, for a sequence's first event, the
+  // single-break curves), fuel combined as bt_locate does (fuel_blend);
+  // opt.fuel_step is not used.  Throws InputError if a table lacks the
+  // pair's section.
+  PairLikelihood(const Loaded& tables, const TwoBoomObservation& obs, const TwoBoomOptions& opt,
+                 const PairHypothesis& h);
   int size() const { return static_cast<int>(s_.size()); }
-  double length(int a) const { return len_[a]; }
+  double length(int a) const { return fwd_->length(a); }
+  const std::vector<double>& boundaries(int a) const { return fwd_->boundaries(a); }
   const Eigen::VectorXd& shift() const { return s_; }
   // Predicted shifts at the nominal fuel and their fuel slope (may be null).
-  // False if the model does not converge.
+  // False if there is no prediction there.
   bool predict(double xi, double xj, Eigen::VectorXd& d, Eigen::VectorXd* g) const;
   // Covariance at (xi, xj) from the fuel slope g.
   Eigen::MatrixXd covariance(const Eigen::VectorXd& g) const;
-  // +inf if the model does not converge.
+  // +inf if there is no prediction.
   double neg2ll(double xi, double xj, double* chi2 = nullptr) const;
   Eigen::MatrixXd jacobian(double xi, double xj) const;  // d d / d(xi, xj), central differences
   Eigen::Matrix2d fisher(double xi, double xj) const;
 
  private:
-  Eigen::Vector2d model_tilt(const State& st) const;  // full model, one tolerance for every solve
-  Eigen::VectorXd tilts(double xi, double xj, double fuel) const;
-  const Spacecraft* sc_;
+  void observe(const TwoBoomObservation& obs, const PairHypothesis& h, int n_booms);
   TwoBoomOptions opt_;
   PairHypothesis h_;
+  std::shared_ptr<const PairForward> fwd_;
   Eigen::VectorXd s_;
   Eigen::MatrixXd c0_;
   double ln_det_c0_ = 0;
-  double len_[2] = {0, 0};
-  double fuel_lo_ = 0, fuel_hi_ = 0;
-  Eigen::Vector2d t0_lo_, t0_mid_, t0_hi_;  // intact tilts at the three fuels
 };
 
 // ln sum exp(v), without overflow; -inf for an empty v.  Evidences of
@@ -127,8 +149,16 @@ std::vector<PairResult> locate_pairs(const Spacecraft& sc, const TwoBoomObservat
                                      const TwoBoomOptions& opt,
                                      const std::vector<PairHypothesis>& hyps);
 
+// The same on the tables (PairLikelihood's second form): the generator's
+// search on the library's tilts, for a sequence of two observations.
+std::vector<PairResult> locate_pairs(const Loaded& tables, const TwoBoomObservation& obs,
+                                     const TwoBoomOptions& opt,
+                                     const std::vector<PairHypothesis>& hyps);
+
 // One hypothesis (probability left 0).
 PairResult locate_pair(const Spacecraft& sc, const TwoBoomObservation& obs,
+                       const TwoBoomOptions& opt, const PairHypothesis& h);
+PairResult locate_pair(const Loaded& tables, const TwoBoomObservation& obs,
                        const TwoBoomOptions& opt, const PairHypothesis& h);
 
 }  // namespace boomtab

@@ -57,10 +57,10 @@ if jq -e '(.consistent == false or .status != "ok") and (.two_boom_reason | leng
 else bad "adjacent pair: $(jq -c '{consistent, status, two_boom_reason, p: .two_boom_probability, b: .pairs[0].booms}' "$tmp/adj.json")"; fi
 
 "$B" locate "${T[@]}" --before "$M0" --after "$M1" --after "$M2" --json > "$tmp/seq.json" || bad "sequence failed"
-if jq -e --argjson L "$L" '.sequence and .two_boom_source == "full model" and ([.pairs[] | select(.booms == [1,2] and .modes == ["severed","severed"])][0]
+if jq -e --argjson L "$L" '.sequence and (.two_boom_source | startswith("library tilts")) and ([.pairs[] | select(.booms == [1,2] and .modes == ["severed","severed"])][0]
           | .identifiable and (.x_m[0] - 30.0 | fabs) < 0.05 and (.x_m[1] - 40.0 | fabs) < 0.05
           and .fisher.rank == 2 and (.interval_m | length) == 2)' "$tmp/seq.json" >/dev/null; then
-  ok "sequence: booms 1 then 2 identified at (30, 40) m"
+  ok "sequence: booms 1 then 2 identified at (30, 40) m (the search on the library's tilts)"
 else bad "sequence: $(jq -c '.pairs[0]' "$tmp/seq.json" | head -c 400)"; fi
 
 "$B" locate "${T[@]}" --before "$M0" --after "$M2" --pair 2,1 --json > "$tmp/opp.json" || bad "opposite pair failed"

@@ -3,6 +3,7 @@
 // spacecraft, distinct fuels, the spacecraft given, the fuel inside), the
 // locate computation (fuel required, provenance, consistency flagged) and
 // the single-boom Monte Carlo, whose failed trials count as failures.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -186,9 +187,20 @@ static void locate_fuel_provenance_consistency(void**) {
   assert_true(r.two_boom_source.rfind("library", 0) == 0);
   assert_true(!r.pairs.empty() && r.pairs[0].h.first == 0 && r.pairs[0].h.second == 2);
   assert_true(r.two_boom_probability > 0.5);
-  // A sequence still needs the full model: without it, the answer says so.
+  // A sequence on the same tables: the generator's search on the library's
+  // tilts, without the model; boom 1 then boom 3 (ordered) is found.
   q.after = {mpa_of(sc, 0.3, {{0, 0.5}}), mpa_of(sc, 0.3, {{0, 0.5}, {2, 0.7}})};
-  assert_true(refused([&] { run_locate(L, nullptr, q); }, {"sequence", "--spacecraft"}));
+  r = run_locate(L, nullptr, q);
+  assert_true(r.sequence && r.two_boom_run);
+  assert_true(r.two_boom_source.rfind("library tilts", 0) == 0);
+  assert_true(!r.pairs.empty() && r.pairs[0].h.first == 0 && r.pairs[0].h.second == 2);
+  const auto truth = std::find_if(r.pairs.begin(), r.pairs.end(), [](const PairResult& p) {
+    return p.h.first == 0 && p.h.second == 2 && p.h.mode_first == BoomMode::Severed &&
+           p.h.mode_second == BoomMode::Severed;
+  });
+  assert_true(truth != r.pairs.end() && truth->identifiable);
+  assert_near(truth->x_m(0), 0.5 * sc.booms[0].parts.length(), 3 * truth->sigma_m(0));
+  assert_near(truth->x_m(1), 0.7 * sc.booms[2].parts.length(), 3 * truth->sigma_m(1));
 }
 
 static void validation_counts_failures(void**) {

@@ -4,7 +4,10 @@
 // and mode pair gets the same identifiability call and Fisher rank, the
 // true hypothesis the same location (within the generator's 3 sigma, or on
 // its consistent curve), and two booms win against single breaks and no
-// break in both.
+// break in both.  Then the generator's search on the library's tilts
+// (PairLikelihood on tables): its likelihood is bt_locate_pair's at the
+// library's own points, and on a sequence of two observations it makes the
+// full model's calls.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include "boomtab.h"
+#include "locate/pair_library.hpp"
 #include "locate/two_boom.hpp"
 
 #include "bt_test.h"
@@ -145,11 +149,108 @@ static void adjacent_mixed_modes(void** state) {
   compare({1, 3, BoomMode::Undeployed, BoomMode::Severed, 35.0, 50.0});
 }
 
+static const Loaded& loaded() {
+  static const Loaded L = [] {
+    Loaded r;
+    load(r, {"tables/mms-like-f0.20.btab", "tables/mms-like-f0.30.btab",
+             "tables/mms-like-f0.40.btab"});
+    return r;
+  }();
+  return L;
+}
+
+static TwoBoomOptions table_options() {
+  TwoBoomOptions o;
+  o.fuel = 0.3;
+  o.fuel_sigma = 0.01;
+  o.model_sigma_rad = loaded().t[1].budget.tilt_deg * M_PI / 180.0;
+  return o;
+}
+
+// The generator's likelihood on the tables (bt_pair_tilt, fuel_blend, its
+// own covariance algebra) against bt_locate_pair's at the library's ML
+// point and curve samples, boom order both ways, one and two fuel brackets.
+static void table_likelihood_is_the_library_s(void** state) {
+  (void)state;
+  const Loaded& L = loaded();
+  assert_true(tables_carry_pairs(L));
+  const Case cs[2] = {{0, 2, BoomMode::Severed, BoomMode::Severed, 30.0, 40.0},
+                      {1, 0, BoomMode::Undeployed, BoomMode::Severed, 12.0, 57.03}};
+  int curve_points = 0;
+  for (const double fuel : {0.3, 0.27}) {
+    for (const Case& c : cs) {
+      TwoBoomObservation obs = observe(c);
+      TwoBoomOptions o = table_options();
+      o.fuel = fuel;
+      const PairHypothesis h{c.i, c.j, c.mi, c.mj};
+      const LibraryPairs lp =
+          library_pairs(L, obs.before, obs.after[0], pair_locate_options(o), {h});
+      const PairResult& r = lp.pairs.front();
+      assert_int_equal(r.h.first, std::min(c.i, c.j));  // the library's order
+      const PairHypothesis asc = r.h;
+      const PairLikelihood like(L, obs, o, asc);
+      double chi2 = 0;
+      assert_rel_near(like.neg2ll(r.x_m(0), r.x_m(1), &chi2), r.neg2ll_min, 1e-9, 1.0);
+      assert_rel_near(chi2, r.chi2_min, 1e-9, 1.0);
+      for (const auto& q : r.solutions)
+        assert_rel_near(like.neg2ll(q.x_m(0), q.x_m(1)), q.neg2ll, 1e-9, 1.0);
+      for (size_t k = 0; k < r.curve.size(); k += 1 + r.curve.size() / 5, ++curve_points)
+        assert_rel_near(like.neg2ll(r.curve[k].xi, r.curve[k].xj), r.curve[k].neg2ll, 1e-9, 1.0);
+      // the draw's own order: the same likelihood with the axes swapped
+      const PairLikelihood swapped(L, obs, o, h);
+      const double xs[2] = {h.first == asc.first ? r.x_m(0) : r.x_m(1),
+                            h.first == asc.first ? r.x_m(1) : r.x_m(0)};
+      assert_rel_near(swapped.neg2ll(xs[0], xs[1]), r.neg2ll_min, 1e-12, 1.0);
+    }
+  }
+  assert_true(curve_points >= 4);  // the opposite pair's curve, at both fuels
+}
+
+// A sequence of two observations (boom i, then boom j; full model,
+// noise-free) searched on the library's tilts against the full model: the
+// same call and rank, the same point within the full model's sigma, and the
+// truth inside the set.
+static void sequence_on_tables_is_the_model_s(void** state) {
+  (void)state;
+  const Case cs[2] = {{0, 1, BoomMode::Severed, BoomMode::Severed, 30.0, 40.0},
+                      {2, 0, BoomMode::Severed, BoomMode::Undeployed, 45.0, 20.0}};
+  for (const Case& c : cs) {
+    State st = intact_state(sc(), 0.3);
+    TwoBoomObservation obs;
+    obs.before = solve(sc(), st).mpa;
+    st.booms[c.i] = {c.xi / sc().booms[c.i].parts.length(), c.mi};
+    obs.after.push_back(solve(sc(), st).mpa);
+    st.booms[c.j] = {c.xj / sc().booms[c.j].parts.length(), c.mj};
+    obs.after.push_back(solve(sc(), st).mpa);
+    const TwoBoomOptions o = table_options();
+    const PairHypothesis h{c.i, c.j, c.mi, c.mj};
+    const PairResult t = locate_pair(loaded(), obs, o, h), g = locate_pair(sc(), obs, o, h);
+    std::printf(
+        "  sequence %d then %d: tables (%.4f, %.4f) +- (%.4f, %.4f) %s, model (%.4f, %.4f) "
+        "+- (%.4f, %.4f) %s\n",
+        c.i + 1, c.j + 1, t.x_m(0), t.x_m(1), t.sigma_m(0), t.sigma_m(1),
+        t.identifiable ? "ident" : "curve", g.x_m(0), g.x_m(1), g.sigma_m(0), g.sigma_m(1),
+        g.identifiable ? "ident" : "curve");
+    assert_true(t.identifiable && g.identifiable);
+    assert_int_equal(t.rank, g.rank);
+    assert_near(t.x_m(0), g.x_m(0), g.sigma_m(0));
+    assert_near(t.x_m(1), g.x_m(1), g.sigma_m(1));
+    assert_near(t.x_m(0), c.xi, 3 * t.sigma_m(0));
+    assert_near(t.x_m(1), c.xj, 3 * t.sigma_m(1));
+    assert_rel_near(t.sigma_m(0), g.sigma_m(0), 0.2, 0.0);
+    assert_rel_near(t.sigma_m(1), g.sigma_m(1), 0.2, 0.0);
+    const PairLikelihood like(loaded(), obs, o, h);
+    assert_true(like.neg2ll(c.xi, c.xj) <= t.neg2ll_min + o.dchi2);
+  }
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(adjacent_severed),
       cmocka_unit_test(opposite_severed),
       cmocka_unit_test(adjacent_mixed_modes),
+      cmocka_unit_test(table_likelihood_is_the_library_s),
+      cmocka_unit_test(sequence_on_tables_is_the_model_s),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
