@@ -213,6 +213,7 @@ struct VArgs {
   std::string spacecraft, width_csv;
   SingleValidationOptions single;
   int pair_trials = 400, pair_search_trials = 80;
+  int reference_trials = 40, reference_search_trials = 8;
   double sigma_deg = 0.001;
   bool json = false;
 };
@@ -251,15 +252,17 @@ void validate(VArgs a) {
   po.sigma_rad = a.single.sigma_rad;
   po.model_sigma_rad = v.model_sigma_rad;
   po.seed = a.single.seed + 1;
+  po.reference_trials = a.reference_trials;
+  po.reference_search_trials = a.reference_search_trials;
   if (po.trials > 0) {
     io::Progress progress("validate-locate, two booms", po.trials);
-    const auto s = validate_pairs(sc, po, &progress);
+    const auto s = validate_pairs(sc, po, &L, &progress);
     j["pairs"] = pair_validation_json(s);
     if (!a.json) std::printf("%s", pair_validation_text(s, po).c_str());
   }
   if (po.search_trials > 0) {
     io::Progress progress("validate-locate, which pair", po.search_trials);
-    const auto s = validate_pair_search(sc, po, &progress);
+    const auto s = validate_pair_search(sc, po, &L, &progress);
     j["pair_search"] = pair_search_json(s);
     if (!a.json)
       std::printf("%s", pair_search_text(s, po, static_cast<int>(sc.booms.size())).c_str());
@@ -291,6 +294,15 @@ void add_validate_command(CLI::App& app) {
       ->check(integer_in(0, 100000000));
   sub->add_option("--pair-search-trials", a->pair_search_trials,
                   "two-boom trials searching every pair (0: none)")
+      ->capture_default_str()
+      ->check(integer_in(0, 100000000));
+  sub->add_option("--reference-trials", a->reference_trials,
+                  "tables with pair sections: two-boom draws also estimated on the full model, "
+                  "as the reference")
+      ->capture_default_str()
+      ->check(integer_in(0, 100000000));
+  sub->add_option("--reference-search-trials", a->reference_search_trials,
+                  "the same for the draws searching every pair")
       ->capture_default_str()
       ->check(integer_in(0, 100000000));
   sub->add_option("--width-csv", a->width_csv,

@@ -16,7 +16,9 @@
 //                         and boom 1 with its nearest-to-90-degree boom
 //                         (3-sigma Fisher ellipses).
 // Every position comes from the spacecraft's own parts.  Truth: the full
-// model with one seeded noise draw; the estimator: the tables.
+// model with one seeded noise draw; the estimator: the tables (two booms:
+// the library's estimate when the tables carry pair sections, else the full
+// model's).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +38,7 @@
 #include "io/files.hpp"
 #include "io/gnuplot.hpp"
 #include "locate/monte_carlo.hpp"
+#include "locate/pair_library.hpp"
 #include "locate/table_set.hpp"
 #include "locate/two_boom.hpp"
 #include "model/solver.hpp"
@@ -261,14 +264,40 @@ void ellipse(std::ostream& f, const PairResult& r, double dchi2) {
 struct PairFigure {
   int map_j = -1, adj_j = -1;  // the pair of the map (opposite if any), the adjacent one
   double xi = 0, xj = 0, xa = 0;
+  std::string source;  // the estimator: "library" or "full model"
 };
 
-std::string pairs_csv(const Setup& s, const PairFigure& g, std::string& map) {
-  std::mt19937_64 rng(s.seed + 1);
+// The two-boom figure's estimates: on tables with pair sections the
+// library's (bt_locate_pair for one observation, the generator's search on
+// the library's tilts for the sequence, with the tables' tilt budget as the
+// model sigma, as `locate`), else the full model's.
+struct PairEstimator {
+  const Setup& s;
+  const Loaded* L;  // null: the full model
   TwoBoomOptions o;
+  PairResult one(const TwoBoomObservation& obs, const PairHypothesis& h) const {
+    if (!L || obs.after.size() == 2)
+      return L ? locate_pair(*L, obs, o, h) : locate_pair(s.sc, obs, o, h);
+    bt_locate_options lo = pair_locate_options(o);
+    PairResult r = library_pairs(*L, obs.before, obs.after[0], lo, {h}).pairs.front();
+    if (r.h.first != h.first)
+      throw InputError("locate-plots: the figure's pair must list boom 1 first");
+    return r;
+  }
+  PairLikelihood likelihood(const TwoBoomObservation& obs, const PairHypothesis& h) const {
+    return L ? PairLikelihood(*L, obs, o, h) : PairLikelihood(s.sc, obs, o, h);
+  }
+  const char* source() const { return L ? "library" : "full model"; }
+};
+
+std::string pairs_csv(const Setup& s, const Loaded& L, const PairFigure& g, std::string& map) {
+  std::mt19937_64 rng(s.seed + 1);
+  PairEstimator e{s, tables_carry_pairs(L) ? &L : nullptr, {}};
+  TwoBoomOptions& o = e.o;
   o.sigma_rad = s.sigma;
   o.fuel = s.fuel;
   o.fuel_sigma = s.fuel_sigma;
+  if (e.L) o.model_sigma_rad = budget_sigma(L);
   auto observe = [&](const PairHypothesis& h, double xj, bool seq) {
     State st = intact_state(s.sc, s.fuel);
     TwoBoomObservation obs;
@@ -281,12 +310,12 @@ std::string pairs_csv(const Setup& s, const PairFigure& g, std::string& map) {
   };
   const PairHypothesis hm{0, g.map_j, BoomMode::Severed, BoomMode::Severed};
   const TwoBoomObservation o1 = observe(hm, g.xj, false), o2 = observe(hm, g.xj, true);
-  const PairResult r1 = locate_pair(s.sc, o1, o, hm), r2 = locate_pair(s.sc, o2, o, hm);
+  const PairResult r1 = e.one(o1, hm), r2 = e.one(o2, hm);
   {  // the likelihood map of the pair, one observation
-    const PairLikelihood like(s.sc, o1, o, hm);
+    const PairLikelihood like = e.likelihood(o1, hm);
     std::ostringstream f;
     f << "# x1_m xj_m d_neg2ll (booms 1+" << g.map_j + 1
-      << " severed, one observation), clipped at 40\n";
+      << " severed, one observation), clipped at 40; estimated on: " << e.source() << "\n";
     const int n = 90;
     for (int a = 0; a <= n; a++) {
       for (int b = 0; b <= n; b++) {
@@ -305,14 +334,15 @@ std::string pairs_csv(const Setup& s, const PairFigure& g, std::string& map) {
   ellipse(f, r2, o.dchi2);
   if (g.adj_j >= 0 && g.adj_j != g.map_j) {
     const PairHypothesis ha{0, g.adj_j, BoomMode::Severed, BoomMode::Severed};
-    const PairResult r3 = locate_pair(s.sc, observe(ha, g.xa, false), o, ha);
+    const PairResult r3 = e.one(observe(ha, g.xa, false), ha);
     ellipse(f, r3, o.dchi2);
     f << g.xi << " " << g.xa << "\n\n\n";
     std::printf(
-        "pairs: booms 1+%d one obs: identifiable %d, %zu curve samples; sequence: (%.3f, "
+        "pairs (%s): booms 1+%d one obs: identifiable %d, %zu curve samples; sequence: (%.3f, "
         "%.3f) +- (%.3f, %.3f) m; booms 1+%d: (%.3f, %.3f) +- (%.3f, %.3f) m\n",
-        g.map_j + 1, r1.identifiable, r1.curve.size(), r2.x_m(0), r2.x_m(1), r2.sigma_m(0),
-        r2.sigma_m(1), g.adj_j + 1, r3.x_m(0), r3.x_m(1), r3.sigma_m(0), r3.sigma_m(1));
+        e.source(), g.map_j + 1, r1.identifiable, r1.curve.size(), r2.x_m(0), r2.x_m(1),
+        r2.sigma_m(0), r2.sigma_m(1), g.adj_j + 1, r3.x_m(0), r3.x_m(1), r3.sigma_m(0),
+        r3.sigma_m(1));
   }
   return f.str();
 }
@@ -420,7 +450,7 @@ std::string pairs_script(const Setup& s, const PairFigure& f) {
     << "set grid\n"
     << io::gnuplot_set_output("locate_pairs.png") << "set multiplot layout 1,2 title "
     << gnuplot_quote("Two booms at once (" + s.sc.name + "): X_1 = " + num(f.xi) + " m, X_" + j +
-                     " = " + num(f.xj) + " m")
+                     " = " + num(f.xj) + " m; estimated by the " + f.source)
     << "\nset title " << gnuplot_quote("booms 1+" + j + ", one observation: {/Symbol D}(-2 ln L)")
     << "\nset xlabel 'X_1 (m)'\nset key bottom right box opaque\nset ylabel 'X_" << j
     << " (m)'\nset xrange [0:" << li << "]\nset yrange [0:" << lj
@@ -481,13 +511,14 @@ void run_plots(const PlotArgs& a) {
   f.map_j = q.opposite >= 0 ? q.opposite : q.adjacent;
   f.adj_j = q.adjacent;
   f.xi = 0.5093 * s.sc.booms[0].parts.length();
+  f.source = tables_carry_pairs(L) ? "library" : "full model";
   const bool pairs = f.map_j >= 0;
   std::vector<std::string> pngs = {"locate_likelihood.png", "locate_width.png", "locate_mode.png"};
   if (pairs) {
     f.xj = 0.6791 * s.sc.booms[f.map_j].parts.length();
     if (f.adj_j >= 0) f.xa = 0.6791 * s.sc.booms[f.adj_j].parts.length();
     std::string map;
-    written.add(out.file("locate_pairs.csv"), pairs_csv(s, f, map));
+    written.add(out.file("locate_pairs.csv"), pairs_csv(s, L, f, map));
     written.add(out.file("locate_pairs_map.csv"), map);
     pngs.push_back("locate_pairs.png");
   }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "locate/monte_carlo.hpp"
+#include "locate/pair_library.hpp"
 
 namespace boomtab {
 namespace {
@@ -22,6 +23,10 @@ struct PairTrial {
   Outcome outcome = Outcome::Skipped;
   bool identifiable = false, covered = false, flat = false;
   double error = 0, sigma = 0, curve_distance = 0, seconds = 0;
+  // against the full model (library path, reference draws only)
+  Outcome ref = Outcome::Skipped;
+  bool ref_same_call = false, ref_both_identifiable = false;
+  double ref_dx_sigma = 0;
 };
 
 // One random two-boom trial t: class t % 4, pair, modes, X, noisy MPAs.
@@ -104,13 +109,63 @@ bool draw_trial(const Spacecraft& sc, const MassProps& p_nom, const PairValidati
   return true;
 }
 
-// Runs one drawn trial (throws if the estimate fails).
-void run_trial(const Spacecraft& sc, const PairValidationOptions& opt, const Draw& d,
-               PairTrial& tr) {
+// Where a draw is estimated: the full model without tables; on tables with
+// pair sections the library (one observation) or the generator's search on
+// the library's tilts (a sequence).
+const char* source_of(const Loaded* L, bool sequence) {
+  return !L ? "full model" : sequence ? "library tilts" : "library";
+}
+
+// The result in the draw's boom order (bt_locate_pair holds its booms
+// ascending).
+void align(PairResult& r, const PairHypothesis& h) {
+  if (r.h.first == h.first) return;
+  std::swap(r.h.first, r.h.second);
+  std::swap(r.h.mode_first, r.h.mode_second);
+  std::swap(r.x_m(0), r.x_m(1));
+  std::swap(r.sigma_m(0), r.sigma_m(1));
+  for (auto& c : r.curve) std::swap(c.xi, c.xj);
+}
+
+// The estimate of the draw's hypothesis on its path, and -2 ln L of the
+// truth on the same likelihood.
+PairResult estimate(const Spacecraft& sc, const Loaded* L, const Draw& d, double& f_true) {
+  PairResult r;
+  if (!L) {
+    r = locate_pair(sc, d.obs, d.to, d.h);
+    f_true = PairLikelihood(sc, d.obs, d.to, d.h).neg2ll(d.xi, d.xj);
+    return r;
+  }
+  if (d.sequence)
+    r = locate_pair(*L, d.obs, d.to, d.h);
+  else
+    r = library_pairs(*L, d.obs.before, d.obs.after[0], pair_locate_options(d.to), {d.h})
+            .pairs.front();
+  align(r, d.h);
+  f_true = PairLikelihood(*L, d.obs, d.to, d.h).neg2ll(d.xi, d.xj);
+  return r;
+}
+
+// The full model's estimate of the same draw as the reference of the
+// library's r (a failure of the reference is counted apart).
+void reference(const Spacecraft& sc, const Draw& d, const PairResult& r, PairTrial& tr) {
+  tr.ref = Outcome::Failed;
+  const PairResult g = locate_pair(sc, d.obs, d.to, d.h);
+  tr.ref_same_call = g.identifiable == r.identifiable;
+  tr.ref_both_identifiable = g.identifiable && r.identifiable;
+  if (tr.ref_both_identifiable)
+    for (int a = 0; a < 2; ++a)
+      tr.ref_dx_sigma = std::max(tr.ref_dx_sigma, std::fabs(r.x_m(a) - g.x_m(a)) / g.sigma_m(a));
+  tr.ref = Outcome::Done;
+}
+
+// Runs one drawn trial t (throws if the estimate fails).
+void run_trial(const Spacecraft& sc, const PairValidationOptions& opt, const Loaded* L, int t,
+               const Draw& d, PairTrial& tr) {
   const auto t0 = std::chrono::steady_clock::now();
-  const PairResult r = locate_pair(sc, d.obs, d.to, d.h);
+  double f_true = INFINITY;
+  const PairResult r = estimate(sc, L, d, f_true);
   tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double f_true = PairLikelihood(sc, d.obs, d.to, d.h).neg2ll(d.xi, d.xj);
   tr.identifiable = r.identifiable;
   tr.covered = f_true <= r.neg2ll_min + d.to.dchi2;
   tr.error = std::max(std::fabs(r.x_m(0) - d.xi), std::fabs(r.x_m(1) - d.xj));
@@ -123,6 +178,13 @@ void run_trial(const Spacecraft& sc, const PairValidationOptions& opt, const Dra
                                                              sc.booms[d.h.second].parts.length());
     tr.flat = flat_at(sc, opt, reach, d.h.first, d.h.mode_first, d.xi) ||
               flat_at(sc, opt, reach, d.h.second, d.h.mode_second, d.xj);
+  }
+  if (L && t < opt.reference_trials) {
+    try {
+      reference(sc, d, r, tr);
+    } catch (const std::exception&) {  // counted: ref_failed
+      tr.ref = Outcome::Failed;
+    }
   }
 }
 
@@ -138,6 +200,16 @@ PairClassStats class_stats(const std::vector<PairTrial>& trials, int c) {
       continue;
     }
     s.n++;
+    if (t.ref != Outcome::Skipped) {
+      s.ref_n++;
+      s.ref_failed += t.ref == Outcome::Failed;
+      if (t.ref == Outcome::Done) {
+        s.ref_same_call += t.ref_same_call;
+        s.ref_both_identifiable += t.ref_both_identifiable;
+        s.ref_same_point += t.ref_both_identifiable && t.ref_dx_sigma <= 1.0;
+        s.ref_max_dx_sigma = std::max(s.ref_max_dx_sigma, t.ref_dx_sigma);
+      }
+    }
     if (t.outcome == Outcome::Failed) {
       s.failed++;
       continue;
@@ -165,7 +237,8 @@ PairClassStats class_stats(const std::vector<PairTrial>& trials, int c) {
 }  // namespace
 
 std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValidationOptions& opt,
-                                           io::Progress* progress) {
+                                           const Loaded* tables, io::Progress* progress) {
+  const Loaded* L = tables && tables_carry_pairs(*tables) ? tables : nullptr;
   const MassProps p_nom = solve(sc, intact_state(sc, opt.fuel));
   std::vector<PairTrial> trials(std::max(opt.trials, 0));
   parallel_for(opt.trials, opt.threads, [&](int t) {
@@ -175,7 +248,7 @@ std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValid
     try {
       if (draw_trial(sc, p_nom, opt, t, d)) {
         tr.outcome = Outcome::Failed;  // until it has run
-        run_trial(sc, opt, d, tr);
+        run_trial(sc, opt, L, t, d, tr);
         tr.outcome = Outcome::Done;
       }
     } catch (const std::exception&) {  // counted as a failure in its class
@@ -184,64 +257,156 @@ std::vector<PairClassStats> validate_pairs(const Spacecraft& sc, const PairValid
     if (progress) progress->step();
   });
   std::vector<PairClassStats> out;
-  for (int c = 0; c < 4; ++c) out.push_back(class_stats(trials, c));
+  for (int c = 0; c < 4; ++c) {
+    out.push_back(class_stats(trials, c));
+    out.back().source = source_of(L, c >= 2);
+  }
   return out;
 }
 
+namespace {
+
+// Every pair and mode of the draw searched on its path (the library's
+// posterior among the pairs for one observation), by probability.
+std::vector<PairResult> search_draw(const Spacecraft& sc, const Loaded* L, Draw& d) {
+  d.to.threads = 1;
+  const int nb = static_cast<int>(sc.booms.size());
+  const auto hyps = pair_hypotheses(nb, d.sequence);
+  if (!L) return locate_pairs(sc, d.obs, d.to, hyps);
+  if (d.sequence) return locate_pairs(*L, d.obs, d.to, hyps);
+  return library_pairs(*L, d.obs.before, d.obs.after[0], pair_locate_options(d.to), hyps).pairs;
+}
+
+struct SearchTrial {
+  Outcome outcome = Outcome::Skipped;
+  bool right = false;
+  double p_true = 0;
+  Outcome ref = Outcome::Skipped;
+  bool ref_same_best = false;
+  double ref_max_dp = 0;
+};
+
+// Summed over modes (unordered for one observation): the most probable
+// pair and its key.
+int best_pair(const std::vector<PairResult>& rs, const Draw& d, int nb, std::vector<double>& p) {
+  p.assign(nb * nb, 0.0);
+  for (const auto& r : rs) {
+    const int i = r.h.first, j = r.h.second;
+    p[d.sequence ? i * nb + j : std::min(i, j) * nb + std::max(i, j)] += r.probability;
+  }
+  return static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+}
+
+// The full model's search of the same draw against the library's rs.
+void search_reference(const Spacecraft& sc, Draw& d, const std::vector<PairResult>& rs,
+                      SearchTrial& tr) {
+  tr.ref = Outcome::Failed;
+  const int nb = static_cast<int>(sc.booms.size());
+  const auto gs = locate_pairs(sc, d.obs, d.to, pair_hypotheses(nb, d.sequence));
+  std::vector<double> pl, pg;
+  tr.ref_same_best = best_pair(rs, d, nb, pl) == best_pair(gs, d, nb, pg);
+  for (const auto& g : gs)
+    for (const auto& r : rs)
+      if (r.h.first == g.h.first && r.h.second == g.h.second && r.h.mode_first == g.h.mode_first &&
+          r.h.mode_second == g.h.mode_second)
+        tr.ref_max_dp = std::max(tr.ref_max_dp, std::fabs(r.probability - g.probability));
+  tr.ref = Outcome::Done;
+}
+
+PairSearchStats search_stats(const std::vector<SearchTrial>& res, int c) {
+  PairSearchStats s;
+  s.name = kClass[c];
+  std::vector<double> pt;
+  int skipped = 0;
+  for (size_t t = c; t < res.size(); t += 4) {
+    const SearchTrial& r = res[t];
+    if (r.outcome == Outcome::Skipped) {
+      skipped++;
+      continue;
+    }
+    s.n++;
+    s.failed += r.outcome == Outcome::Failed;
+    s.right += r.outcome == Outcome::Done && r.right;
+    if (r.outcome == Outcome::Done) pt.push_back(r.p_true);
+    if (r.ref == Outcome::Skipped) continue;
+    s.ref_n++;
+    s.ref_failed += r.ref == Outcome::Failed;
+    s.ref_same_best += r.ref == Outcome::Done && r.ref_same_best;
+    s.ref_max_dp = std::max(s.ref_max_dp, r.ref_max_dp);
+  }
+  s.possible = s.n > 0 || skipped == 0;
+  s.median_p_true = median(pt);
+  return s;
+}
+
+}  // namespace
+
 std::vector<PairSearchStats> validate_pair_search(const Spacecraft& sc,
                                                   const PairValidationOptions& opt,
-                                                  io::Progress* progress) {
+                                                  const Loaded* tables, io::Progress* progress) {
+  const Loaded* L = tables && tables_carry_pairs(*tables) ? tables : nullptr;
   const MassProps p_nom = solve(sc, intact_state(sc, opt.fuel));
-  struct R {
-    Outcome outcome = Outcome::Skipped;
-    bool right = false;
-    double p_true = 0;
-  };
-  std::vector<R> res(std::max(opt.search_trials, 0));
+  const int nb = static_cast<int>(sc.booms.size());
+  std::vector<SearchTrial> res(std::max(opt.search_trials, 0));
   parallel_for(opt.search_trials, opt.threads, [&](int t) {
     Draw d;
     try {
       if (draw_trial(sc, p_nom, opt, t, d)) {
         res[t].outcome = Outcome::Failed;
-        d.to.threads = 1;
-        const int nb = static_cast<int>(sc.booms.size());
-        const auto rs = locate_pairs(sc, d.obs, d.to, pair_hypotheses(nb, d.sequence));
-        std::vector<double> p(nb * nb, 0.0);  // summed over modes; unordered for one observation
+        const auto rs = search_draw(sc, L, d);
+        std::vector<double> p;
         auto key = [&](int i, int j) {
           return d.sequence ? i * nb + j : std::min(i, j) * nb + std::max(i, j);
         };
-        for (const auto& r : rs) p[key(r.h.first, r.h.second)] += r.probability;
-        const int best = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
-        res[t].right = best == key(d.h.first, d.h.second);
+        res[t].right = best_pair(rs, d, nb, p) == key(d.h.first, d.h.second);
         res[t].p_true = p[key(d.h.first, d.h.second)];
         res[t].outcome = Outcome::Done;
+        if (L && t < opt.reference_search_trials) search_reference(sc, d, rs, res[t]);
       }
-    } catch (const std::exception&) {  // counted as a failure in its class
-      res[t].outcome = Outcome::Failed;
+    } catch (const std::exception&) {  // counted as a failure (of the trial or its reference)
+      if (res[t].outcome == Outcome::Done)
+        res[t].ref = Outcome::Failed;
+      else
+        res[t].outcome = Outcome::Failed;
     }
     if (progress) progress->step();
   });
-  std::vector<PairSearchStats> out(4);
+  std::vector<PairSearchStats> out;
   for (int c = 0; c < 4; ++c) {
-    out[c].name = kClass[c];
-    std::vector<double> pt;
-    int skipped = 0;
-    for (size_t t = c; t < res.size(); t += 4) {
-      const R& r = res[t];
-      if (r.outcome == Outcome::Skipped) {
-        skipped++;
-        continue;
-      }
-      out[c].n++;
-      out[c].failed += r.outcome == Outcome::Failed;
-      out[c].right += r.outcome == Outcome::Done && r.right;
-      if (r.outcome == Outcome::Done) pt.push_back(r.p_true);
-    }
-    out[c].possible = out[c].n > 0 || skipped == 0;
-    out[c].median_p_true = median(pt);
+    out.push_back(search_stats(res, c));
+    out.back().source = source_of(L, c >= 2);
   }
   return out;
 }
+
+namespace {
+
+// Where each class ran, and on the library path its agreement with the
+// full model on the reference draws.
+std::string pair_reference_text(const std::vector<PairClassStats>& s,
+                                const PairValidationOptions& opt) {
+  std::string o;
+  char b[512];
+  for (const auto& c : s) {
+    if (!c.possible) continue;
+    std::snprintf(b, sizeof b, "%-20s estimated on: %s", c.name.c_str(), c.source.c_str());
+    o += b;
+    if (c.ref_n > 0) {
+      std::snprintf(b, sizeof b,
+                    "; against the full model on %d of the first %d draws: %d failed, same "
+                    "identifiability call %d/%d, same ML point within its sigma %d/%d (max "
+                    "|dX|/sigma %.3g)",
+                    c.ref_n, opt.reference_trials, c.ref_failed, c.ref_same_call,
+                    c.ref_n - c.ref_failed, c.ref_same_point, c.ref_both_identifiable,
+                    c.ref_max_dx_sigma);
+      o += b;
+    }
+    o += "\n";
+  }
+  return o;
+}
+
+}  // namespace
 
 std::string pair_validation_text(const std::vector<PairClassStats>& s,
                                  const PairValidationOptions& opt) {
@@ -268,6 +433,7 @@ std::string pair_validation_text(const std::vector<PairClassStats>& s,
     }
     o += b;
   }
+  o += pair_reference_text(s, opt);
   o += "(cover: truth inside the 99.73 % likelihood-ratio set, 2 dof, failed trials counted as "
        "not covered;\n curve_d: truth to the nearest sample of the consistent curve, for the "
        "non-identifiable ones;\n flat: share of the non-identifiable with a break where one boom "
@@ -293,7 +459,15 @@ nlohmann::json pair_validation_json(const std::vector<PairClassStats>& s) {
                  {"median_error_m", fin(c.median_error_m)},
                  {"median_sigma_m", fin(c.median_sigma_m)},
                  {"median_curve_distance_m", fin(c.median_curve_distance_m)},
-                 {"median_seconds", fin(c.median_seconds)}});
+                 {"median_seconds", fin(c.median_seconds)},
+                 {"source", c.source},
+                 {"reference",
+                  {{"n", c.ref_n},
+                   {"failed", c.ref_failed},
+                   {"same_call", c.ref_same_call},
+                   {"both_identifiable", c.ref_both_identifiable},
+                   {"same_point", c.ref_same_point},
+                   {"max_dx_over_sigma", c.ref_max_dx_sigma}}}});
   return j;
 }
 
@@ -306,7 +480,13 @@ nlohmann::json pair_search_json(const std::vector<PairSearchStats>& s) {
                  {"failed", c.failed},
                  {"right", c.right},
                  {"median_p_true", std::isfinite(c.median_p_true) ? nlohmann::json(c.median_p_true)
-                                                                  : nlohmann::json(nullptr)}});
+                                                                  : nlohmann::json(nullptr)},
+                 {"source", c.source},
+                 {"reference",
+                  {{"n", c.ref_n},
+                   {"failed", c.ref_failed},
+                   {"same_best_pair", c.ref_same_best},
+                   {"max_dp", c.ref_max_dp}}}});
   return j;
 }
 
@@ -325,9 +505,17 @@ std::string pair_search_text(const std::vector<PairSearchStats>& s,
     if (!c.possible)
       std::snprintf(b, sizeof b, "%-20s   n/a\n", c.name.c_str());
     else
-      std::snprintf(b, sizeof b, "%-20s %5d %6d %12.1f %14.4f\n", c.name.c_str(), c.n, c.failed,
-                    100.0 * c.right / std::max(c.n, 1), c.median_p_true);
+      std::snprintf(b, sizeof b, "%-20s %5d %6d %12.1f %14.4f  (%s)\n", c.name.c_str(), c.n,
+                    c.failed, 100.0 * c.right / std::max(c.n, 1), c.median_p_true,
+                    c.source.c_str());
     o += b;
+    if (c.possible && c.ref_n > 0) {
+      std::snprintf(b, sizeof b,
+                    "%-20s   against the full model on %d draws: %d failed, same best pair %d, "
+                    "max |P_lib - P_full| %.3g over every hypothesis\n",
+                    "", c.ref_n, c.ref_failed, c.ref_same_best, c.ref_max_dp);
+      o += b;
+    }
   }
   return o;
 }

@@ -7,7 +7,8 @@
 // break in both.  Then the generator's search on the library's tilts
 // (PairLikelihood on tables): its likelihood is bt_locate_pair's at the
 // library's own points, and on a sequence of two observations it makes the
-// full model's calls.
+// full model's calls; and validate-locate's two-boom trials run through
+// the library with the full model as their reference.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "boomtab.h"
 #include "locate/pair_library.hpp"
 #include "locate/two_boom.hpp"
+#include "locate/validate_pairs.hpp"
 
 #include "bt_test.h"
 
@@ -244,6 +246,46 @@ static void sequence_on_tables_is_the_model_s(void** state) {
   }
 }
 
+// validate-locate's two-boom trials on tables with pair sections: every
+// class through the library, none failed, and on the reference draws the
+// full model makes the same calls.
+static void validation_runs_on_the_library(void** state) {
+  (void)state;
+  PairValidationOptions po;
+  po.trials = 8;
+  po.search_trials = 4;
+  po.reference_trials = 8;
+  po.reference_search_trials = 4;
+  po.threads = 2;
+  po.model_sigma_rad = table_options().model_sigma_rad;
+  const auto s = validate_pairs(sc(), po, &loaded());
+  const char* src[4] = {"library", "library", "library tilts", "library tilts"};
+  for (int c = 0; c < 4; ++c) {
+    assert_string_equal(s[c].source.c_str(), src[c]);
+    assert_int_equal(s[c].n, 2);
+    assert_int_equal(s[c].failed, 0);
+    assert_int_equal(s[c].covered, 2);
+    assert_int_equal(s[c].ref_n, 2);
+    assert_int_equal(s[c].ref_failed, 0);
+    assert_int_equal(s[c].ref_same_call, 2);
+    assert_int_equal(s[c].ref_same_point, s[c].ref_both_identifiable);
+  }
+  const auto q = validate_pair_search(sc(), po, &loaded());
+  for (int c = 0; c < 4; ++c) {
+    assert_string_equal(q[c].source.c_str(), src[c]);
+    assert_int_equal(q[c].failed, 0);
+    assert_int_equal(q[c].right, q[c].n);
+    assert_int_equal(q[c].ref_n, 1);
+    assert_int_equal(q[c].ref_same_best, 1);
+    assert_true(q[c].ref_max_dp < 0.05);
+  }
+  // without pair sections (or without tables) the full model, as before
+  po.trials = 4;
+  po.reference_trials = 0;
+  const auto m = validate_pairs(sc(), po, nullptr);
+  for (int c = 0; c < 4; ++c) assert_string_equal(m[c].source.c_str(), "full model");
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(adjacent_severed),
@@ -251,6 +293,7 @@ int main() {
       cmocka_unit_test(adjacent_mixed_modes),
       cmocka_unit_test(table_likelihood_is_the_library_s),
       cmocka_unit_test(sequence_on_tables_is_the_model_s),
+      cmocka_unit_test(validation_runs_on_the_library),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
