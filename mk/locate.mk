@@ -2,8 +2,12 @@
 # as truth: boom identification, 99.73 % set coverage per region, widths vs
 # the Cramer-Rao bound, mode identification, false break calls, and the
 # two-boom estimate (identifiability, 2-dof set coverage, curve distance).
+# On tables with pair sections the two-boom estimate is the library's
+# (bt_locate_pair; a sequence: the search on the library's tilts), and the
+# first LOCATE_REF_TRIALS / LOCATE_REF_SEARCH_TRIALS draws are estimated on
+# the full model too, as the reference it is compared with.
 #   make validate-locate [LOCATE_TRIALS=15000 LOCATE_NOISE_TRIALS=2000 LOCATE_PAIR_TRIALS=2000
-#                        LOCATE_SEARCH_TRIALS=80]
+#                        LOCATE_SEARCH_TRIALS=80 LOCATE_REF_TRIALS=40 LOCATE_REF_SEARCH_TRIALS=8]
 # The same on a test spacecraft (tests/data/spacecraft/<SC>.json), its
 # tables generated into build/validate/<SC>/ (never into tables/):
 #   make validate-locate-sc SC=themis-like [LOCATE_TRIALS=... LOCATE_SC_FUELS="0.20 0.30 0.40"]
@@ -14,9 +18,12 @@ LOCATE_TRIALS       ?= 15000
 LOCATE_NOISE_TRIALS ?= 2000
 LOCATE_PAIR_TRIALS  ?= 2000
 LOCATE_SEARCH_TRIALS ?= 80
+LOCATE_REF_TRIALS   ?= 40
+LOCATE_REF_SEARCH_TRIALS ?= 8
 LOCATE_SC_FUELS     ?= 0.20 0.30 0.40
 LOCATE_RUN = --trials $(LOCATE_TRIALS) --noise-trials $(LOCATE_NOISE_TRIALS) \
-  --pair-trials $(LOCATE_PAIR_TRIALS) --pair-search-trials $(LOCATE_SEARCH_TRIALS)
+  --pair-trials $(LOCATE_PAIR_TRIALS) --pair-search-trials $(LOCATE_SEARCH_TRIALS) \
+  --reference-trials $(LOCATE_REF_TRIALS) --reference-search-trials $(LOCATE_REF_SEARCH_TRIALS)
 .PHONY: validate-locate validate-locate-sc locate-plots
 validate-locate: gen
 	@mkdir -p docs/plots
