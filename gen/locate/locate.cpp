@@ -48,17 +48,27 @@ void check_request(const LocateRequest& q) {
   if (!(q.prior_no_break > 0 && q.prior_no_break < 1)) fail("--prior-no-break: must be in (0, 1)");
 }
 
+// The generator's two-boom search: the request's observations, and its
+// noise and fuel as the result was prepared with.
+TwoBoomObservation observation(const LocateRequest& q) {
+  TwoBoomObservation obs;
+  obs.before = q.before;
+  obs.after = q.after;
+  return obs;
+}
+TwoBoomOptions two_boom_options(const LocateRequest& q, const LocateResult& r) {
+  TwoBoomOptions to;
+  to.sigma_rad = q.sigma_rad;
+  to.model_sigma_rad = r.model_sigma_rad;
+  to.fuel = r.fuel;
+  to.fuel_sigma = r.fuel_sigma;
+  return to;
+}
+
 // The library's locate options for one observation: the request's noise
 // and prior, the fuel and model sigma the result was prepared with.
 bt_locate_options locate_options(const LocateRequest& q, const LocateResult& r) {
-  bt_locate_options o;
-  bt_locate_options_init(&o);
-  o.mpa_sigma_rad = q.sigma_rad;
-  o.fuel_fraction = r.fuel;
-  o.fuel_sigma = r.fuel_sigma;
-  o.prior_no_break = q.prior_no_break;
-  o.model_sigma_rad = r.model_sigma_rad;
-  return o;
+  return pair_locate_options(two_boom_options(q, r), q.prior_no_break);
 }
 
 void single_boom(const Loaded& L, const LocateRequest& q, LocateResult& r) {
@@ -112,31 +122,17 @@ void two_booms_library(const Loaded& L, const LocateRequest& q, LocateResult& r)
 // A sequence on tables with pair sections: the generator's search on the
 // library's tilts (bt_pair_tilt, the single-break curves).
 void two_booms_tables(const Loaded& L, const LocateRequest& q, LocateResult& r) {
-  TwoBoomObservation obs;
-  obs.before = q.before;
-  obs.after = q.after;
-  TwoBoomOptions to;
-  to.sigma_rad = q.sigma_rad;
-  to.model_sigma_rad = r.model_sigma_rad;
-  to.fuel = r.fuel;
-  to.fuel_sigma = r.fuel_sigma;
   const int nb = static_cast<int>(L.t[0].boom_count);
-  r.pairs = locate_pairs(L, obs, to, pair_hypotheses(nb, true, q.pair_i, q.pair_j));
+  r.pairs = locate_pairs(L, observation(q), two_boom_options(q, r),
+                         pair_hypotheses(nb, true, q.pair_i, q.pair_j));
   r.two_boom_run = true;
   r.two_boom_source = "library tilts (bt_pair_tilt; the generator's search for a sequence)";
 }
 
 void two_booms(const Spacecraft& sc, const LocateRequest& q, LocateResult& r) {
-  TwoBoomObservation obs;
-  obs.before = q.before;
-  obs.after = q.after;
-  TwoBoomOptions to;
-  to.sigma_rad = q.sigma_rad;
-  to.model_sigma_rad = r.model_sigma_rad;
-  to.fuel = r.fuel;
-  to.fuel_sigma = r.fuel_sigma;
   const int nb = static_cast<int>(sc.booms.size());
-  r.pairs = locate_pairs(sc, obs, to, pair_hypotheses(nb, r.sequence, q.pair_i, q.pair_j));
+  r.pairs = locate_pairs(sc, observation(q), two_boom_options(q, r),
+                         pair_hypotheses(nb, r.sequence, q.pair_i, q.pair_j));
   r.two_boom_run = true;
   r.two_boom_source = "full model";
   if (r.sequence) return;
