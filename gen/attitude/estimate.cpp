@@ -12,6 +12,11 @@
 
 namespace boomtab::att {
 
+static bool dbg() {
+  static bool b = std::getenv("BT_ATT_DEBUG") != nullptr;
+  return b;
+}
+
 namespace {
 
 // Windows, the first noise estimate and the nutating windows.
@@ -101,6 +106,63 @@ size_t block_of(const ModelSpec& s, size_t i) {
   return s.blocks.size() - 1;
 }
 
+bool accepted(const NutationFit& f) {
+  return f.ok && f.chi2_gain > 40;
+}
+
+// Nutation term j fitted on block blk from its current start and from
+// fresh ones, keeping the accepted fit with the largest chi2 gain (the
+// acceptance rule is the same for every start).  A start can sit in a
+// local minimum the fit never leaves: a frequency refined across a long
+// gap settles on a neighbouring phase wrap, a decay time guessed from two
+// windows before a gap leaves too few samples to fit; and a nutation left
+// out of its segment makes the residuals carry it as noise.  Always tried
+// beside the start: the frequency from the periodogram afresh and the
+// spacecraft's predicted rate, at the start's decay time.  Only when none
+// of those is accepted: the same with the decay times of the file's other
+// accepted nutations (the same damper) and a quarter of the stretch.
+NutationFit fit_with_restarts(const Work& w, const Block& blk, const NutationTerm& n, size_t j,
+                              const std::vector<Eigen::Vector2d>& offset) {
+  auto fit = [&](double lambda, double tau) {
+    NutationTerm s = n;
+    if (lambda >= 0) s.lambda = lambda, s.tau = tau, s.kappa = 0;
+    // Nothing is left of a nutation after 12 e-foldings of its start.
+    size_t i1 = blk.i1;
+    while (i1 > n.i_start + 1 && w.d.t[i1 - 1] - n.onset > 12 * s.tau) --i1;
+    return fit_nutation(w.p, blk, n.i_start, i1, s, 1.5 * w.p.spin, w.sigma, &offset,
+                        w.opt.max_nonlinear_samples);
+  };
+  NutationFit best = fit(-1, n.tau);
+  // Two starts can end on two aliases of one nutation (a frequency and
+  // |+-f + k 2 pi / dt| fit the samples alike but for the time tags'
+  // jitter): the spacecraft's predicted rate chooses between them as in
+  // fit_nutation, unless the other fits by a chi2 25 better.
+  const double w_s = 2 * kPi / w.p.median_dt, res = 4 * kPi / (w.d.t[blk.i1 - 1] - n.onset);
+  auto margin = [&](const NutationFit& f) {
+    if (!std::isfinite(w.p.lambda_model)) return 0.0;
+    const double a = std::fmod(f.lambda, w_s), b = std::fmod(best.lambda, w_s);
+    const bool alias = std::min({std::abs(a - b), std::abs(a + b - w_s), std::abs(w_s - a - b),
+                                 w_s - std::abs(a - b)}) < res;
+    if (!alias || std::abs(f.lambda - best.lambda) < res) return 0.0;
+    return std::abs(f.lambda - w.p.lambda_model) < std::abs(best.lambda - w.p.lambda_model) ? -25.0
+                                                                                            : 25.0;
+  };
+  auto consider = [&](const NutationFit& f) {
+    if (accepted(f) && (!accepted(best) || f.chi2_gain > best.chi2_gain + margin(f))) best = f;
+  };
+  std::vector<double> lambdas{0};
+  if (std::isfinite(w.p.lambda_model)) lambdas.push_back(w.p.lambda_model);
+  for (double lam : lambdas) consider(fit(lam, n.tau));
+  if (accepted(best)) return best;
+  std::vector<double> taus{0.25 * (w.d.t[blk.i1 - 1] - n.onset)};
+  for (size_t k = 0; k < w.spec.nut.size(); ++k)
+    if (k != j && w.spec.nut[k].enabled) taus.push_back(w.spec.nut[k].tau);
+  for (double lam : lambdas)
+    for (double tau : taus)
+      if (tau > 0) consider(fit(lam, tau));
+  return best;
+}
+
 // Each nutation's lambda, tau, kappa by Ceres with the others subtracted.
 void refine_nutations(Work& w) {
   const Residuals res = residuals(w.p, w.spec, w.fit);
@@ -114,12 +176,8 @@ void refine_nutations(Work& w) {
     for (size_t i = blk.i0; i < blk.i1; ++i)
       offset[i] -=
           nutation_value(n, i, w.d.t[i], w.fit.theta.segment<2>(k), w.fit.theta.segment<2>(k + 2));
-    // Nothing is left of a nutation after 12 e-foldings.
-    size_t i1 = blk.i1;
-    while (i1 > n.i_start + 1 && w.d.t[i1 - 1] - n.onset > 12 * n.tau) --i1;
-    const NutationFit f = fit_nutation(w.p, blk, n.i_start, i1, n, 1.5 * w.p.spin, w.sigma, &offset,
-                                       w.opt.max_nonlinear_samples);
-    n.enabled = f.ok && f.chi2_gain > 40;
+    const NutationFit f = fit_with_restarts(w, blk, n, j, offset);
+    n.enabled = accepted(f);
     w.nfit.resize(w.spec.nut.size());
     w.nfit[j] = f;
     if (n.enabled) {
@@ -243,6 +301,29 @@ void refine(Work& w) {
   }
 }
 
+// A nutation present from the start that the windows did not show (at a
+// low sampling rate a window holds a few samples, and a large nutation
+// later in the file raises their noise estimate): fitted on the first
+// block's residuals and kept when the fit accepts it.
+bool add_initial_nutation(Work& w) {
+  if (w.initial_nut) return false;
+  const Residuals res = residuals(w.p, w.spec, w.fit);
+  const Block& blk = w.spec.blocks.front();
+  NutationTerm n;
+  n.onset = w.d.t.front();
+  n.i_start = 0;
+  n.i_end = blk.i1;
+  n.tau = 0.25 * (w.d.t[blk.i1 - 1] - n.onset);
+  n.lambda = 0;
+  const NutationFit f = fit_with_restarts(w, blk, n, w.spec.nut.size(), res.nut);
+  if (!accepted(f)) return false;
+  w.initial_nut = true;
+  w.initial_tau = f.tau;
+  w.initial_lambda = f.lambda;
+  w.initial_kappa = f.kappa;
+  return true;
+}
+
 bool add_residual_onsets(Work& w) {
   const Residuals res = residuals(w.p, w.spec, w.fit);
   const size_t before = w.onsets.size();
@@ -303,10 +384,6 @@ void time_onsets(Work& w) {
 
 }  // namespace
 
-static bool dbg() {
-  static bool b = std::getenv("BT_ATT_DEBUG") != nullptr;
-  return b;
-}
 #define DBG(...)                                  \
   do {                                            \
     if (dbg()) std::fprintf(stderr, __VA_ARGS__); \
@@ -343,7 +420,8 @@ Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
   refine(w);
   // What the first model leaves unexplained: onsets it missed, then steps
   // too small to show a nutation.
-  bool more = add_residual_onsets(w);
+  bool more = add_initial_nutation(w);
+  more = add_residual_onsets(w) || more;
   more = add_steps(w) || more;
   if (more) {
     build_spec(w);
