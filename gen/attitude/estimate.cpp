@@ -362,8 +362,7 @@ void time_onsets(Work& w) {
       size_t lo = k0, hi = k0;
       while (lo > lo_min && w.d.t[k0] - w.d.t[lo - 1] < reach) --lo;
       while (hi + 1 < hi_max && w.d.t[hi + 1] - w.d.t[k0] < reach) ++hi;
-      const OnsetTie tie = onset_tie(w.opt.inertia, B.frame, w.p.spin);
-      const EventTime et = scan_event_time(w.p, w.spec, w.fit, w.nm, bi, lo, hi, scale, &tie);
+      const EventTime et = scan_event_time(w.p, w.spec, w.fit, w.nm, bi, lo, hi, scale);
       if (!et.ok) continue;
       Onset& o = w.onsets[bi - 1];
       o.t = et.t;

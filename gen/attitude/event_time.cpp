@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 namespace boomtab::att {
 
@@ -47,119 +46,10 @@ double quantile_time(const Prepared& p, const std::vector<double>& cum, size_t l
   return t[lo + c - 1] + frac * (t[lo + c] - t[lo + c - 1]);
 }
 
-// The boundary's event started no nutation the fit could see on its own
-// (block b's onset term is off), the MPA moved across it, and nothing
-// earlier is still nutating there: the case the tie is for.
-bool weak_event(const Prepared& p, const ModelSpec& s, const LinearFit& f, const NoiseModel& nm,
-                size_t b) {
-  const Block &A = s.blocks[b - 1], &B = s.blocks[b];
-  if (A.mu == B.mu) return false;
-  for (size_t j = 0; j < s.nut.size(); ++j) {
-    const NutationTerm& n = s.nut[j];
-    if (n.i_start == B.i0 && n.enabled) return false;
-    if (!n.enabled || n.i_end != B.i0 || n.i_start >= B.i0) continue;
-    const int k = f.nut_index(s, static_cast<int>(j));
-    const size_t i = B.i0 - 1;
-    const Eigen::Vector2d v =
-        nutation_value(n, i, p.d->t[i], f.theta.segment<2>(k), f.theta.segment<2>(k + 2));
-    if (sample_weights(p, nm, i).dot(v.cwiseProduct(v)) > 0.25) return false;
-  }
-  return true;
-}
-
-// Streaming -2 log sum exp(-chi2 / 2) over the nuisance grid, per split.
-struct Marginal {
-  std::vector<double> m, s;
-  explicit Marginal(size_t n) : m(n, -INFINITY), s(n, 0) {}
-  void add(size_t c, double chi2) {
-    const double x = -0.5 * chi2;
-    if (x > m[c]) {
-      s[c] = s[c] * std::exp(m[c] - x) + 1;
-      m[c] = x;
-    } else {
-      s[c] += std::exp(x - m[c]);
-    }
-  }
-  double value(size_t c) const { return -2 * (m[c] + std::log(s[c])); }
-};
-
-// chi2 of every split c (sample lo + c first after the event) with block
-// b's side carrying the nutation the event starts, tied to the MPA shift
-// (onset_tie.hpp) with its onset at the split, marginalised with a flat
-// prior over the event's kind, a grid of decay times and rates within 1 %
-// of the tie's.  The tie's contribution is separable in the onset, so each
-// grid point costs one pass of suffix sums.  Samples after the scanned
-// stretch enter too: the nutation there depends on the onset.
-void tied_chi2(const Prepared& p, const ModelSpec& s, const LinearFit& f, const NoiseModel& nm,
-               size_t b, size_t lo, size_t hi, double chi2_scale, const OnsetTie& tie,
-               std::vector<double>* chi2) {
-  const std::vector<double>& t = p.d->t;
-  const Block &A = s.blocks[b - 1], &B = s.blocks[b];
-  Eigen::Vector2d d;
-  Eigen::Matrix2d Cd;
-  mu_difference(s, f, B.mu, A.mu, &d, &Cd);  // old MPA minus new, in the new frame
-  const double t0 = t[lo - 1], after = t[B.i1 - 1] - t[hi];
-  const double tau_lo = std::max(2 * p.spin_period, (t[hi] - t0) / 300);
-  const double tau_hi = std::max(2 * tau_lo, 0.5 * after);
-  constexpr int kTaus = 10, kMaxRates = 41;
-  // Residuals and weights under block b's model, up to 10 of the longest decay times.
-  size_t i_end = hi + 1;
-  while (i_end < B.i1 && t[i_end] - t[hi] < 10 * tau_hi) ++i_end;
-  const size_t m = i_end - lo;
-  std::vector<Eigen::Vector2d> r(m), w(m);
-  for (size_t q = 0; q < m; ++q) {
-    r[q] = side_residual(p, s, f, b, lo + q);
-    w[q] = sample_weights(p, nm, lo + q) / chi2_scale;
-  }
-  const size_t nc = hi - lo + 1;
-  Marginal mg(nc);
-  // Suffix sums per axis: w r C, w r S, w C^2, w C S, w S^2.
-  std::vector<Eigen::Matrix<double, 5, 2>> sum(m + 1);
-  for (int it = 0; it < kTaus; ++it) {
-    const double tau = tau_lo * std::pow(tau_hi / tau_lo, it / double(kTaus - 1));
-    const double dl = 0.5 / tau, span = 0.01 * tie.lambda;
-    const int nl = std::min(kMaxRates, 2 * static_cast<int>(span / dl) + 1);
-    size_t q_end = 0;
-    while (q_end < m && t[lo + q_end] - t[hi] < 10 * tau) ++q_end;
-    for (int il = 0; il < nl; ++il) {
-      const double lam = tie.lambda + (nl > 1 ? span * (2.0 * il / (nl - 1) - 1) : 0);
-      sum[q_end].setZero();
-      for (size_t q = q_end; q-- > 0;) {
-        const double x = t[lo + q] - t0, e = std::exp(-x / tau);
-        const double C = e * std::cos(lam * x), S = e * std::sin(lam * x);
-        Eigen::Matrix<double, 5, 2> v;
-        for (int k = 0; k < 2; ++k)
-          v.col(k) << w[q](k) * r[q](k) * C, w[q](k) * r[q](k) * S, w[q](k) * C * C,
-              w[q](k) * C * S, w[q](k) * S * S;
-        sum[q] = sum[q + 1] + v;
-      }
-      for (size_t c = 0; c < nc; ++c) {
-        const double on = 0.5 * (t[lo + c - 1] + t[lo + c]) - t0;
-        const double E = std::exp(on / tau), th = lam * on;
-        const Eigen::Matrix<double, 5, 2>& z = sum[std::min(c, q_end)];
-        for (const Eigen::Matrix2d& K : tie.K) {
-          const Eigen::Vector2d u0 = K * d, v0 = tie.shape * u0;
-          const Eigen::Vector2d al = std::cos(th) * u0 - std::sin(th) * v0;
-          const Eigen::Vector2d be = std::sin(th) * u0 + std::cos(th) * v0;
-          double extra = 0;
-          for (int k = 0; k < 2; ++k)
-            extra += -2 * E * (al(k) * z(0, k) + be(k) * z(1, k)) +
-                     E * E *
-                         (al(k) * al(k) * z(2, k) + 2 * al(k) * be(k) * z(3, k) +
-                          be(k) * be(k) * z(4, k));
-          mg.add(c, (*chi2)[c] + extra);
-        }
-      }
-    }
-  }
-  for (size_t c = 0; c < nc; ++c) (*chi2)[c] = mg.value(c);
-}
-
 }  // namespace
 
 EventTime scan_event_time(const Prepared& p, const ModelSpec& s, const LinearFit& f,
-                          const NoiseModel& nm, size_t b, size_t lo, size_t hi, double chi2_scale,
-                          const OnsetTie* tie) {
+                          const NoiseModel& nm, size_t b, size_t lo, size_t hi, double chi2_scale) {
   EventTime out;
   if (b == 0 || b >= s.blocks.size() || lo < 1 || hi <= lo) return out;
   const std::vector<double>& t = p.d->t;
@@ -183,8 +73,6 @@ EventTime scan_event_time(const Prepared& p, const ModelSpec& s, const LinearFit
     chi2[c] = acc;
     acc += a[c + 1] - bb[c + 1];
   }
-  out.tied = tie && tie->ok && weak_event(p, s, f, nm, b);
-  if (out.tied) tied_chi2(p, s, f, nm, b, lo, hi, chi2_scale, *tie, &chi2);
   const double best = *std::min_element(chi2.begin(), chi2.end());
   std::vector<double> cum(nc);
   double total = 0, mean = 0, second = 0;

@@ -18,7 +18,6 @@
 // over is short next to the segments.
 #pragma once
 #include "attitude/linear_fit.hpp"
-#include "attitude/onset_tie.hpp"
 
 namespace boomtab::att {
 
@@ -29,23 +28,13 @@ struct EventTime {
   double sigma = 0;         // posterior standard deviation, s
   double lo = 0, hi = 0;    // central 68.27 % interval
   double lo3 = 0, hi3 = 0;  // central 99.73 % interval
-  bool tied = false;        // placed with the nutation tied to the MPA shift
 };
 
 // The boundary between blocks b - 1 and b of a fitted spec; the splits
 // scanned lie in [lo, hi] (sample indices, lo > blocks[b - 1].i0,
 // hi < blocks[b].i1).  `chi2_scale` divides the chi^2 (the noise scale
 // when the file's sigma_arcsec understates the residuals).
-//
-// With `tie` (the spacecraft known), an event whose nutation the fit could
-// not see on its own (a weak step) is placed with that nutation tied to
-// the MPA shift (onset_tie.hpp): its amplitude and phase at the onset are
-// the shift's, so the phase it has later tells when the event was.  The
-// decay time and rate are not known well enough to fix (a nutation below
-// the noise), so the posterior is marginalised over a grid of them and
-// over the two kinds of event.
 EventTime scan_event_time(const Prepared& p, const ModelSpec& s, const LinearFit& f,
-                          const NoiseModel& nm, size_t b, size_t lo, size_t hi, double chi2_scale,
-                          const OnsetTie* tie = nullptr);
+                          const NoiseModel& nm, size_t b, size_t lo, size_t hi, double chi2_scale);
 
 }  // namespace boomtab::att

@@ -1,11 +1,3 @@
-// The nutation an event starts (gen/attitude/onset_tie) against the
-// simulator's integrated motion (GSL odeiv2 with the damper): right after
-// a severed-boom event (rates continuous) and after a boom that stops
-// deploying (momentum continuous), the body-frame spin axis in the tangent
-// frame of the new MPA, over one nutation period, against the closed form
-// e^{-dt/tau} [cos(lambda dt) K d + sin(lambda dt) (M / lambda) K d]
-// (d: the old MPA from the new), within 2 % of |K d|.
-//
 // The nutation fits' model choice per segment (gen/attitude/estimate.cpp):
 // two trials of validate-attitude's development seed 7 at 0.1 Hz where a
 // nutation was left out of its segment and its residuals passed for noise
@@ -19,7 +11,6 @@
 
 #include "attitude/estimate.hpp"
 #include "attitude/geometry.hpp"
-#include "attitude/onset_tie.hpp"
 #include "attitude/simulate.hpp"
 #include "attitude/validate.hpp"
 #include "attitude/validate_trial.hpp"
@@ -31,63 +22,7 @@
 using namespace boomtab;
 using namespace boomtab::att;
 
-namespace {
-
-SimOptions event_options(BoomMode mode) {
-  SimOptions o;
-  o.fuel = 0.4;
-  o.before = intact_state(default_spacecraft(), o.fuel);
-  o.after = o.before;
-  o.after.booms[1].fraction = 0.7;
-  o.after.booms[1].mode = mode;
-  o.has_event = true;
-  o.event_time_s = 1000.05;
-  o.duration_s = 1200;
-  o.rate_hz = 10;
-  o.tau_s = 900;
-  o.sigma_arcsec = 1;
-  o.seed = 5;
-  return o;
-}
-
-// Largest |simulated - closed form| over the first nutation period after
-// the event, relative to the closed form's starting offset |K d|.
-double onset_misfit(BoomMode mode) {
-  const SimOptions o = event_options(mode);
-  const SimResult r = simulate(default_spacecraft(), o);
-  const PhaseTruth &p1 = r.truth.phases[0], &p2 = r.truth.phases[1];
-  const Phase ph{p2.inertia, r.truth.damper};
-  const TangentFrame frame(p2.mpa);
-  // The new body's settled spin (a stopped boom changes the rate; the
-  // estimator takes the file's median rate, mostly after the event).
-  const double spin = p2.spin_settled_rpm * 2 * kPi / 60;
-  const OnsetTie tie = onset_tie(p2.inertia, frame, spin);
-  assert_true(tie.ok);
-  print_message("lambda: tie %.6f, simulator's undamped mode %.6f rad/s\n", tie.lambda,
-                p2.modes.undamped_rad_s);
-  assert_rel_near(tie.lambda, p2.modes.undamped_rad_s, 2e-3, 0);
-  const Eigen::Vector2d d = frame.coords(p1.mpa);
-  const int h = mode == BoomMode::Severed ? 0 : 1;
-  const Eigen::Vector2d u0 = tie.K[h] * d, v0 = tie.shape * u0;
-  const double period = 2 * kPi / tie.lambda;
-  double worst = 0;
-  int n = 0;
-  for (const SimSample& s : r.samples) {
-    const double dt = s.t - o.event_time_s;
-    if (dt <= 0 || dt > period) continue;
-    const Eigen::Vector2d u = frame.coords(momentum_body(ph, s.x).normalized());
-    const Eigen::Vector2d pred = std::exp(-dt / p2.modes.tau_s) *
-                                 (std::cos(tie.lambda * dt) * u0 + std::sin(tie.lambda * dt) * v0);
-    worst = std::max(worst, (u - pred).norm() / u0.norm());
-    ++n;
-  }
-  print_message(
-      "%s: shift %.4f deg, offset at the onset %.4f deg, worst misfit %.2e of it over "
-      "%d samples\n",
-      h == 0 ? "severed" : "undeployed", d.norm() * kDegPerRad, u0.norm() * kDegPerRad, worst, n);
-  assert_true(n > 100);
-  return worst;
-}
+namespace {}  // namespace
 
 // Trial `index` of validate-attitude's development seed 7, estimated as
 // the validation does (the spacecraft intact at the nominal fuel known).
@@ -127,32 +62,6 @@ void check_fit(const Estimate& e, const SimResult& r, const TrialSpec& t, const 
   for (int a = 0; a < 2; ++a) assert_rel_near(e.noise.sigma_arcsec[a], t.sim.sigma_arcsec, 0.1, 0);
 }
 
-}  // namespace
-
-static void severed_onset_as_the_tie_says(void** state) {
-  (void)state;
-  // The offset is (A/C, B/C) of the shift here, about 0.62: a tie that took
-  // the shift itself (u0 = d) would miss by about 0.6.
-  assert_true(onset_misfit(BoomMode::Severed) < 0.02);
-}
-
-static void undeployed_onset_as_the_tie_says(void** state) {
-  (void)state;
-  assert_true(onset_misfit(BoomMode::Undeployed) < 0.02);
-}
-
-static void tie_refuses_what_it_cannot_use(void** state) {
-  (void)state;
-  const TangentFrame z(Eigen::Vector3d::UnitZ());
-  Eigen::Matrix3d I = Eigen::Vector3d(3000, 3200, 5000).asDiagonal();
-  assert_true(onset_tie(I, z, 0.3).ok);
-  assert_false(onset_tie(I, z, 0).ok);
-  assert_false(onset_tie(I, TangentFrame(Eigen::Vector3d::UnitX()), 0.3).ok);
-  I(0, 0) = NAN;
-  assert_false(onset_tie(I, z, 0.3).ok);
-  assert_false(onset_tie(Eigen::Matrix3d::Constant(NAN), z, 0.3).ok);
-}
-
 // Seed 7, trial 161: 0.1 Hz, a 0.03 deg nutation from the start (115 arcsec
 // against 15.7 arcsec noise) and a 1.1 deg one after the event.  Windows
 // of a spin period hold two samples, and the event's nutation raises their
@@ -183,9 +92,6 @@ static void event_nutation_fitted_after_a_failed_start(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(severed_onset_as_the_tie_says),
-      cmocka_unit_test(undeployed_onset_as_the_tie_says),
-      cmocka_unit_test(tie_refuses_what_it_cannot_use),
       cmocka_unit_test(initial_nutation_fitted_at_low_rate),
       cmocka_unit_test(event_nutation_fitted_after_a_failed_start),
   };
