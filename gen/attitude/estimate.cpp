@@ -120,12 +120,18 @@ bool accepted(const NutationFit& f) {
 // beside the start: the frequency from the periodogram afresh and the
 // spacecraft's predicted rate, at the start's decay time.  Only when none
 // of those is accepted: the same with the decay times of the file's other
-// accepted nutations (the same damper) and a quarter of the stretch.
+// accepted nutations (the same damper) and a quarter of the stretch.  A
+// start tried once is not fitted again (the same start gives the same fit).
 NutationFit fit_with_restarts(const Work& w, const Block& blk, const NutationTerm& n, size_t j,
                               const std::vector<Eigen::Vector2d>& offset) {
+  std::vector<Eigen::Vector3d> tried;  // (lambda, tau, kappa) of each start
   auto fit = [&](double lambda, double tau) {
     NutationTerm s = n;
     if (lambda >= 0) s.lambda = lambda, s.tau = tau, s.kappa = 0;
+    const Eigen::Vector3d key(std::max(s.lambda, 0.0), s.tau, s.kappa);
+    for (const auto& k : tried)
+      if (k == key) return NutationFit();
+    tried.push_back(key);
     // Nothing is left of a nutation after 12 e-foldings of its start.
     size_t i1 = blk.i1;
     while (i1 > n.i_start + 1 && w.d.t[i1 - 1] - n.onset > 12 * s.tau) --i1;
