@@ -70,9 +70,14 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 # vectors, the stack figures), and the flight build without the two-boom
 # estimate (BT_NO_PAIR_LOCATE, lib/locate_pair.c: its soft-double code
 # alone is about 10 KiB), whose .text the 32 KiB goal applies to.
+# Built for size (ARM_OPT, after the user's CFLAGS so it wins): on a
+# flash-bound target -Os is 10 % smaller than -O2 (40 601 -> 36 651 B on
+# the same sources); the host library stays -O2, where the speed goals are
+# measured.  The stack figures and vectors below are of this build.
 ARM_LIB_DEFS := -DBT_CRC_SMALL
-$(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) $$(ARM_LIB_DEFS) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
-$(eval $(call lib_variant,ARM_FLIGHT_LIB,$(TGT)/arm-flight,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_CPU) $$(ARM_LIB_DEFS) -DBT_NO_PAIR_LOCATE,arm-none-eabi-ar))
+ARM_OPT      ?= -Os
+$(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_OPT) $$(ARM_CPU) $$(ARM_LIB_DEFS) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
+$(eval $(call lib_variant,ARM_FLIGHT_LIB,$(TGT)/arm-flight,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_OPT) $$(ARM_CPU) $$(ARM_LIB_DEFS) -DBT_NO_PAIR_LOCATE,arm-none-eabi-ar))
 
 $(ARM_ELF): target/vectors.c target/table_set.h $(TGT)/table.stamp target/startup.c target/mps2-an386.ld $(TARGET_TABLE_C) $(ARM_LIB_A)
 	@mkdir -p $(@D)
@@ -117,6 +122,6 @@ target-build: $(ARM_ELF) $(TGT)/arm/stackprobe.elf $(ARM_FLIGHT_LIB_A) $(PPC_BIN
 # target hangs.
 target-check: target-deps
 	@$(MAKE) --no-print-directory -s target-build >$(BUILD)/target-build.log 2>&1 || { cat $(BUILD)/target-build.log; exit 1; }
-	@ARM_CC=$(ARM_CC) ARM_CPU="$(ARM_CPU)" OPT="$(filter -O%,$(LIB_CFLAGS))" ROOTS="$(TARGET_STACK_FNS)" \
+	@ARM_CC=$(ARM_CC) ARM_CPU="$(ARM_CPU)" OPT="$(lastword $(filter -O%,$(LIB_CFLAGS) $(ARM_OPT)))" ROOTS="$(TARGET_STACK_FNS)" \
 	  TIMEOUT=$(TARGET_TIMEOUT) REL=$(TARGET_REL) TABLE_C=$(TARGET_TABLE_C) TEXT_MAX=$(TARGET_TEXT_MAX) \
 	  bash mk/target-check.sh $(TGT) $(ARM_LIB_A) $(TGT)/arm/stackprobe.elf $(ARM_ELF) $(PPC_BIN) $(HOST_VEC) $(TGT_COMPARE) $(ARM_FLIGHT_LIB_A)
