@@ -127,26 +127,14 @@ BTI_SEG_INLINE bti_seg bti_boom_seg(const bt_table *t, uint32_t boom, double x) 
   return bti_seg_of(kn, k < b->n_knots - 1u ? k : b->n_knots - 2u, x);
 }
 
-/* Cubic Hermite value and d/dx at s for end values/derivatives (inline:
- * a call per curve costs as much as the cubic). */
-static inline void bti_hermite(const bti_seg *s, double y0, double d0, double y1, double d1,
-                               double *y, double *dy) {
-  double t = s->t, h = s->h, t2 = t * t, t3 = t2 * t;
-  double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
-  double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
-  *y = h00 * y0 + h10 * h * d0 + h01 * y1 + h11 * h * d1;
-  /* the secant's division waits on nothing: it runs beside t's */
-  *dy = (6.0 * t2 - 6.0 * t) * ((y0 - y1) / h) + (3.0 * t2 - 4.0 * t + 1.0) * d0 +
-        (3.0 * t2 - 2.0 * t) * d1;
-}
-
-/* The same cubic for a segment from bti_find_seg, in the form with the
- * fewest operations that is still exact at both knots: with u = 1 - t and
+/* Cubic Hermite value and d/dx on a segment from bti_find_seg for end
+ * values/derivatives, in the form with the fewest operations that is still
+ * exact at both knots: with u = 1 - t and
  * D = y1 - y0, p = u y0 + t y1 + t u (u A - t B), A = h d0 - D,
  * B = h d1 - D (at t = 0 and t = 1 the bracket's factor is an exact zero);
  * the slope dp/dt / h = (D + (u - t)(u A - t B) - t u (A + B)) / h
  * multiplies by the reciprocal the search computed, so a look-up divides
- * once.  About 20 operations against bti_hermite's 35. */
+ * once.  About 20 operations against the textbook basis' 35. */
 static inline void bti_hermite_seg(const bti_seg *s, double y0, double d0, double y1, double d1,
                                    double *y, double *dy) {
   const double t = s->t, u = 1.0 - t, d = y1 - y0, a = s->h * d0 - d, b = s->h * d1 - d;
@@ -176,7 +164,7 @@ static inline void bti_curve_on_seg(const bt_table *t, const bt_boom_view *b, ui
 /* The cubic Hermite value basis on one segment, the slope terms scaled by
  * h: computed once and shared by every curve evaluated at the same X
  * (bt_eval takes eleven).  The value, h00 y0 + h10 h d0 + h01 y1 + h11 h d1
- * in that order, is bit for bit bti_hermite's. */
+ * in that order, as the textbook basis. */
 typedef struct bti_basis {
   double h00, h10h, h01, h11h;
 } bti_basis;
@@ -250,6 +238,27 @@ typedef struct bti_loc_model {
   double var_noise; /* 2 mpa_sigma^2 + model_sigma^2, per axis */
   double var_fuel;  /* fuel_sigma^2 (0 without a slope) */
 } bti_loc_model;
+
+/* The fuel blend shared by bt_locate and bt_locate_pair (lib/locate.c),
+ * as plain functions on the shifts the caller computed (no callback: the
+ * static stack paths of target-check cannot follow one).  Table k of
+ * {t_lo, t_hi, slope_lo, slope_hi} is read when bti_loc_reads(c, k);
+ * bti_loc_blend makes the shift at the nominal fuel d and its fuel slope g
+ * from their shifts sh[k] (the others are not read); bti_loc_neg2ll is
+ * -2 ln L at (d, g) up to the constant every hypothesis shares (HUGE_VAL
+ * where it is not finite), with the quadratic form alone into *chi2 and
+ * |g|^2 into *slope2 (either may be NULL). */
+int bti_loc_reads(const bti_loc_model *c, uint32_t k);
+const bt_table *bti_loc_table(const bti_loc_model *c, uint32_t k);
+void bti_loc_blend(const bti_loc_model *c, const double sh[4][2], double d[2], double g[2]);
+double bti_loc_neg2ll(const bti_loc_model *c, const double d[2], const double g[2], double *chi2,
+                      double *slope2);
+
+/* bt_locate's mixture of no break (log weight log_none) and each of r's
+ * candidates (log_break + its log evidence): the largest log weight, and
+ * into *sum the sum of every weight divided by it (lib/locate.c; also
+ * bt_pair_posterior's single-break side). */
+double bti_loc_mixture(const bt_locate_result *r, double log_break, double log_none, double *sum);
 
 /* Checks bt_locate's inputs and fills the hypothesis-independent part of
  * *c (fuel tables and weights, shift, noise); lo/hi: the tables used.

@@ -19,7 +19,9 @@ static double knot_y(const phi_curve *c, uint32_t k) {
 
 /* Root of PHI(x) = p inside segment k, where y_k > p >= y_{k+1}: the
  * admissible cubic is strictly decreasing there, so a bracket is kept and
- * each Newton step that leaves it is replaced by bisection. */
+ * each Newton step that leaves it is replaced by bisection.  The cubic is
+ * bt_curve_eval's (bti_hermite_seg), so the root inverts the very values
+ * bt_curve_eval returns. */
 static double solve_segment(const phi_curve *c, uint32_t k, double p) {
   bti_seg s;
   double lo = 0.0, hi = 1.0, x0 = bti_rd_f64(c->knots + 8u * k);
@@ -28,13 +30,13 @@ static double solve_segment(const phi_curve *c, uint32_t k, double p) {
   int it;
   s.k = k;
   s.h = bti_rd_f64(c->knots + 8u * (k + 1u)) - x0;
-  s.ih = 1.0 / s.h; /* every field set (bti_hermite reads h only) */
+  s.ih = 1.0 / s.h;
   s.t = (y0 - p) / (y0 - y1);
   /* The bracket halves at least every other step, so 64 steps are never
    * used up before it closes (a stated bound; coverage: never taken). */
   for (it = 0; it < BT_ROOT_MAX_STEPS; it++) {
     double y, dy, tn;
-    bti_hermite(&s, y0, bti_rd_f32(q + 4), y1, bti_rd_f32(q + 12), &y, &dy);
+    bti_hermite_seg(&s, y0, bti_rd_f32(q + 4), y1, bti_rd_f32(q + 12), &y, &dy);
     if (y == p) break;
     if (y > p)
       lo = s.t;

@@ -33,50 +33,63 @@ static void shift_of(const bt_table *t, uint32_t k, uint32_t mode, double x, dou
   d[1] -= t->intact_tilt[1];
 }
 
-/* Predicted shift at the nominal fuel (d) and its fuel slope (g). */
-static void predict(const loc_model *c, double x, double d[2], double g[2]) {
-  double d_lo[2], d_hi[2], g_lo[2], g_hi[2];
-  shift_of(c->t_lo, c->boom, c->mode, x, d_lo);
-  if (c->t_hi == c->t_lo) {
-    d[0] = d_lo[0];
-    d[1] = d_lo[1];
-  } else {
-    shift_of(c->t_hi, c->boom, c->mode, x, d_hi);
-    d[0] = c->w_lo * d_lo[0] + c->w_hi * d_hi[0];
-    d[1] = c->w_lo * d_lo[1] + c->w_hi * d_hi[1];
-  }
-  g[0] = g[1] = 0.0;
-  if (c->slope_lo == c->slope_hi) return;
-  if (c->slope_lo == c->t_lo && c->slope_hi == c->t_hi) { /* between two tables */
-    g[0] = (d_hi[0] - d_lo[0]) * c->inv_dfuel;
-    g[1] = (d_hi[1] - d_lo[1]) * c->inv_dfuel;
-    return;
-  }
-  shift_of(c->slope_lo, c->boom, c->mode, x, g_lo); /* on a table: its neighbours */
-  shift_of(c->slope_hi, c->boom, c->mode, x, g_hi);
-  g[0] = (g_hi[0] - g_lo[0]) * c->inv_dfuel;
-  g[1] = (g_hi[1] - g_lo[1]) * c->inv_dfuel;
+int bti_loc_reads(const bti_loc_model *c, uint32_t k) {
+  if (k == 0u) return 1;
+  if (k == 1u) return c->t_hi != c->t_lo;
+  /* the slope's own tables only on a table (between two: the bracket's) */
+  return c->slope_lo != c->slope_hi && !(c->slope_lo == c->t_lo && c->slope_hi == c->t_hi);
 }
 
-/* -2 ln L up to the constant shared by every hypothesis (2 ln(2 pi s2)):
- * C = s2 I + vf g g^T, so C^-1 by Sherman-Morrison and det C = s2^2 (1 +
- * vf |g|^2 / s2).  *chi2 (if not NULL) gets the quadratic form alone. */
-static void sample_at(const loc_model *c, double x, loc_sample *s, double *chi2) {
-  double g[2], r0, r1, gr, q, den;
-  predict(c, x, s->d, g);
-  r0 = c->shift[0] - s->d[0];
-  r1 = c->shift[1] - s->d[1];
-  s->slope2 = g[0] * g[0] + g[1] * g[1];
-  gr = g[0] * r0 + g[1] * r1;
-  den = c->var_noise + c->var_fuel * s->slope2;
-  q = (r0 * r0 + r1 * r1 - c->var_fuel * gr * gr / den) / c->var_noise;
+const bt_table *bti_loc_table(const bti_loc_model *c, uint32_t k) {
+  return k == 0u ? c->t_lo : k == 1u ? c->t_hi : k == 2u ? c->slope_lo : c->slope_hi;
+}
+
+void bti_loc_blend(const bti_loc_model *c, const double sh[4][2], double d[2], double g[2]) {
+  uint32_t q;
+  for (q = 0; q < 2; q++) {
+    d[q] = c->t_hi == c->t_lo ? sh[0][q] : c->w_lo * sh[0][q] + c->w_hi * sh[1][q];
+    g[q] = 0.0;
+    if (c->slope_lo == c->slope_hi) continue;
+    if (c->slope_lo == c->t_lo && c->slope_hi == c->t_hi) /* between two tables */
+      g[q] = (sh[1][q] - sh[0][q]) * c->inv_dfuel;
+    else /* on a table: its neighbours */
+      g[q] = (sh[3][q] - sh[2][q]) * c->inv_dfuel;
+  }
+}
+
+/* C = s2 I + vf g g^T, so C^-1 by Sherman-Morrison and det C = s2^2 (1 +
+ * vf |g|^2 / s2). */
+double bti_loc_neg2ll(const bti_loc_model *c, const double d[2], const double g[2], double *chi2,
+                      double *slope2) {
+  const double r0 = c->shift[0] - d[0], r1 = c->shift[1] - d[1];
+  const double g2 = g[0] * g[0] + g[1] * g[1], gr = g[0] * r0 + g[1] * r1;
+  const double den = c->var_noise + c->var_fuel * g2;
+  const double q = (r0 * r0 + r1 * r1 - c->var_fuel * gr * gr / den) / c->var_noise;
+  const double f = q + log(den / c->var_noise);
   if (chi2) *chi2 = q;
-  s->x = x;
-  s->f = q + log(den / c->var_noise);
+  if (slope2) *slope2 = g2;
   /* Values so large that their squares overflow (only adversarial tables
    * hold them) give inf - inf: such an X counts as impossible, and
    * bt_locate reports the hypothesis as degenerate if it is all there is. */
-  if (isnan(s->f)) s->f = HUGE_VAL;
+  return isnan(f) ? HUGE_VAL : f;
+}
+
+/* Predicted shift at the nominal fuel (d) and its fuel slope (g). */
+static void predict(const loc_model *c, double x, double d[2], double g[2]) {
+  double sh[4][2];
+  uint32_t k;
+  for (k = 0; k < 4; k++)
+    if (bti_loc_reads(c, k)) shift_of(bti_loc_table(c, k), c->boom, c->mode, x, sh[k]);
+  bti_loc_blend(c, (const double(*)[2])sh, d, g);
+}
+
+/* -2 ln L up to the constant shared by every hypothesis (2 ln(2 pi s2));
+ * *chi2 (if not NULL) gets the quadratic form alone. */
+static void sample_at(const loc_model *c, double x, loc_sample *s, double *chi2) {
+  double g[2];
+  predict(c, x, s->d, g);
+  s->x = x;
+  s->f = bti_loc_neg2ll(c, s->d, g, chi2, &s->slope2);
 }
 
 static double f_at(const loc_model *c, double x) {
@@ -434,22 +447,30 @@ int bti_loc_setup(const bt_table *const tables[], uint32_t n_tables, const doubl
   return BT_OK;
 }
 
+double bti_loc_mixture(const bt_locate_result *r, double log_break, double log_none, double *sum) {
+  double lmax = log_none;
+  uint32_t i;
+  for (i = 0; i < r->n_candidates; i++)
+    if (log_break + r->candidate[i].log_evidence > lmax)
+      lmax = log_break + r->candidate[i].log_evidence;
+  *sum = exp(log_none - lmax);
+  for (i = 0; i < r->n_candidates; i++)
+    *sum += exp(log_break + r->candidate[i].log_evidence - lmax);
+  return lmax;
+}
+
 /* Posterior of every candidate and of no break from the log weights,
  * normalised with the largest taken out: a candidate's weight is
  * log_break + its log evidence, no break's log_none.  0 if they cannot be
  * normalised (no finite weight: a degenerate likelihood).  The weights are
  * recomputed from the candidates, not kept in an array (stack). */
-static int posterior(bt_locate_result *r, double log_break, double log_none, uint32_t nc) {
-  double lmax = log_none, sum;
+static int posterior(bt_locate_result *r, double log_break, double log_none) {
+  double sum;
+  const double lmax = bti_loc_mixture(r, log_break, log_none, &sum);
   uint32_t i;
-  for (i = 0; i < nc; i++)
-    if (log_break + r->candidate[i].log_evidence > lmax)
-      lmax = log_break + r->candidate[i].log_evidence;
-  sum = exp(log_none - lmax);
-  for (i = 0; i < nc; i++) sum += exp(log_break + r->candidate[i].log_evidence - lmax);
-  if (!(sum >= 1.0 && sum <= (double)(nc + 1u))) return 0; /* also NaN */
+  if (!(sum >= 1.0 && sum <= (double)(r->n_candidates + 1u))) return 0; /* also NaN */
   r->no_break_probability = exp(log_none - lmax) / sum;
-  for (i = 0; i < nc; i++)
+  for (i = 0; i < r->n_candidates; i++)
     r->candidate[i].probability = exp(log_break + r->candidate[i].log_evidence - lmax) / sum;
   return 1;
 }
@@ -513,7 +534,7 @@ int bt_locate(const bt_table *const tables[], uint32_t n_tables, const double be
     if (h.chi2 < chi2_min) chi2_min = h.chi2;
     if (isnan(h.chi2) || isnan(cd->log_evidence)) return BT_E_DEGENERATE;
   }
-  if (!posterior(r, log_break, log(opt->prior_no_break) - 0.5 * r->chi2_no_break, nc))
+  if (!posterior(r, log_break, log(opt->prior_no_break) - 0.5 * r->chi2_no_break))
     return BT_E_DEGENERATE;
   sort_candidates(r, nc);
   return chi2_min > BT_LOCATE_FIT_CHI2 ? BT_E_NO_FIT : BT_OK;

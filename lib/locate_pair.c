@@ -67,49 +67,22 @@ static void pair_shift(lp_search *s, const bt_table *t, const double x[2], doubl
 }
 
 /* The predicted shift d at the nominal fuel and its fuel slope g: the
- * fuel combination of bt_locate's (lib/locate.c, predict) on the two-boom
- * shift. */
+ * fuel blend of bt_locate's (lib/locate.c) on the two-boom shift. */
 static void predict(lp_search *s, const double x[2], double d[2], double g[2]) {
-  const bti_loc_model *c = &s->c;
-  double d_lo[2], d_hi[2], g_lo[2], g_hi[2];
-  pair_shift(s, c->t_lo, x, d_lo);
-  if (c->t_hi == c->t_lo) {
-    d[0] = d_lo[0];
-    d[1] = d_lo[1];
-  } else {
-    pair_shift(s, c->t_hi, x, d_hi);
-    d[0] = c->w_lo * d_lo[0] + c->w_hi * d_hi[0];
-    d[1] = c->w_lo * d_lo[1] + c->w_hi * d_hi[1];
-  }
-  g[0] = g[1] = 0.0;
-  if (c->slope_lo == c->slope_hi) return;
-  if (c->slope_lo == c->t_lo && c->slope_hi == c->t_hi) { /* between two tables */
-    g[0] = (d_hi[0] - d_lo[0]) * c->inv_dfuel;
-    g[1] = (d_hi[1] - d_lo[1]) * c->inv_dfuel;
-    return;
-  }
-  pair_shift(s, c->slope_lo, x, g_lo); /* on a table: its neighbours */
-  pair_shift(s, c->slope_hi, x, g_hi);
-  g[0] = (g_hi[0] - g_lo[0]) * c->inv_dfuel;
-  g[1] = (g_hi[1] - g_lo[1]) * c->inv_dfuel;
+  double sh[4][2];
+  uint32_t k;
+  for (k = 0; k < 4; k++)
+    if (bti_loc_reads(&s->c, k)) pair_shift(s, s->tab[k], x, sh[k]);
+  bti_loc_blend(&s->c, (const double(*)[2])sh, d, g);
 }
 
-/* -2 ln L at (xi, xj) in bt_locate's constant (its sample_at: C = s2 I +
- * vf g g^T by Sherman-Morrison); HUGE_VAL where it is not finite. */
+/* -2 ln L at (xi, xj) in bt_locate's constant (its sample_at). */
 static double f_at(lp_search *s, double xi, double xj, double *chi2) {
-  const bti_loc_model *c = &s->c;
   const double x[2] = {xi, xj};
-  double d[2], g[2], r0, r1, gr, q, den, f;
+  double d[2], g[2];
   s->r->evaluations++;
   predict(s, x, d, g);
-  r0 = c->shift[0] - d[0];
-  r1 = c->shift[1] - d[1];
-  gr = g[0] * r0 + g[1] * r1;
-  den = c->var_noise + c->var_fuel * (g[0] * g[0] + g[1] * g[1]);
-  q = (r0 * r0 + r1 * r1 - c->var_fuel * gr * gr / den) / c->var_noise;
-  if (chi2) *chi2 = q;
-  f = q + log(den / c->var_noise);
-  return isnan(f) ? HUGE_VAL : f;
+  return bti_loc_neg2ll(&s->c, d, g, chi2, NULL);
 }
 
 /* Part end p of boom v, the last one the boom's tip. */
@@ -206,8 +179,13 @@ static uint32_t grid_starts(const lp_search *s, bt_pair_point st[]) {
   return n;
 }
 
-/* d(x) and its Jacobian J[q][a] by central differences (step LP_JAC_STEP,
- * clipped to the boom); g the fuel slope at x. */
+/* -2 ln L at u on axis ua and w on the other. */
+static double f_slice(lp_search *s, uint32_t ua, double u, double w) {
+  return ua == 0u ? f_at(s, u, w, NULL) : f_at(s, w, u, NULL);
+}
+
+/* d(x) and its Jacobian J[a][q] = d d_q / d x_a by central differences
+ * (step LP_JAC_STEP, clipped to the boom); g the fuel slope at x. */
 static void jacobian(lp_search *s, const double x[2], double d[2], double g[2], double J[2][2]) {
   uint32_t a, q;
   predict(s, x, d, g);
@@ -219,7 +197,7 @@ static void jacobian(lp_search *s, const double x[2], double d[2], double g[2], 
     xm[a] = fmax(0.0, x[a] - LP_JAC_STEP);
     predict(s, xp, dp, gg);
     predict(s, xm, dm, gg);
-    for (q = 0; q < 2; q++) J[q][a] = (dp[q] - dm[q]) / (xp[a] - xm[a]);
+    for (q = 0; q < 2; q++) J[a][q] = (dp[q] - dm[q]) / (xp[a] - xm[a]);
   }
 }
 
@@ -232,18 +210,30 @@ static void cov_inverse(const lp_search *s, const double g[2], double W[2][2]) {
   W[0][1] = W[1][0] = -k * g[0] * g[1] / s2;
 }
 
+/* u^T W v. */
+static double wdot(const double W[2][2], const double u[2], const double v[2]) {
+  return u[0] * (W[0][0] * v[0] + W[0][1] * v[1]) + u[1] * (W[1][0] * v[0] + W[1][1] * v[1]);
+}
+
+/* The normal matrix J^T W J (J's rows the derivatives along each X). */
+static void normal(const double W[2][2], const double J[2][2], double F[2][2]) {
+  uint32_t a, b;
+  for (a = 0; a < 2; a++)
+    for (b = 0; b < 2; b++) F[a][b] = wdot(W, J[a], J[b]);
+}
+
 /* Fisher information J^T C^-1 J at x. */
 static void fisher_at(lp_search *s, const double x[2], double F[2][2]) {
   double d[2], g[2], J[2][2], W[2][2];
-  uint32_t a, b, p, q;
   jacobian(s, x, d, g, J);
   cov_inverse(s, g, W);
-  for (a = 0; a < 2; a++)
-    for (b = 0; b < 2; b++) {
-      F[a][b] = 0.0;
-      for (p = 0; p < 2; p++)
-        for (q = 0; q < 2; q++) F[a][b] += J[p][a] * W[p][q] * J[q][b];
-    }
+  normal((const double(*)[2])W, (const double(*)[2])J, F);
+}
+
+/* r = s - d, the observed shift less the predicted one. */
+static void residual(const lp_search *s, const double d[2], double r[2]) {
+  r[0] = s->c.shift[0] - d[0];
+  r[1] = s->c.shift[1] - d[1];
 }
 
 /* Gauss-Newton with Levenberg damping on r = s - d(x) at the covariance of
@@ -256,21 +246,13 @@ static void gauss_newton(lp_search *s, double x[2]) {
     predict(s, x, d, g);
     cov_inverse(s, g, W);
     for (it = 0; it < LP_GN_STEPS; it++) {
-      double r[2], A[2][2], v[2], det, step[2], xn[2], dn[2], gn[2], rn[2], qn, q0;
-      uint32_t a, b;
-      jacobian(s, x, d, gn, J);
-      r[0] = s->c.shift[0] - d[0];
-      r[1] = s->c.shift[1] - d[1];
-      q0 = r[0] * (W[0][0] * r[0] + W[0][1] * r[1]) + r[1] * (W[1][0] * r[0] + W[1][1] * r[1]);
-      for (a = 0; a < 2; a++) {
-        v[a] = 0.0;
-        for (b = 0; b < 2; b++) {
-          A[a][b] = J[0][a] * (W[0][0] * J[0][b] + W[0][1] * J[1][b]) +
-                    J[1][a] * (W[1][0] * J[0][b] + W[1][1] * J[1][b]);
-        }
-        v[a] = J[0][a] * (W[0][0] * r[0] + W[0][1] * r[1]) +
-               J[1][a] * (W[1][0] * r[0] + W[1][1] * r[1]);
-      }
+      double r[2], A[2][2], v[2], det, step[2], xn[2], rn[2], qn, q0;
+      uint32_t a;
+      jacobian(s, x, d, g, J);
+      residual(s, d, r);
+      q0 = wdot((const double(*)[2])W, r, r);
+      normal((const double(*)[2])W, (const double(*)[2])J, A);
+      for (a = 0; a < 2; a++) v[a] = wdot((const double(*)[2])W, J[a], r);
       A[0][0] *= 1.0 + lambda;
       A[1][1] *= 1.0 + lambda;
       det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
@@ -278,11 +260,9 @@ static void gauss_newton(lp_search *s, double x[2]) {
       step[0] = (A[1][1] * v[0] - A[0][1] * v[1]) / det;
       step[1] = (A[0][0] * v[1] - A[1][0] * v[0]) / det;
       for (a = 0; a < 2; a++) xn[a] = fmin(s->len[a], fmax(0.0, x[a] + step[a]));
-      predict(s, xn, dn, gn);
-      rn[0] = s->c.shift[0] - dn[0];
-      rn[1] = s->c.shift[1] - dn[1];
-      qn =
-          rn[0] * (W[0][0] * rn[0] + W[0][1] * rn[1]) + rn[1] * (W[1][0] * rn[0] + W[1][1] * rn[1]);
+      predict(s, xn, d, g);
+      residual(s, d, rn);
+      qn = wdot((const double(*)[2])W, rn, rn);
       if (qn < q0) {
         const double moved = fabs(xn[0] - x[0]) + fabs(xn[1] - x[1]);
         x[0] = xn[0];
@@ -302,8 +282,7 @@ static void gauss_newton(lp_search *s, double x[2]) {
 static double golden_w(lp_search *s, uint32_t ua, double u, double a, double b, double *f_min) {
   const double g = 0.6180339887498949;
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  double f1 = ua == 0 ? f_at(s, u, x1, NULL) : f_at(s, x1, u, NULL);
-  double f2 = ua == 0 ? f_at(s, u, x2, NULL) : f_at(s, x2, u, NULL);
+  double f1 = f_slice(s, ua, u, x1), f2 = f_slice(s, ua, u, x2);
   int i;
   for (i = 0; i < LP_GOLDEN_STEPS && b - a > LP_GOLDEN_TOL; i++) {
     if (f1 < f2) {
@@ -311,13 +290,13 @@ static double golden_w(lp_search *s, uint32_t ua, double u, double a, double b, 
       x2 = x1;
       f2 = f1;
       x1 = b - g * (b - a);
-      f1 = ua == 0 ? f_at(s, u, x1, NULL) : f_at(s, x1, u, NULL);
+      f1 = f_slice(s, ua, u, x1);
     } else {
       a = x1;
       x1 = x2;
       f1 = f2;
       x2 = a + g * (b - a);
-      f2 = ua == 0 ? f_at(s, u, x2, NULL) : f_at(s, x2, u, NULL);
+      f2 = f_slice(s, ua, u, x2);
     }
   }
   *f_min = f1 < f2 ? f1 : f2;
@@ -330,41 +309,36 @@ static void fisher_summary(lp_search *s) {
   bt_pair_candidate *r = s->r;
   const double a = r->fisher[0][0], b = r->fisher[0][1], c = r->fisher[1][1];
   const double m = 0.5 * (a + c), h = hypot(0.5 * (a - c), b);
-  const double lmin = m - h, lmax = fmax(m + h, 0.0);
-  double vx, vy, n;
+  const double lmin = m - h, lmax = fmax(m + h, 0.0), det = a * c - b * b;
+  /* (b, lmin - a) and (lmin - c, b) both solve (F - lmin) v = 0: the
+   * longer, i.e. the one whose other component is the larger */
+  const int second = fabs(lmin - c) > fabs(lmin - a);
+  const double vx = second ? lmin - c : b, vy = second ? b : lmin - a, n = hypot(vx, vy);
   uint32_t k;
   r->eigenvalues[0] = lmin;
   r->eigenvalues[1] = m + h;
-  /* (b, lmin - a) and (lmin - c, b) both solve (F - lmin) v = 0: the longer */
-  vx = b;
-  vy = lmin - a;
-  if (hypot(lmin - c, b) > hypot(vx, vy)) {
-    vx = lmin - c;
-    vy = b;
-  }
-  n = hypot(vx, vy);
   r->weak_axis[0] = n > 0.0 ? vx / n : (a <= c ? 1.0 : 0.0);
   r->weak_axis[1] = n > 0.0 ? vy / n : (a <= c ? 0.0 : 1.0);
   r->rank = lmax <= 0.0 ? 0u : (lmin > 1e-12 * lmax ? 2u : 1u);
-  r->condition = r->rank == 2u ? lmax / lmin : HUGE_VAL;
+  r->condition = HUGE_VAL;
   r->correlation = 0.0;
-  r->sigma_m[0] = r->sigma_m[1] = r->weak_extent_m = HUGE_VAL;
+  r->weak_extent_m = HUGE_VAL;
+  if (r->rank == 2u) {
+    r->condition = lmax / lmin;
+    r->weak_extent_m = sqrt(BT_PAIR_DCHI2 / lmin);
+  }
   for (k = 0; k < 2; k++) {
+    r->sigma_m[k] = HUGE_VAL;
     r->interval_m[k][0] = 0.0;
     r->interval_m[k][1] = s->len[k];
-  }
-  if (r->rank == 2u) {
-    const double det = a * c - b * b, inv[2] = {c / det, a / det};
-    r->sigma_m[0] = sqrt(inv[0]);
-    r->sigma_m[1] = sqrt(inv[1]);
-    r->correlation = (-b / det) / (r->sigma_m[0] * r->sigma_m[1]);
-    r->weak_extent_m = sqrt(BT_PAIR_DCHI2 / lmin);
-    for (k = 0; k < 2; k++) {
-      const double w = sqrt(BT_PAIR_DCHI2 * inv[k]);
+    if (r->rank == 2u) {
+      const double inv = (k == 0u ? c : a) / det, w = sqrt(BT_PAIR_DCHI2 * inv);
+      r->sigma_m[k] = sqrt(inv);
       r->interval_m[k][0] = fmax(0.0, r->x_m[k] - w);
       r->interval_m[k][1] = fmin(s->len[k], r->x_m[k] + w);
     }
   }
+  if (r->rank == 2u) r->correlation = (-b / det) / (r->sigma_m[0] * r->sigma_m[1]);
 }
 
 static void set_best(lp_search *s, const bt_pair_point *p) {
@@ -420,7 +394,7 @@ static void slice(lp_search *s, uint32_t ua, uint32_t node, int on_node, double 
     uint32_t k;
     for (k = 0; k < nw; k++) {
       const double wk = node_x(s, wa, k);
-      const double fk = ua == 0 ? f_at(s, u, wk, NULL) : f_at(s, wk, u, NULL);
+      const double fk = f_slice(s, ua, u, wk);
       if (fk < fb) {
         fb = fk;
         kb = k;
@@ -618,7 +592,7 @@ int bt_locate_pair(const bt_table *const tables[], uint32_t n_tables, const doub
 
 int bt_pair_posterior(const bt_locate_result *single, double prior_no_break, double prior_two_boom,
                       bt_pair_candidate *pairs, uint32_t n, double *two_boom) {
-  double lmax = -HUGE_VAL, sum = 0.0, z, l1max, l1sum = 0.0, l1, l2, ln1;
+  double lmax = -HUGE_VAL, sum = 0.0, z, l1max, l1sum, l1, l2;
   uint32_t k;
   if (!single || !pairs) return BT_E_NULL;
   if (n == 0u || !(prior_no_break > 0.0 && prior_no_break < 1.0) ||
@@ -631,13 +605,8 @@ int bt_pair_posterior(const bt_locate_result *single, double prior_no_break, dou
   for (k = 0; k < n; k++) pairs[k].probability = exp(pairs[k].log_evidence - z);
   if (!two_boom) return BT_OK;
   /* bt_locate's mixture: no break, and each candidate with its share */
-  ln1 = log((1.0 - prior_no_break) / (double)single->n_candidates);
-  l1max = log(prior_no_break) - 0.5 * single->chi2_no_break;
-  for (k = 0; k < single->n_candidates; k++)
-    l1max = fmax(l1max, ln1 + single->candidate[k].log_evidence);
-  l1sum = exp(log(prior_no_break) - 0.5 * single->chi2_no_break - l1max);
-  for (k = 0; k < single->n_candidates; k++)
-    l1sum += exp(ln1 + single->candidate[k].log_evidence - l1max);
+  l1max = bti_loc_mixture(single, log((1.0 - prior_no_break) / (double)single->n_candidates),
+                          log(prior_no_break) - 0.5 * single->chi2_no_break, &l1sum);
   l1 = log(1.0 - prior_two_boom) + l1max + log(l1sum);
   l2 = log(prior_two_boom) + z - log((double)n);
   *two_boom = 1.0 / (1.0 + exp(l1 - l2));
