@@ -43,6 +43,16 @@ static inline double bti_rd_f32(const unsigned char *p) {
   return (double)f;
 }
 
+/* isfinite by the exponent bits (IEEE 754 binary64, as every f64 read
+ * above assumes): the same answer, in integer code.  On a soft-double
+ * target (the Cortex-M4's FPU is single precision) isfinite is a call to
+ * a double compare, about 50 B of code at each of the library's uses. */
+static inline int bti_finite(double x) {
+  uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return (u & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
+
 /* "Is it loaded", the one test every entry point makes of a table. */
 static inline int bti_loaded(const bt_table *t) {
   return t != NULL && t->loaded == BT_TABLE_LOADED && t->bytes != NULL;

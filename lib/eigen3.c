@@ -86,7 +86,7 @@ int bt_eigen_sym3(const double m[3][3], double w[3], double vec[3][3]) {
   for (i = 0; i < 3; i++)
     for (j = 0; j < 3; j++) {
       a[i][j] = i <= j ? m[i][j] : m[j][i];
-      if (!isfinite(a[i][j])) return BT_E_INPUT_NONFINITE;
+      if (!bti_finite(a[i][j])) return BT_E_INPUT_NONFINITE;
       v[i][j] = i == j ? 1.0 : 0.0;
     }
   /* Cyclic Jacobi converges quadratically: a 3x3 takes a handful of sweeps,

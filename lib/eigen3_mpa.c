@@ -136,7 +136,7 @@ static int principal(const double v[BT_PQ_COUNT], double sc, const double m[3], 
   /* NaN, overflow or underflow (|J| beyond about 1e150 or below 1e-150)
    * shows in the rotation's norm or in the moments; with that norm finite
    * and nonzero every axis component is at most 1 */
-  if (!(isfinite(norm) && norm != 0.0)) return BT_E_DEGENERATE;
+  if (!(bti_finite(norm) && norm != 0.0)) return BT_E_DEGENERATE;
   d0 = q.T * q.n1 - pi[0]; /* (a - pi) N1 n2 */
   d1 = q.T * q.n1 - pi[1];
   /* the gap well above the trace's rounding (so the largest moment, the
@@ -153,7 +153,7 @@ static int principal(const double v[BT_PQ_COUNT], double sc, const double m[3], 
     w[1] = hi > lo ? hi : lo;
     w[2] = hi > lo ? lo : hi;
     w[0] = q.tr - (w[1] + w[2]);
-    rc = isfinite(w[0]) && isfinite(w[1]) && isfinite(w[2]) ? BT_OK : BT_E_DEGENERATE;
+    rc = bti_finite(w[0]) && bti_finite(w[1]) && bti_finite(w[2]) ? BT_OK : BT_E_DEGENERATE;
   }
   return rc;
 }
@@ -170,7 +170,7 @@ int bti_principal_from_mpa(const double v[BT_PQ_COUNT], const double J[3][3], co
      * about 1e-15 rad of the XY plane) stays degenerate. */
     for (i = 0; i < 3; i++)
       for (j = 0; j < 3; j++) mx = fabs(J[i][j]) > mx ? fabs(J[i][j]) : mx;
-    if (!isfinite(mx) || mx == 0.0) return BT_E_DEGENERATE;
+    if (!bti_finite(mx) || mx == 0.0) return BT_E_DEGENERATE;
     (void)frexp(mx, &e);
     rc = principal(v, ldexp(1.0, -e), m, w, vec);
     if (rc == BT_OK)

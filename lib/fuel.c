@@ -55,7 +55,7 @@ int bt_fuel_select(const bt_table *const tables[], uint32_t n_tables, double fue
   int rc;
   if (!tables || !idx || !weight || !n_used) return BT_E_NULL;
   if ((rc = bt_table_set_check(tables, n_tables, NULL)) != BT_OK) return rc;
-  if (!isfinite(fuel)) return BT_E_INPUT_NONFINITE;
+  if (!bti_finite(fuel)) return BT_E_INPUT_NONFINITE;
   if ((rc = bti_fuel_bracket(tables, n_tables, fuel, &lo, &hi)) != BT_OK) return rc;
   if (lo == hi) { /* exactly on a table */
     idx[0] = lo;

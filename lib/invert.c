@@ -80,8 +80,8 @@ int bt_invert(const bt_table *t, uint32_t boom, uint32_t mode, double phi_rad, d
   if (!bti_loaded(t)) return BT_E_NOT_LOADED;
   if (boom >= t->boom_count) return BT_E_BOOM_INDEX;
   if (!bti_mode_ok(mode)) return BT_E_MODE;
-  if (!isfinite(phi_rad) || !isfinite(phi_sigma_rad)) return BT_E_INPUT_NONFINITE;
-  if (!(phi_sigma_rad > 0.0) || !isfinite(3.0 * phi_sigma_rad)) return BT_E_SIGMA;
+  if (!bti_finite(phi_rad) || !bti_finite(phi_sigma_rad)) return BT_E_INPUT_NONFINITE;
+  if (!(phi_sigma_rad > 0.0) || !bti_finite(3.0 * phi_sigma_rad)) return BT_E_SIGMA;
   c.t = t;
   c.b = &t->boom[boom];
   c.n = c.b->n_knots;
@@ -117,7 +117,7 @@ static int scaled(const double a[3], double s[3]) {
   double m = 0.0;
   int i;
   for (i = 0; i < 3; i++) {
-    if (!isfinite(a[i])) return BT_E_INPUT_NONFINITE;
+    if (!bti_finite(a[i])) return BT_E_INPUT_NONFINITE;
     if (fabs(a[i]) > m) m = fabs(a[i]);
   }
   if (m == 0.0) return BT_E_ZERO_VECTOR;

@@ -368,28 +368,37 @@ void bt_locate_options_init(bt_locate_options *o) {
   o->model_sigma_rad = 0.0;
 }
 
+/* 1 if every one of the n values is finite. */
+static int all_finite(const double *v, uint32_t n) {
+  uint32_t k;
+  for (k = 0; k < n; k++)
+    if (!bti_finite(v[k])) return 0;
+  return 1;
+}
+
 /* OCS tilt (m_x/m_z, m_y/m_z) of a measured MPA, scale-free. */
 static int tilt_of(const double m[3], double t[2]) {
-  double s;
-  if (!isfinite(m[0]) || !isfinite(m[1]) || !isfinite(m[2])) return BT_E_INPUT_NONFINITE;
+  double s, z;
+  uint32_t k;
+  if (!all_finite(m, 3)) return BT_E_INPUT_NONFINITE;
   s = fmax(fabs(m[0]), fmax(fabs(m[1]), fabs(m[2])));
   if (s == 0.0) return BT_E_ZERO_VECTOR;
-  if (!(m[2] / s > 0.0)) return BT_E_DIRECTION;
-  t[0] = (m[0] / s) / (m[2] / s);
-  t[1] = (m[1] / s) / (m[2] / s);
+  z = m[2] / s;
+  if (!(z > 0.0)) return BT_E_DIRECTION;
+  for (k = 0; k < 2; k++) t[k] = (m[k] / s) / z;
   return BT_OK;
 }
 
 /* A sigma whose square (with room for sums of a few) stays finite. */
 static int sigma_ok(double sigma, int positive) {
-  return (positive ? sigma > 0.0 : sigma >= 0.0) && isfinite(sigma * sigma * 1e3);
+  return (positive ? sigma > 0.0 : sigma >= 0.0) && bti_finite(sigma * sigma * 1e3);
 }
 
 /* The option rules other than the fuel range. */
 static int check_options(const bt_locate_options *o) {
-  if (!isfinite(o->mpa_sigma_rad) || !isfinite(o->fuel_fraction) || !isfinite(o->fuel_sigma) ||
-      !isfinite(o->prior_no_break) || !isfinite(o->model_sigma_rad))
-    return BT_E_INPUT_NONFINITE;
+  const double v[5] = {o->mpa_sigma_rad, o->fuel_fraction, o->fuel_sigma, o->prior_no_break,
+                       o->model_sigma_rad};
+  if (!all_finite(v, 5)) return BT_E_INPUT_NONFINITE;
   if (!sigma_ok(o->mpa_sigma_rad, 1) || !sigma_ok(o->fuel_sigma, 0) ||
       !sigma_ok(o->model_sigma_rad, 0))
     return BT_E_SIGMA;
@@ -554,7 +563,7 @@ int bt_locate_neg2ll(const bt_table *const tables[], uint32_t n_tables, const do
   if (!bti_mode_ok(mode)) return BT_E_MODE;
   L = tables[0]->boom[boom].length_m;
   for (i = 0; i < n_x; i++) {
-    if (!isfinite(x_m[i])) return BT_E_INPUT_NONFINITE;
+    if (!bti_finite(x_m[i])) return BT_E_INPUT_NONFINITE;
     if (x_m[i] < 0.0 || x_m[i] > L) return BT_E_LOCATION;
   }
   c.boom = boom;

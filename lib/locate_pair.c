@@ -256,7 +256,7 @@ static void gauss_newton(lp_search *s, double x[2]) {
       A[0][0] *= 1.0 + lambda;
       A[1][1] *= 1.0 + lambda;
       det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-      if (!(det > 0.0) || !isfinite(det)) break;
+      if (!(det > 0.0) || !bti_finite(det)) break;
       step[0] = (A[1][1] * v[0] - A[0][1] * v[1]) / det;
       step[1] = (A[0][0] * v[1] - A[1][0] * v[0]) / det;
       for (a = 0; a < 2; a++) xn[a] = fmin(s->len[a], fmax(0.0, x[a] + step[a]));
@@ -484,7 +484,7 @@ static double log_evidence(lp_search *s, uint32_t n) {
       }
       if (pass == 0)
         lmax = fmax(lmax, term);
-      else if (isfinite(lmax))
+      else if (bti_finite(lmax))
         sum += exp(term - lmax);
     }
   return (sum > 0.0 ? lmax + log(sum) : -HUGE_VAL) - log(s->len[0] * s->len[1]);
@@ -586,7 +586,7 @@ int bt_locate_pair(const bt_table *const tables[], uint32_t n_tables, const doub
                       span(out, out->n_curve, out->neg2ll_min) <= 2.0 * reach;
   out->log_evidence = log_evidence(&s, out->n_curve);
   keep_inside(out);
-  if (!isfinite(out->neg2ll_min) || isnan(out->log_evidence)) return BT_E_DEGENERATE;
+  if (!bti_finite(out->neg2ll_min) || isnan(out->log_evidence)) return BT_E_DEGENERATE;
   return BT_OK;
 }
 
@@ -599,7 +599,7 @@ int bt_pair_posterior(const bt_locate_result *single, double prior_no_break, dou
       !(prior_two_boom > 0.0 && prior_two_boom < 1.0))
     return BT_E_PRIOR;
   for (k = 0; k < n; k++) lmax = fmax(lmax, pairs[k].log_evidence);
-  if (!isfinite(lmax)) return BT_E_DEGENERATE;
+  if (!bti_finite(lmax)) return BT_E_DEGENERATE;
   for (k = 0; k < n; k++) sum += exp(pairs[k].log_evidence - lmax);
   z = lmax + log(sum);
   for (k = 0; k < n; k++) pairs[k].probability = exp(pairs[k].log_evidence - z);

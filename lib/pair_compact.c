@@ -91,7 +91,7 @@ int bt_pair_tilt(const bt_table *t, uint32_t boom_a, uint32_t mode_a, double x_a
   if (boom_a >= t->boom_count || boom_b >= t->boom_count || boom_a == boom_b)
     return BT_E_BOOM_INDEX;
   if (!bti_mode_ok(mode_a) || !bti_mode_ok(mode_b)) return BT_E_MODE;
-  if (!isfinite(x_a) || !isfinite(x_b)) return BT_E_INPUT_NONFINITE;
+  if (!bti_finite(x_a) || !bti_finite(x_b)) return BT_E_INPUT_NONFINITE;
   if (x_a < 0.0 || x_a > t->boom[boom_a].length_m || x_b < 0.0 || x_b > t->boom[boom_b].length_m)
     return BT_E_LOCATION;
   k = boom_a < boom_b ? 0u : 1u; /* the sections hold boom_i < boom_j */

@@ -18,8 +18,8 @@ int bti_result_from(const double v[BT_PQ_COUNT], const bt_boom_view *ref, uint32
    * a fuel interpolation weights its tables by up to about 2 in size, and
    * a pair adds three boom values, so CM values near the float64 limit can
    * overflow although every table value is finite. */
-  if (!isfinite(in) || in == 0.0 || !isfinite(v[BT_PQ_CMX]) || !isfinite(v[BT_PQ_CMY]) ||
-      !isfinite(v[BT_PQ_CMZ]))
+  if (!bti_finite(in) || in == 0.0 || !bti_finite(v[BT_PQ_CMX]) || !bti_finite(v[BT_PQ_CMY]) ||
+      !bti_finite(v[BT_PQ_CMZ]))
     return BT_E_DEGENERATE;
   /* the tensor straight into the caller's result, where the solver reads
    * it: no copy on the stack */
