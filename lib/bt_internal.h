@@ -270,6 +270,19 @@ double bti_loc_neg2ll(const bti_loc_model *c, const double d[2], const double g[
  * bt_pair_posterior's single-break side). */
 double bti_loc_mixture(const bt_locate_result *r, double log_break, double log_none, double *sum);
 
+/* Golden-section search as plain steps, for bt_locate and bt_locate_pair
+ * (lib/locate.c; no callback, as above): the bracket [a, b] and its two
+ * inner points x[0] < x[1] with their values f[], which the caller fills.
+ * bti_golden_start sets a, b and x; bti_golden_step moves the bracket to
+ * the side of the lower value and returns k, the point x[k] that is new
+ * (its f[k] for the caller to evaluate). */
+#define BTI_GOLDEN_R 0.6180339887498949
+typedef struct bti_golden {
+  double a, b, x[2], f[2];
+} bti_golden;
+void bti_golden_start(bti_golden *g, double a, double b);
+uint32_t bti_golden_step(bti_golden *g);
+
 /* Checks bt_locate's inputs and fills the hypothesis-independent part of
  * *c (fuel tables and weights, shift, noise); lo/hi: the tables used.
  * BT_OK or bt_locate's input codes (lib/locate.c). */

@@ -23,18 +23,21 @@ static void rotate(double a[3][3], double v[3][3], int p, int q) {
   a[p][p] -= h;
   a[q][q] += h;
   a[p][q] = a[q][p] = 0.0;
-  for (r = 0; r < 3; r++) {
+  /* rows 0-2: v's columns p, q; rows 3-5: a's, then mirrored (one copy of
+   * the rotation in the code) */
+  for (r = 0; r < 6; r++) {
+    double(*m)[3] = r < 3 ? v : a;
+    const int i = r % 3;
     double g, hh;
-    if (r != p && r != q) {
-      g = a[r][p];
-      hh = a[r][q];
-      a[r][p] = a[p][r] = g - s * (hh + g * tau);
-      a[r][q] = a[q][r] = hh + s * (g - hh * tau);
+    if (r >= 3 && (i == p || i == q)) continue;
+    g = m[i][p];
+    hh = m[i][q];
+    m[i][p] = g - s * (hh + g * tau);
+    m[i][q] = hh + s * (g - hh * tau);
+    if (r >= 3) {
+      a[p][i] = a[i][p];
+      a[q][i] = a[i][q];
     }
-    g = v[r][p];
-    hh = v[r][q];
-    v[r][p] = g - s * (hh + g * tau);
-    v[r][q] = hh + s * (g - hh * tau);
   }
 }
 

@@ -128,34 +128,48 @@ static double cell_bound(const loc_model *c, const loc_sample *a, const loc_samp
   return chord_bound(c, a->d, b->d, var_max) + log1p(c->var_fuel * s_min / c->var_noise);
 }
 
+void bti_golden_start(bti_golden *g, double a, double b) {
+  g->a = a;
+  g->b = b;
+  g->x[0] = b - BTI_GOLDEN_R * (b - a);
+  g->x[1] = a + BTI_GOLDEN_R * (b - a);
+}
+
+uint32_t bti_golden_step(bti_golden *g) {
+  if (g->f[0] < g->f[1]) { /* the minimum lies in [a, x1]: x0 becomes x1 */
+    g->b = g->x[1];
+    g->x[1] = g->x[0];
+    g->f[1] = g->f[0];
+    g->x[0] = g->b - BTI_GOLDEN_R * (g->b - g->a);
+    return 0;
+  }
+  g->a = g->x[0];
+  g->x[0] = g->x[1];
+  g->f[0] = g->f[1];
+  g->x[1] = g->a + BTI_GOLDEN_R * (g->b - g->a);
+  return 1;
+}
+
 /* Golden-section minimum of f on [a, b], ends included. */
 static double golden(const loc_model *c, double a, double b, double *f_min) {
-  const double r = 0.6180339887498949;
-  double x1 = b - r * (b - a), x2 = a + r * (b - a);
-  double f1 = f_at(c, x1), f2 = f_at(c, x2);
   const double fa = f_at(c, a), fb = f_at(c, b);
   double x_best, f_best;
+  bti_golden g;
+  uint32_t k;
   int i;
+  bti_golden_start(&g, a, b);
+  for (k = 0; k < 2; k++) g.f[k] = f_at(c, g.x[k]);
   /* The tolerance ends the loop on cells narrower than about 3 m (all the
    * tables tested); the 60 steps (0.618^60 = 3e-13 of the cell) end it on
    * wider cells near X = 0. */
-  for (i = 0; i < LOC_GOLDEN_STEPS && b - a > 1e-12 * (1.0 + fabs(a)); i++) {
-    if (f1 < f2) {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - r * (b - a);
-      f1 = f_at(c, x1);
-    } else {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + r * (b - a);
-      f2 = f_at(c, x2);
-    }
+  for (i = 0; i < LOC_GOLDEN_STEPS && g.b - g.a > 1e-12 * (1.0 + fabs(g.a)); i++) {
+    k = bti_golden_step(&g);
+    g.f[k] = f_at(c, g.x[k]);
   }
-  x_best = f1 < f2 ? x1 : x2;
-  f_best = f1 < f2 ? f1 : f2;
+  k = g.f[0] < g.f[1] ? 0u : 1u;
+  x_best = g.x[k];
+  f_best = g.f[k];
+  /* the ends where they were evaluated (the bracket has moved since) */
   if (fa < f_best) {
     x_best = a;
     f_best = fa;

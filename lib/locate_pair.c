@@ -280,27 +280,18 @@ static void gauss_newton(lp_search *s, double x[2]) {
 
 /* Golden-section minimum of -2 ln L along w at fixed u on [a, b]. */
 static double golden_w(lp_search *s, uint32_t ua, double u, double a, double b, double *f_min) {
-  const double g = 0.6180339887498949;
-  double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  double f1 = f_slice(s, ua, u, x1), f2 = f_slice(s, ua, u, x2);
+  bti_golden g;
+  uint32_t k;
   int i;
-  for (i = 0; i < LP_GOLDEN_STEPS && b - a > LP_GOLDEN_TOL; i++) {
-    if (f1 < f2) {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - g * (b - a);
-      f1 = f_slice(s, ua, u, x1);
-    } else {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + g * (b - a);
-      f2 = f_slice(s, ua, u, x2);
-    }
+  bti_golden_start(&g, a, b);
+  for (k = 0; k < 2; k++) g.f[k] = f_slice(s, ua, u, g.x[k]);
+  for (i = 0; i < LP_GOLDEN_STEPS && g.b - g.a > LP_GOLDEN_TOL; i++) {
+    k = bti_golden_step(&g);
+    g.f[k] = f_slice(s, ua, u, g.x[k]);
   }
-  *f_min = f1 < f2 ? f1 : f2;
-  return f1 < f2 ? x1 : x2;
+  k = g.f[0] < g.f[1] ? 0u : 1u;
+  *f_min = g.f[k];
+  return g.x[k];
 }
 
 /* The eigen-decomposition of the 2x2 Fisher information and what follows
