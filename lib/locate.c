@@ -278,12 +278,12 @@ static void pass_step(const loc_model *c, loc_pass *p, bt_locate_candidate *cd, 
     p->f_low = fb;
     p->x_low = xb;
   }
-  if (!p->inside && fb <= p->level) {
-    p->inside = 1;
-    p->segment_start = crossing(c, xa, fa, xb, p->level);
-  } else if (p->inside && fb > p->level) {
-    p->inside = 0;
-    add_segment(cd, p->segment_start, crossing(c, xa, fa, xb, p->level));
+  /* into the set, or out of it: the crossing, in the code once */
+  if (p->inside ? fb > p->level : fb <= p->level) {
+    const double x = crossing(c, xa, fa, xb, p->level);
+    if (p->inside) add_segment(cd, p->segment_start, x);
+    p->segment_start = x;
+    p->inside = !p->inside;
   }
 }
 

@@ -141,21 +141,30 @@ static int grid_pass(lp_search *s) {
   return finite ? BT_OK : BT_E_DEGENERATE;
 }
 
-/* Inserts a start into the sorted list st[0..*n) (at most
- * BT_PAIR_MAX_STARTS, the best kept; an equal node pair only once). */
-static void add_start(bt_pair_point st[], uint32_t *n, double xi, double xj, double f) {
+/* Inserts p into the list l[0..*n), sorted by -2 ln L (after its equals),
+ * at most BT_PAIR_MAX_STARTS long (the best kept); not if a point listed
+ * is within `same` of it on both axes (same = 0: only an equal X pair). */
+static void insert_point(bt_pair_point l[], uint32_t *n, const bt_pair_point *p, double same) {
   uint32_t k, at;
-  for (k = 0; k < *n; k++)
-    if (st[k].x_m[0] == xi && st[k].x_m[1] == xj) return;
-  for (at = *n; at > 0u && st[at - 1u].neg2ll > f; at--) {
+  for (k = 0; k < *n; k++) {
+    const double d0 = fabs(l[k].x_m[0] - p->x_m[0]), d1 = fabs(l[k].x_m[1] - p->x_m[1]);
+    if ((d0 < same || d0 == 0.0) && (d1 < same || d1 == 0.0)) return;
+  }
+  for (at = *n; at > 0u && l[at - 1u].neg2ll > p->neg2ll; at--) {
   }
   if (at >= BT_PAIR_MAX_STARTS) return;
-  for (k = *n < BT_PAIR_MAX_STARTS ? *n : BT_PAIR_MAX_STARTS - 1u; k > at; k--) st[k] = st[k - 1u];
-  st[at].x_m[0] = xi;
-  st[at].x_m[1] = xj;
-  st[at].neg2ll = f;
-  st[at].fisher_w = 0.0;
+  for (k = *n < BT_PAIR_MAX_STARTS ? *n : BT_PAIR_MAX_STARTS - 1u; k > at; k--) l[k] = l[k - 1u];
+  l[at] = *p;
   if (*n < BT_PAIR_MAX_STARTS) (*n)++;
+}
+
+static void add_start(bt_pair_point st[], uint32_t *n, double xi, double xj, double f) {
+  bt_pair_point p;
+  p.x_m[0] = xi;
+  p.x_m[1] = xj;
+  p.neg2ll = f;
+  p.fisher_w = 0.0;
+  insert_point(st, n, &p, 0.0);
 }
 
 /* Starts: the local minima of both profiles (each with its best node of
@@ -246,20 +255,20 @@ static void gauss_newton(lp_search *s, double x[2]) {
     predict(s, x, d, g);
     cov_inverse(s, g, W);
     for (it = 0; it < LP_GN_STEPS; it++) {
-      double r[2], A[2][2], v[2], det, step[2], xn[2], rn[2], qn, q0;
+      double r[2], A[2][2], v[2], det, xn[2], rn[2], qn, q0;
       uint32_t a;
       jacobian(s, x, d, g, J);
       residual(s, d, r);
       q0 = wdot((const double(*)[2])W, r, r);
       normal((const double(*)[2])W, (const double(*)[2])J, A);
       for (a = 0; a < 2; a++) v[a] = wdot((const double(*)[2])W, J[a], r);
-      A[0][0] *= 1.0 + lambda;
-      A[1][1] *= 1.0 + lambda;
+      for (a = 0; a < 2; a++) A[a][a] *= 1.0 + lambda;
       det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
       if (!(det > 0.0) || !bti_finite(det)) break;
-      step[0] = (A[1][1] * v[0] - A[0][1] * v[1]) / det;
-      step[1] = (A[0][0] * v[1] - A[1][0] * v[0]) / det;
-      for (a = 0; a < 2; a++) xn[a] = fmin(s->len[a], fmax(0.0, x[a] + step[a]));
+      for (a = 0; a < 2; a++) {
+        const double step = (A[1u - a][1u - a] * v[a] - A[a][1u - a] * v[1u - a]) / det;
+        xn[a] = fmin(s->len[a], fmax(0.0, x[a] + step));
+      }
       predict(s, xn, d, g);
       residual(s, d, rn);
       qn = wdot((const double(*)[2])W, rn, rn);
@@ -348,7 +357,7 @@ static void set_best(lp_search *s, const bt_pair_point *p) {
  * on it); the distinct minima into r->solution, best first. */
 static void refine_starts(lp_search *s, const bt_pair_point st[], uint32_t n) {
   bt_pair_candidate *r = s->r;
-  uint32_t k, j, at;
+  uint32_t k;
   r->n_solutions = 0;
   for (k = 0; k < n; k++) {
     bt_pair_point p = st[k];
@@ -356,15 +365,7 @@ static void refine_starts(lp_search *s, const bt_pair_point st[], uint32_t n) {
     gauss_newton(s, p.x_m);
     p.neg2ll = f_at(s, p.x_m[0], p.x_m[1], &chi2);
     if (!(p.neg2ll <= st[k].neg2ll)) p = st[k];
-    for (j = 0; j < r->n_solutions; j++)
-      if (fabs(r->solution[j].x_m[0] - p.x_m[0]) < LP_DUPLICATE &&
-          fabs(r->solution[j].x_m[1] - p.x_m[1]) < LP_DUPLICATE)
-        break;
-    if (j < r->n_solutions) continue;
-    for (at = r->n_solutions; at > 0u && r->solution[at - 1u].neg2ll > p.neg2ll; at--)
-      r->solution[at] = r->solution[at - 1u];
-    r->solution[at] = p;
-    r->n_solutions++;
+    insert_point(r->solution, &r->n_solutions, &p, LP_DUPLICATE);
   }
 }
 
@@ -529,9 +530,8 @@ static void profile_best(lp_search *s) {
   for (k = 1; k < r->n_curve; k++)
     if (r->curve[k].neg2ll < r->curve[kb].neg2ll) kb = k;
   if (r->n_curve == 0u || !(r->curve[kb].neg2ll < r->neg2ll_min)) return;
-  if (r->n_solutions < BT_PAIR_MAX_STARTS) r->n_solutions++;
-  for (k = r->n_solutions - 1u; k > 0u; k--) r->solution[k] = r->solution[k - 1u];
-  r->solution[0] = r->curve[kb];
+  /* below every solution (the first is at neg2ll_min): it goes first */
+  insert_point(r->solution, &r->n_solutions, &r->curve[kb], -1.0);
   set_best(s, &r->solution[0]);
 }
 
