@@ -43,15 +43,13 @@ typedef struct frame_q {
   double tx, ty, n2, n1, T, b1, b2, f11, f12, f22, tr;
 } frame_q;
 
-/* ... of J times sc (a power of two: exact), with its trace; tilt and
+/* ... of J, with its trace; tilt and
  * tensor read from the tabulated quantities v (pair-grid order), which
  * have long been written when the caller's copy of J has just been. */
-static frame_q project(const double v[BT_PQ_COUNT], double sc) {
+static frame_q project(const double v[BT_PQ_COUNT]) {
   const double tx = v[BT_PQ_TX], ty = v[BT_PQ_TY];
-  double xx = v[BT_PQ_JXX], yy = v[BT_PQ_JYY], zz = v[BT_PQ_JZZ], xy = v[BT_PQ_JXY],
-         xz = v[BT_PQ_JXZ], yz = v[BT_PQ_JYZ];
-  if (sc != 1.0) /* the retry only: no multiplication on the fast path's chain */
-    xx *= sc, yy *= sc, zz *= sc, xy *= sc, xz *= sc, yz *= sc;
+  const double xx = v[BT_PQ_JXX], yy = v[BT_PQ_JYY], zz = v[BT_PQ_JZZ], xy = v[BT_PQ_JXY],
+               xz = v[BT_PQ_JXZ], yz = v[BT_PQ_JYZ];
   const double n1 = 1.0 + tx * tx, f2x = -tx * ty, f2z = -ty; /* f2 = (f2x, n1, f2z) */
   const double ux = xx * tx + xy * ty + xz, uy = xy * tx + yy * ty + yz,
                uz = xz * tx + yz * ty + zz;
@@ -106,6 +104,7 @@ static double transverse_axes(const frame_q *q, double mz, double vec[3][3], dou
   const double rho = sqrt(h * h + q->n2 * (q->f12 * q->f12)), mean = 0.5 * (p11 + q->f22);
   const double txy = q->tx * q->ty;
   double g = fabs(h) + rho, p = q->f12 * (q->n2 * mz), in, x, y, y2, x2, nn;
+  int j;
   if (g == 0.0) g = 1.0, p = 0.0; /* P is a multiple of I: f2, f1 as they are */
   /* one root for the norm and |f1|, 1/sqrt(nn) as sqrt(nn) / nn: the root
    * and the division run side by side */
@@ -113,8 +112,11 @@ static double transverse_axes(const frame_q *q, double mz, double vec[3][3], dou
   in = sqrt(nn) * (1.0 / nn);
   x = (h >= 0.0 ? p : g) * in, y = (h >= 0.0 ? g : p) * in; /* the larger, over |f1| */
   y2 = y * mz, x2 = x * mz;                                 /* over |f2| = |f1| n */
-  put_column(vec, 1, x - y2 * txy, y2 * q->n1, -x * q->tx - y2 * q->ty);
-  put_column(vec, 2, -y - x2 * txy, x2 * q->n1, y * q->tx - x2 * q->ty);
+  /* column j from (a, b) = (x, y2), then (-y, x2): one copy in the code */
+  for (j = 1; j < 3; j++) {
+    const double a = j == 1 ? x : -y, b = j == 1 ? y2 : x2;
+    put_column(vec, j, a - b * txy, b * q->n1, -a * q->tx - b * q->ty);
+  }
   pi[0] = mean + rho;
   pi[1] = mean - rho;
   return in;
@@ -123,12 +125,12 @@ static double transverse_axes(const frame_q *q, double mz, double vec[3][3], dou
 /* What principal() found: the moments (fast path), or only the frame. */
 #define BTI_FRAME_ONLY 1
 
-/* Steps 1 to 3 on J sc: the frame into vec always; the moments (times sc)
+/* Steps 1 to 3 on v's J: the frame into vec always; the moments
  * into w and BT_OK on the fast path, else BTI_FRAME_ONLY with w untouched;
  * BT_E_DEGENERATE where squares over- or underflowed. */
-static int principal(const double v[BT_PQ_COUNT], double sc, const double m[3], double w[3],
+static int principal(const double v[BT_PQ_COUNT], const double m[3], double w[3],
                      double vec[3][3]) {
-  const frame_q q = project(v, sc);
+  const frame_q q = project(v);
   double pi[2], d0, d1;
   int i, rc = BTI_FRAME_ONLY;
   const double norm = transverse_axes(&q, m[2], vec, pi);
@@ -160,19 +162,24 @@ static int principal(const double v[BT_PQ_COUNT], double sc, const double m[3], 
 
 int bti_principal_from_mpa(const double v[BT_PQ_COUNT], const double J[3][3], const double m[3],
                            double w[3], double vec[3][3]) {
-  int e = 0, rc = principal(v, 1.0, m, w, vec);
+  double vs[BT_PQ_COUNT];
+  const double *vp = v; /* v, or its copy with J scaled */
+  int e = 0, rc = principal(v, m, w, vec);
   if (rc == BT_E_DEGENERATE) {
-    double mx = 0.0;
+    double mx = 0.0, sc;
     int i, j;
     /* Finite entries whose squares over- or underflow: once more with J
-     * scaled by a power of two, the moments scaled back.  Inertia in kg m^2
-     * never takes this path; a tilt whose powers overflow (an MPA within
-     * about 1e-15 rad of the XY plane) stays degenerate. */
+     * scaled by a power of two (exact), the moments scaled back.  Inertia
+     * in kg m^2 never takes this path; a tilt whose powers overflow (an
+     * MPA within about 1e-15 rad of the XY plane) stays degenerate. */
     for (i = 0; i < 3; i++)
       for (j = 0; j < 3; j++) mx = fabs(J[i][j]) > mx ? fabs(J[i][j]) : mx;
     if (!bti_finite(mx) || mx == 0.0) return BT_E_DEGENERATE;
     (void)frexp(mx, &e);
-    rc = principal(v, ldexp(1.0, -e), m, w, vec);
+    sc = ldexp(1.0, -e);
+    for (i = 0; i < BT_PQ_COUNT; i++) vs[i] = i >= BT_PQ_JXX ? v[i] * sc : v[i];
+    vp = vs;
+    rc = principal(vp, m, w, vec);
     if (rc == BT_OK)
       for (i = 0; i < 3; i++) w[i] = ldexp(w[i], e);
   }
@@ -180,8 +187,7 @@ int bti_principal_from_mpa(const double v[BT_PQ_COUNT], const double J[3][3], co
     /* The tilt is not within 1e-4 of the gap of an eigenvector: the moments
      * from the eigen-solve (vec its scratch), from this frame (so the two
      * never share the stack), then the frame once more. */
-    rc = bt_eigen_sym3(J, w, vec) == BT_OK &&
-                 principal(v, ldexp(1.0, -e), m, w, vec) == BTI_FRAME_ONLY
+    rc = bt_eigen_sym3(J, w, vec) == BT_OK && principal(vp, m, w, vec) == BTI_FRAME_ONLY
              ? BT_OK
              : BT_E_DEGENERATE;
   }
