@@ -182,7 +182,7 @@ enum bt_status { BT_STATUS_LIST(BT_STATUS_ENUM_) };
  * every other; "unknown boomtab status" for any other value.  Never NULL.
  *
  * Returns: the text.
- * Bounds: no loop (a switch); stack 8 B / 0 B. */
+ * Bounds: one pass over the codes of BT_STATUS_LIST; stack 8 B / 0 B. */
 const char *bt_strerror(int status);
 
 /* bt_crc32 — CRC-32 of a buffer (IEEE 802.3, reflected, as zlib's crc32()).

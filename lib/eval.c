@@ -74,7 +74,7 @@ static int check_state(const bt_table *t, const bt_state *s, uint32_t idx[2], ui
     const double f = s->boom[k].fraction;
     /* one test passes every valid fraction (NaN fails it too); only a
      * failure asks which rule was broken */
-    if (!(f >= 0.0 && f <= 1.0)) return isfinite(f) ? BT_E_FRACTION : BT_E_INPUT_NONFINITE;
+    if (!(f >= 0.0 && f <= 1.0)) return bti_finite(f) ? BT_E_FRACTION : BT_E_INPUT_NONFINITE;
     if (!bti_mode_ok(s->boom[k].mode)) return BT_E_MODE;
     if (f < 1.0 && n < 2) idx[n] = k;
     if (f < 1.0) n++;

@@ -126,14 +126,18 @@ static int scaled(const double a[3], double s[3]) {
 }
 
 int bt_phi_from_mpa(const double before[3], const double after[3], double *phi_rad) {
-  double a[3], b[3], cx, cy, cz;
-  int rc;
+  double a[3], b[3], cc = 0.0, dot = 0.0;
+  int rc, i;
   if (!before || !after || !phi_rad) return BT_E_NULL;
   if ((rc = scaled(before, a)) != BT_OK) return rc;
   if ((rc = scaled(after, b)) != BT_OK) return rc;
-  cx = a[1] * b[2] - a[2] * b[1];
-  cy = a[2] * b[0] - a[0] * b[2];
-  cz = a[0] * b[1] - a[1] * b[0];
-  *phi_rad = atan2(sqrt(cx * cx + cy * cy + cz * cz), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+  /* |a x b|^2 and a . b, component by component (each sum in x, y, z order) */
+  for (i = 0; i < 3; i++) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    const double c = a[j] * b[k] - a[k] * b[j];
+    cc = i == 0 ? c * c : cc + c * c;
+    dot = i == 0 ? a[i] * b[i] : dot + a[i] * b[i];
+  }
+  *phi_rad = atan2(sqrt(cc), dot);
   return BT_OK;
 }

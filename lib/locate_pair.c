@@ -456,24 +456,24 @@ static double log_evidence(lp_search *s, uint32_t n) {
   uint32_t k, pass;
   for (pass = 0; pass < 2; pass++) /* the largest term first, then the sum */
     for (k = 0; k < (r->identifiable ? r->n_solutions : n); k++) {
+      const bt_pair_point *p = r->identifiable ? &r->solution[k] : &r->curve[k];
+      double a, arg, c; /* term = -neg2ll / 2 + a + c ln arg */
       if (r->identifiable) {
-        double F[2][2], det;
-        const bt_pair_point *p = &r->solution[k];
+        double F[2][2];
         if (p->neg2ll > r->neg2ll_min + BT_PAIR_DCHI2) continue;
         fisher_at(s, p->x_m, F);
-        det = F[0][0] * F[1][1] - F[0][1] * F[1][0];
-        if (!(det > 0.0)) continue;
-        term = -0.5 * p->neg2ll + log(LP_TWO_PI) - 0.5 * log(det);
+        arg = F[0][0] * F[1][1] - F[0][1] * F[1][0]; /* det F */
+        a = log(LP_TWO_PI);
+        c = -0.5;
       } else {
-        const bt_pair_point *p = &r->curve[k];
         const double dl = k > 0u ? p->x_m[ua] - r->curve[k - 1u].x_m[ua] : 0.0;
         const double dr = k + 1u < n ? r->curve[k + 1u].x_m[ua] - p->x_m[ua] : 0.0;
-        const double width = 0.5 * (dl + dr);
-        const double sl =
-            p->fisher_w > 0.0 ? 0.5 * log(LP_TWO_PI / p->fisher_w) : log(s->len[1u - ua]);
-        if (!(width > 0.0)) continue;
-        term = -0.5 * p->neg2ll + sl + log(width);
+        arg = 0.5 * (dl + dr); /* the width */
+        a = p->fisher_w > 0.0 ? 0.5 * log(LP_TWO_PI / p->fisher_w) : log(s->len[1u - ua]);
+        c = 1.0;
       }
+      if (!(arg > 0.0)) continue;
+      term = -0.5 * p->neg2ll + a + c * log(arg);
       if (pass == 0)
         lmax = fmax(lmax, term);
       else if (bti_finite(lmax))
@@ -538,13 +538,14 @@ static void profile_best(lp_search *s) {
 /* Keeps the curve slices and solutions inside the set, in order. */
 static void keep_inside(bt_pair_candidate *r) {
   const double level = r->neg2ll_min + BT_PAIR_DCHI2;
-  uint32_t k, j = 0;
-  for (k = 0; k < r->n_curve; k++)
-    if (r->curve[k].neg2ll <= level) r->curve[j++] = r->curve[k];
-  r->n_curve = j;
-  for (k = 0, j = 0; k < r->n_solutions; k++)
-    if (r->solution[k].neg2ll <= level) r->solution[j++] = r->solution[k];
-  r->n_solutions = j;
+  bt_pair_point *const list[2] = {r->curve, r->solution};
+  uint32_t *const count[2] = {&r->n_curve, &r->n_solutions};
+  uint32_t i, k, j;
+  for (i = 0; i < 2; i++) {
+    for (k = 0, j = 0; k < *count[i]; k++)
+      if (list[i][k].neg2ll <= level) list[i][j++] = list[i][k];
+    *count[i] = j;
+  }
 }
 
 int bt_locate_pair(const bt_table *const tables[], uint32_t n_tables, const double before[3],

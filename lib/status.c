@@ -4,14 +4,17 @@
  * without its text. */
 #include "boomtab.h"
 
-#define BTI_STATUS_CASE(name, value, text) \
-  case name:                               \
-    return text;
+/* The codes and their texts as two arrays in list order: a switch over
+ * codes up to 104 made a 420 B jump table of pointers on the Cortex-M4
+ * (every code fits a byte: a larger one would not compile, -Woverflow). */
+#define BTI_STATUS_CODE(name, value, text) value,
+#define BTI_STATUS_TEXT(name, value, text) text,
+static const unsigned char codes[] = {BT_STATUS_LIST(BTI_STATUS_CODE)};
+static const char *const texts[] = {BT_STATUS_LIST(BTI_STATUS_TEXT)};
 
 const char *bt_strerror(int status) {
-  switch (status) {
-    BT_STATUS_LIST(BTI_STATUS_CASE)
-    default:
-      return "unknown boomtab status";
-  }
+  unsigned k;
+  for (k = 0; k < sizeof codes; k++)
+    if (codes[k] == status) return texts[k];
+  return "unknown boomtab status";
 }

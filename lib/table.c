@@ -84,7 +84,7 @@ static int check_header_words(bt_table *t) {
    * 8-byte word between them that is not an f64 holds samples + reserved. */
   for (off = BT_HDR_FUEL_FRACTION; off < BT_HDR_RESERVED_U64; off += 8u) {
     if (off == BT_HDR_BUDGET_SAMPLES) continue;
-    if (!isfinite(bti_rd_f64(p + off))) return fail_header(t, BT_E_NONFINITE, off);
+    if (!bti_finite(bti_rd_f64(p + off))) return fail_header(t, BT_E_NONFINITE, off);
   }
   return BT_OK;
 }
@@ -127,7 +127,7 @@ static int check_nodes(bt_table *t, uint32_t off, uint32_t n, double span, where
   double prev = 0.0;
   for (k = 0; k < n; k++) {
     const double x = bti_rd_f64(t->bytes + off + 8u * k);
-    if (!isfinite(x)) return fail_in(t, BT_E_NONFINITE, off + 8u * k, w);
+    if (!bti_finite(x)) return fail_in(t, BT_E_NONFINITE, off + 8u * k, w);
     if (k > 0 && !(x > prev)) return fail_in(t, BT_E_KNOTS, off + 8u * k, w);
     if (k > 0 && span > 0.0 && !(x - prev >= BT_MIN_SPACING_M))
       return fail_in(t, BT_E_KNOTS, off + 8u * k, w);
