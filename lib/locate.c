@@ -365,8 +365,8 @@ static void one_hypothesis(const loc_model *c, bt_locate_candidate *cd, loc_hypo
   h->x_ml = x_best;
   sample_at(c, x_best, &at_ml, &h->chi2);
   if (p.inside) add_segment(cd, p.segment_start, L);
-  if (cd->n_segments == 0u) add_segment(cd, x_best, x_best); /* ML between the samples */
-  /* the ML point itself is always inside (it may sit between two steps) */
+  /* the ML point itself is always inside (it may sit between two steps;
+   * with no segment at all, the ML point between the samples is the set) */
   for (s = 0; s < cd->n_segments; s++)
     if (x_best >= cd->segment_m[s][0] && x_best <= cd->segment_m[s][1]) break;
   if (s == cd->n_segments) add_segment(cd, x_best, x_best);
@@ -410,12 +410,13 @@ static int sigma_ok(double sigma, int positive) {
 
 /* The option rules other than the fuel range. */
 static int check_options(const bt_locate_options *o) {
-  const double v[5] = {o->mpa_sigma_rad, o->fuel_fraction, o->fuel_sigma, o->prior_no_break,
-                       o->model_sigma_rad};
+  /* the three sigmas first: the MPA's (> 0), the fuel's and the model's (>= 0) */
+  const double v[5] = {o->mpa_sigma_rad, o->fuel_sigma, o->model_sigma_rad, o->fuel_fraction,
+                       o->prior_no_break};
+  uint32_t k;
   if (!all_finite(v, 5)) return BT_E_INPUT_NONFINITE;
-  if (!sigma_ok(o->mpa_sigma_rad, 1) || !sigma_ok(o->fuel_sigma, 0) ||
-      !sigma_ok(o->model_sigma_rad, 0))
-    return BT_E_SIGMA;
+  for (k = 0; k < 3; k++)
+    if (!sigma_ok(v[k], k == 0u)) return BT_E_SIGMA;
   return BT_OK;
 }
 

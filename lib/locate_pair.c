@@ -179,10 +179,8 @@ static uint32_t grid_starts(const lp_search *s, bt_pair_point st[]) {
       if (!(f[k] < HUGE_VAL) || (k > 0 && f[k - 1u] < f[k]) ||
           (k + 1u < r->n_nodes[ax] && f[k + 1u] < f[k]))
         continue;
-      if (ax == 0)
-        add_start(st, &n, node_x(s, 0, k), node_x(s, 1, o), f[k]);
-      else
-        add_start(st, &n, node_x(s, 0, o), node_x(s, 1, k), f[k]);
+      const double xk = node_x(s, ax, k), xo = node_x(s, 1u - ax, o);
+      add_start(st, &n, ax == 0u ? xk : xo, ax == 0u ? xo : xk, f[k]);
     }
   }
   return n;
