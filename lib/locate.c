@@ -150,9 +150,8 @@ uint32_t bti_golden_step(bti_golden *g) {
   return 1;
 }
 
-/* Golden-section minimum of f on [a, b], ends included. */
-static double golden(const loc_model *c, double a, double b, double *f_min) {
-  const double fa = f_at(c, a), fb = f_at(c, b);
+/* Golden-section minimum of f on [a, b], ends (values fa, fb) included. */
+static double golden(const loc_model *c, double a, double fa, double b, double fb, double *f_min) {
   double x_best, f_best;
   bti_golden g;
   uint32_t k;
@@ -232,7 +231,7 @@ static void find_minimum(const loc_model *c, double *x_best, double *f_best) {
     sample_at(c, cell_end(c, j), &cur, NULL);
     if (cell_bound(c, &prev, &cur) < *f_best) {
       double f_min;
-      const double x_min = golden(c, prev.x, cur.x, &f_min);
+      const double x_min = golden(c, prev.x, prev.f, cur.x, cur.f, &f_min);
       if (f_min < *f_best) {
         *f_best = f_min;
         *x_best = x_min;

@@ -19,7 +19,8 @@ TARGET_TABLE_C ?= $(TARGET_FIXTURE)
 TARGET_TABLE_SYM ?=
 TARGET_REL     ?= 1e-12
 TARGET_TIMEOUT ?= 120
-# Flash goal of the whole Cortex-M4 library (.text, bytes): over it fails.
+# Flash goal of the whole Cortex-M4 library (.text incl. rodata, the size
+# tool's figure, two-boom estimate included): over it fails.
 TARGET_TEXT_MAX ?= 32768
 # Functions whose stack bound target-check prints (all of the API).
 TARGET_STACK_FNS := bt_eval bt_invert bt_table_load bt_curve_eval bt_eigen_sym3 \
@@ -67,9 +68,9 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 # ---- Cortex-M4: the library with its own flags, frames and call graph.
 # The flight-like target, where flash is the constraint: the nibble-wise
 # CRC (BT_CRC_SMALL, lib/crc32.c).  Two builds: the whole library (the
-# vectors, the stack figures), and the flight build without the two-boom
-# estimate (BT_NO_PAIR_LOCATE, lib/locate_pair.c: its soft-double code
-# alone is about 10 KiB), whose .text the 32 KiB goal applies to.
+# vectors, the stack figures, and the 32 KiB flash goal), and the flight
+# build without the two-boom estimate (BT_NO_PAIR_LOCATE, lib/locate_pair.c:
+# its soft-double code alone is about 7.5 KiB), whose size is printed.
 # Built for size (ARM_OPT, after the user's CFLAGS so it wins): on a
 # flash-bound target -Os is 10 % smaller than -O2 (40 601 -> 36 651 B on
 # the same sources); the host library stays -O2, where the speed goals are
