@@ -13,9 +13,9 @@
 
 /* Build option BT_NO_PAIR_LOCATE (docs/api.md, "Build options"): the
  * two-boom estimate left out, for a flight computer whose flash cannot
- * hold it (about 10 KiB of soft-double code on the Cortex-M4); every other
- * function is unchanged, and these two are not defined (a call fails to
- * link rather than at run time). */
+ * hold it (about 7.7 KiB of soft-double code on the Cortex-M4 at -Os);
+ * every other function is unchanged, and these two are not defined (a
+ * call fails to link rather than at run time). */
 #ifndef BT_NO_PAIR_LOCATE
 
 #define LP_GOLDEN_STEPS 40
