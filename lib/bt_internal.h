@@ -258,8 +258,15 @@ typedef struct bti_loc_model {
  * -2 ln L at (d, g) up to the constant every hypothesis shares (HUGE_VAL
  * where it is not finite), with the quadratic form alone into *chi2 and
  * |g|^2 into *slope2 (either may be NULL). */
-int bti_loc_reads(const bti_loc_model *c, uint32_t k);
-const bt_table *bti_loc_table(const bti_loc_model *c, uint32_t k);
+static inline int bti_loc_reads(const bti_loc_model *c, uint32_t k) {
+  if (k == 0u) return 1;
+  if (k == 1u) return c->t_hi != c->t_lo;
+  /* the slope's own tables only on a table (between two: the bracket's) */
+  return c->slope_lo != c->slope_hi && !(c->slope_lo == c->t_lo && c->slope_hi == c->t_hi);
+}
+static inline const bt_table *bti_loc_table(const bti_loc_model *c, uint32_t k) {
+  return k == 0u ? c->t_lo : k == 1u ? c->t_hi : k == 2u ? c->slope_lo : c->slope_hi;
+}
 void bti_loc_blend(const bti_loc_model *c, const double sh[4][2], double d[2], double g[2]);
 double bti_loc_neg2ll(const bti_loc_model *c, const double d[2], const double g[2], double *chi2,
                       double *slope2);

@@ -33,17 +33,6 @@ static void shift_of(const bt_table *t, uint32_t k, uint32_t mode, double x, dou
   d[1] -= t->intact_tilt[1];
 }
 
-int bti_loc_reads(const bti_loc_model *c, uint32_t k) {
-  if (k == 0u) return 1;
-  if (k == 1u) return c->t_hi != c->t_lo;
-  /* the slope's own tables only on a table (between two: the bracket's) */
-  return c->slope_lo != c->slope_hi && !(c->slope_lo == c->t_lo && c->slope_hi == c->t_hi);
-}
-
-const bt_table *bti_loc_table(const bti_loc_model *c, uint32_t k) {
-  return k == 0u ? c->t_lo : k == 1u ? c->t_hi : k == 2u ? c->slope_lo : c->slope_hi;
-}
-
 void bti_loc_blend(const bti_loc_model *c, const double sh[4][2], double d[2], double g[2]) {
   uint32_t q;
   for (q = 0; q < 2; q++) {
