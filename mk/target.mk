@@ -68,9 +68,10 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 # ---- Cortex-M4: the library with its own flags, frames and call graph.
 # The flight-like target, where flash is the constraint: the nibble-wise
 # CRC (BT_CRC_SMALL, lib/crc32.c).  Two builds: the whole library (the
-# vectors, the stack figures, and the 32 KiB flash goal), and the flight
-# build without the two-boom estimate (BT_NO_PAIR_LOCATE, lib/locate_pair.c:
-# its soft-double code alone is about 7.5 KiB), whose size is printed.
+# vectors, the stack figures; its distance to the 32 KiB goal is printed),
+# and the flight build without the two-boom estimate (BT_NO_PAIR_LOCATE,
+# lib/locate_pair.c: about 7.7 KiB of soft-double code), which target-check
+# fails above the goal.
 # Built for size (ARM_OPT, after the user's CFLAGS so it wins): on a
 # flash-bound target -Os is 10 % smaller than -O2 (40 601 -> 36 651 B on
 # the same sources); the host library stays -O2, where the speed goals are
