@@ -125,6 +125,18 @@ static inline bti_seg bti_seg_of(const unsigned char *knots, uint32_t k, double 
  * e + 1 in later ones (so above x): the segment is e or e + 1, one
  * compare; x = L may count knot n-1, whose segment is n-2.  A crowded
  * cell (near the tip, where the part ends put their knots) searches. */
+#ifdef BT_NO_SEG_INDEX
+/* Build option BT_NO_SEG_INDEX (the Cortex-M4 build, where flash is the
+ * constraint and a look-up's cost is soft-double work either way): no
+ * index is built and every look-up searches.  Same segment, t, h and 1/h
+ * for every x (bti_boom_seg is specified as bti_find_seg), so the same
+ * results bit for bit; `test_seg_index_off` runs the evaluation tests'
+ * comparison on this build. */
+static inline bti_seg bti_boom_seg(const bt_table *t, uint32_t boom, double x) {
+  const bt_boom_view *b = &t->boom[boom];
+  return bti_find_seg(t->bytes + b->knots_offset, b->n_knots, x);
+}
+#else
 BTI_SEG_INLINE bti_seg bti_boom_seg(const bt_table *t, uint32_t boom, double x) {
   const bt_boom_view *b = &t->boom[boom];
   const bt_seg_index *ix = &t->seg[boom];
@@ -136,6 +148,7 @@ BTI_SEG_INLINE bti_seg bti_boom_seg(const bt_table *t, uint32_t boom, double x) 
   k = e + (bti_rd_f64(kn + 8u * (e + 1u)) <= x);
   return bti_seg_of(kn, k < b->n_knots - 1u ? k : b->n_knots - 2u, x);
 }
+#endif
 
 /* Cubic Hermite value and d/dx on a segment from bti_find_seg for end
  * values/derivatives, in the form with the fewest operations that is still

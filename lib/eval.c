@@ -28,7 +28,7 @@ int bt_curve_eval(const bt_table *t, uint32_t boom, uint32_t mode, uint32_t quan
   if (boom >= t->boom_count) return BT_E_BOOM_INDEX;
   if (!bti_mode_ok(mode)) return BT_E_MODE;
   if (quantity >= (uint32_t)BT_Q_COUNT) return BT_E_QUANTITY;
-  if (!isfinite(x_m)) return BT_E_INPUT_NONFINITE;
+  if (!bti_finite(x_m)) return BT_E_INPUT_NONFINITE;
   b = &t->boom[boom];
   s = bti_boom_seg(t, boom, x_m);
   bti_curve_on_seg(t, b, mode, quantity, &s, &yy, &dd);

@@ -45,6 +45,7 @@ bti_seg bti_find_seg(const unsigned char *knots, uint32_t n, double x) {
   return bti_seg_of(knots, base < n - 1u ? base : n - 2u, x);
 }
 
+#ifndef BT_NO_SEG_INDEX
 /* One pass over the knots in cell order: knot j's cell never decreases
  * with j, so the knots of cell c follow those of every earlier cell and
  * the inner loop, bounded by n, consumes each knot once over all cells. */
@@ -61,6 +62,7 @@ void bti_seg_index(bt_table *t, uint32_t i) {
     ix->cell[c] = (uint16_t)(before | (j - 1u - before >= 2u ? BT_SEG_CROWDED : 0u));
   }
 }
+#endif
 
 /* |d| > 3 |dy / h|, evaluated as the rule states it, 3.0 * (|dy| / h) in
  * binary64, but without the division where the product |d| h against 3

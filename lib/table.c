@@ -176,7 +176,7 @@ static int check_boom_fixed(bt_table *t, uint32_t i, uint32_t off, uint32_t size
   if (bti_rd_u32(p + BT_BOOM_RESERVED) != 0u || bti_rd_u32(p + BT_BOOM_RESERVED + 4u) != 0u)
     return fail_in(t, BT_E_RESERVED, off + BT_BOOM_RESERVED, w);
   for (k = 0; k < 4; k++) /* length and attachment: four f64 in a row */
-    if (!isfinite(bti_rd_f64(p + BT_BOOM_LENGTH + 8u * k)))
+    if (!bti_finite(bti_rd_f64(p + BT_BOOM_LENGTH + 8u * k)))
       return fail_in(t, BT_E_NONFINITE, off + BT_BOOM_LENGTH + 8u * k, w);
   b->length_m = bti_rd_f64(p + BT_BOOM_LENGTH);
   for (k = 0; k < 3; k++) b->attachment_m[k] = bti_rd_f64(p + BT_BOOM_ATTACHMENT + 8u * k);
@@ -184,7 +184,7 @@ static int check_boom_fixed(bt_table *t, uint32_t i, uint32_t off, uint32_t size
   if (!(b->length_m > 0.0 && b->length_m <= BT_MAX_LENGTH_M))
     return fail_in(t, BT_E_RANGE, off + BT_BOOM_LENGTH, w);
   /* hypot of two finite values is finite or +inf; +inf fails here too */
-  if (!(r > 0.0) || !isfinite(r)) return fail_in(t, BT_E_RANGE, off + BT_BOOM_ATTACHMENT, w);
+  if (!(r > 0.0) || !bti_finite(r)) return fail_in(t, BT_E_RANGE, off + BT_BOOM_ATTACHMENT, w);
   b->u[0] = b->attachment_m[0] / r;
   b->u[1] = b->attachment_m[1] / r;
   b->u[2] = 0.0;
@@ -243,7 +243,9 @@ static int check_boom(bt_table *t, uint32_t i, uint32_t off, uint32_t size) {
                          bti_rd_f64(t->bytes + b->knots_offset - 8u) > b->length_m))
     return fail_in(t, BT_E_KNOTS, b->parts_offset, w);
   if ((rc = check_nodes(t, b->knots_offset, b->n_knots, b->length_m, w)) != BT_OK) return rc;
-  bti_seg_index(t, i);
+#ifndef BT_NO_SEG_INDEX
+  bti_seg_index(t, i); /* left unset under BT_NO_SEG_INDEX: never read */
+#endif
   rc = check_floats(t, b->coef_offset, 2u * BT_CURVES_PER_BOOM * b->n_knots, w);
   if (rc != BT_OK) return rc;
   for (c = 0; c < BT_CURVES_PER_BOOM; c++)

@@ -13,20 +13,15 @@ dt() { awk -v a="$1" -v b="$2" 'BEGIN { print b - a }'; }
 echo "== Cortex-M4 library ($($ARM_CC -dumpversion), $OPT $ARM_CPU), bytes:"
 arm-none-eabi-size -t "$arm_a" | awk 'NR == 1 || /TOTALS/ { printf "   %s  (whole library)\n", $0 }'
 arm-none-eabi-size -t "$flight_a" | awk '/TOTALS/ { printf "   %s  (flight build: BT_NO_PAIR_LOCATE)\n", $0 }'
-# The flash goal (issue 15) is for the whole library, the two-boom estimate
-# included; with the knot index it is over it, so the check that fails
-# stays on the flight build without it (BT_NO_PAIR_LOCATE) and the whole
-# library's distance to the goal is printed.
+# The flash goal (issue 15): the whole library, the two-boom estimate
+# included; the flight build without it (BT_NO_PAIR_LOCATE) is printed for
+# the flight computers that leave it out.
 text=$(arm-none-eabi-size -t "$arm_a" | awk '/TOTALS/ { print $1 }')
 flight=$(arm-none-eabi-size -t "$flight_a" | awk '/TOTALS/ { print $1 }')
-if [ "$flight" -gt "$TEXT_MAX" ]; then
-  echo "target-check: Cortex-M4 .text $flight B (flight build) is over the goal of $TEXT_MAX B: FAIL"; exit 1
-fi
 if [ "$text" -gt "$TEXT_MAX" ]; then
-  echo "   .text $text B with the two-boom estimate: over the $TEXT_MAX B goal by $((text - TEXT_MAX)) B; $flight B without it (checked)"
-else
-  echo "   .text $text B of the $TEXT_MAX B goal, the two-boom estimate included; $flight B without it"
+  echo "target-check: Cortex-M4 .text $text B (whole library) is over the goal of $TEXT_MAX B: FAIL"; exit 1
 fi
+echo "   .text $text B of the $TEXT_MAX B goal, the two-boom estimate included; $flight B without it"
 echo "== stack on the Cortex-M4 (-fstack-usage frames; path = deepest call chain inside the library):"
 awk -f target/stack.awk -v roots="$ROOTS" "$tgt"/arm/lib/*.ci || exit 1
 echo "   (paths leave out libm and the soft-double helpers; measured on QEMU, painted stack:)"

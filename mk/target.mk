@@ -67,16 +67,18 @@ $(TARGET_FIXTURE): $(TGT_MKTABLE)
 
 # ---- Cortex-M4: the library with its own flags, frames and call graph.
 # The flight-like target, where flash is the constraint: the nibble-wise
-# CRC (BT_CRC_SMALL, lib/crc32.c).  Two builds: the whole library (the
-# vectors, the stack figures; its distance to the 32 KiB goal is printed),
-# and the flight build without the two-boom estimate (BT_NO_PAIR_LOCATE,
-# lib/locate_pair.c: about 7.7 KiB of soft-double code), which target-check
-# fails above the goal.
+# CRC (BT_CRC_SMALL, lib/crc32.c) and no knot index (BT_NO_SEG_INDEX,
+# lib/bt_internal.h: every look-up searches, the same results bit for bit,
+# 576 B less).  Two builds: the whole library (the vectors, the stack
+# figures, and the 32 KiB flash goal, which target-check fails above), and
+# the flight build without the two-boom estimate (BT_NO_PAIR_LOCATE,
+# lib/locate_pair.c: about 7.7 KiB of soft-double code), whose size is
+# printed.
 # Built for size (ARM_OPT, after the user's CFLAGS so it wins): on a
 # flash-bound target -Os is 10 % smaller than -O2 (40 601 -> 36 651 B on
 # the same sources); the host library stays -O2, where the speed goals are
 # measured.  The stack figures and vectors below are of this build.
-ARM_LIB_DEFS := -DBT_CRC_SMALL
+ARM_LIB_DEFS := -DBT_CRC_SMALL -DBT_NO_SEG_INDEX
 ARM_OPT      ?= -Os
 $(eval $(call lib_variant,ARM_LIB,$(TGT)/arm,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_OPT) $$(ARM_CPU) $$(ARM_LIB_DEFS) -fstack-usage -fcallgraph-info=su,arm-none-eabi-ar))
 $(eval $(call lib_variant,ARM_FLIGHT_LIB,$(TGT)/arm-flight,$$(ARM_CC),$$(LIB_CFLAGS) $$(ARM_OPT) $$(ARM_CPU) $$(ARM_LIB_DEFS) -DBT_NO_PAIR_LOCATE,arm-none-eabi-ar))
