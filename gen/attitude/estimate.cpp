@@ -7,6 +7,7 @@
 
 #include "attitude/estimate_work.hpp"
 #include "attitude/event_time.hpp"
+#include "attitude/nutation_kink.hpp"
 #include "locate/monte_carlo.hpp"
 #include "model/spacecraft.hpp"
 
@@ -16,6 +17,11 @@ static bool dbg() {
   static bool b = std::getenv("BT_ATT_DEBUG") != nullptr;
   return b;
 }
+
+#define DBG(...)                                  \
+  do {                                            \
+    if (dbg()) std::fprintf(stderr, __VA_ARGS__); \
+  } while (0)
 
 namespace {
 
@@ -337,6 +343,36 @@ bool add_residual_onsets(Work& w) {
   return w.onsets.size() > before;
 }
 
+// Events under a larger nutation (nutation_kink.hpp): each fitted
+// nutation's phase against the data, in chunks of four of its periods;
+// a bend starts a candidate onset there, which is placed like any other
+// and kept as an event only if its MPA shift passes (merge_segments).
+bool add_nutation_kinks(Work& w) {
+  const Residuals res = residuals(w.p, w.spec, w.fit);
+  std::vector<Eigen::Vector2d> y(res.r), f2(w.p.n, Eigen::Vector2d::Zero());
+  for (size_t i = 0; i < w.p.n; ++i) y[i] += res.nut[i];
+  std::vector<Onset> cands;
+  for (size_t j = 0; j < w.spec.nut.size(); ++j) {
+    const NutationTerm& n = w.spec.nut[j];
+    if (!n.enabled || !(n.lambda > 0)) continue;
+    const int k = w.fit.nut_index(w.spec, static_cast<int>(j));
+    const Eigen::Vector2d a = w.fit.theta.segment<2>(k), b = w.fit.theta.segment<2>(k + 2);
+    const size_t i1 = std::min(n.i_end, w.p.n);
+    for (size_t i = n.i_start; i < i1; ++i) f2[i] = nutation_value(n, i, w.d.t[i], b, -a);
+    const NutationKink kink = find_nutation_kink(w.d.t, y, res.nut, f2, n.i_start, i1, n.onset,
+                                                 n.tau, 4 * 2 * M_PI / n.lambda, w.opt.step_chi2);
+    DBG("nutation %zu: phase bend at %.1f s, chi2 %.3g over %d chunks%s\n", j, kink.t, kink.stat,
+        kink.chunks, kink.found ? " (onset)" : "");
+    if (!kink.found) continue;
+    Onset o;
+    while (o.w_first + 1 < w.ws.size() && w.ws[o.w_first].t1 < kink.t) ++o.w_first;
+    cands.push_back(o);
+  }
+  const size_t before = w.onsets.size();
+  place_all(w, cands);
+  return w.onsets.size() > before;
+}
+
 // How far either side of a boundary the event-time scan looks: the step
 // scan's placement can be off by several spin periods (its windows skip
 // the ones near other onsets and those with a large fitted nutation).
@@ -390,11 +426,6 @@ void time_onsets(Work& w) {
 
 }  // namespace
 
-#define DBG(...)                                  \
-  do {                                            \
-    if (dbg()) std::fprintf(stderr, __VA_ARGS__); \
-  } while (0)
-
 double predicted_nutation_rate(const Eigen::Matrix3d& inertia, double spin) {
   if (!inertia.allFinite()) return NAN;
   const Eigen::Vector3d m =
@@ -429,6 +460,7 @@ Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
   bool more = add_initial_nutation(w);
   more = add_residual_onsets(w) || more;
   more = add_steps(w) || more;
+  more = add_nutation_kinks(w) || more;
   if (more) {
     build_spec(w);
     refine(w);

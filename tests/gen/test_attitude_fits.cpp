@@ -5,6 +5,7 @@
 // (1e-3 rad/s) and decay time (10 %), and the noise estimated within 10 %
 // of the simulator's.
 // C++ headers first: cmocka's macros (fail, ...) clash with libstdc++.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -90,10 +91,44 @@ static void event_nutation_fitted_after_a_failed_start(void** state) {
   check_fit(e, r, t, "event", 1);
 }
 
+// Seed 7, trial 94: 1 Hz, a 0.27 deg nutation from the start (decay time
+// 1745 s, 270 arcsec left at the event) and a sphere break at 2261.6 s that
+// moves the MPA by 0.05 deg (131 sigma of the shift) and the nutation
+// frequency by 0.3 %.  The event's own nutation does not show above the one
+// already there, and the step scan leaves out windows with a large fitted
+// nutation, so one nutation term was fitted across the event (its phase off
+// by radians at the ends; chi2/dof 7.9) and no event was reported.  The
+// break must be found within a spin period of the truth, its MPA shift
+// within 3 sigma of the true one, and each side's nutation at that side's
+// frequency.
+static void event_under_a_larger_nutation_found(void** state) {
+  (void)state;
+  SimResult r;
+  TrialSpec t;
+  const Estimate e = development_trial(94, &r, &t);
+  assert_true(t.sim.rate_hz == 1 && t.sim.initial_nutation_deg > 0);
+  const auto& ph = r.truth.phases;
+  print_message("%zu event(s), noise chi2/dof %.3f\n", e.events.size(), e.noise.chi2_per_dof);
+  assert_int_equal(e.events.size(), 1);
+  const Event& ev = e.events[0];
+  const double period = 60 / ph[1].spin_settled_rpm;
+  const double shift = std::acos(std::min(1.0, ph[0].mpa_measured.dot(ph[1].mpa_measured)));
+  print_message("  at %.2f s (truth %.2f), shift %.5f +- %.5f deg (truth %.5f)\n", ev.time_s,
+                t.sim.event_time_s, ev.shift_deg, ev.shift_sigma_deg, shift * 180 / M_PI);
+  assert_near(ev.time_s, t.sim.event_time_s, period);
+  assert_near(ev.shift_deg, shift * 180 / M_PI, 3 * ev.shift_sigma_deg);
+  assert_int_equal(e.segments.size(), 2);
+  const int k0 = nutation_of_kind(e, "initial"), k1 = nutation_of_kind(e, "event");
+  assert_true(k0 >= 0 && k1 >= 0);
+  assert_near(e.nutations[k0].frequency_rad_s, ph[0].modes.nutation_rad_s, 1e-4);
+  assert_near(e.nutations[k1].frequency_rad_s, ph[1].modes.nutation_rad_s, 1e-4);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(initial_nutation_fitted_at_low_rate),
       cmocka_unit_test(event_nutation_fitted_after_a_failed_start),
+      cmocka_unit_test(event_under_a_larger_nutation_found),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
