@@ -355,6 +355,12 @@ bool add_nutation_kinks(Work& w) {
   for (size_t j = 0; j < w.spec.nut.size(); ++j) {
     const NutationTerm& n = w.spec.nut[j];
     if (!n.enabled || !(n.lambda > 0)) continue;
+    // An onset found in this round (residual onsets, steps) already splits
+    // the term when the model is rebuilt; a bend near it would be the same
+    // event placed twice.
+    bool split = false;
+    for (const auto& o : w.onsets) split = split || (o.k > n.i_start && o.k < n.i_end);
+    if (split) continue;
     const int k = w.fit.nut_index(w.spec, static_cast<int>(j));
     const Eigen::Vector2d a = w.fit.theta.segment<2>(k), b = w.fit.theta.segment<2>(k + 2);
     const size_t i1 = std::min(n.i_end, w.p.n);
