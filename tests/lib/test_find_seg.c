@@ -7,21 +7,9 @@
 #include <string.h>
 
 #include "bt_test.h"
+#include "knot_bytes.h"
 #include "boomtab.h"
 #include "../../lib/bt_internal.h" /* bti_find_seg, bti_rd_f64 */
-
-/* Little-endian binary64, the table's byte order, on any host. */
-static void put_f64(unsigned char *p, double d) {
-  uint64_t u;
-  int i;
-  memcpy(&u, &d, sizeof u);
-  for (i = 0; i < 8; i++) p[i] = (unsigned char)(u >> (8 * i));
-}
-
-static uint64_t lcg(uint64_t *s) {
-  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
-  return *s >> 11;
-}
 
 /* Uneven but increasing knots: x[k] = k + a random part in [0, 0.9). */
 static void knots(unsigned char *buf, uint32_t n, uint64_t *s) {

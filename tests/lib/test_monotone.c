@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "bt_test.h"
+#include "knot_bytes.h"
 #include "boomtab.h"
 #include "../../lib/bt_internal.h" /* bti_check_monotone */
 
@@ -22,12 +23,6 @@ static void put_f32(unsigned char *p, float f) {
   memcpy(&u, &f, 4);
   p[0] = (unsigned char)u, p[1] = (unsigned char)(u >> 8), p[2] = (unsigned char)(u >> 16);
   p[3] = (unsigned char)(u >> 24);
-}
-static void put_f64(unsigned char *p, double d) {
-  uint64_t u;
-  int i;
-  memcpy(&u, &d, 8);
-  for (i = 0; i < 8; i++) p[i] = (unsigned char)(u >> (8 * i));
 }
 
 /* FORMAT.md sec. 5 as written: the first failing knot, or BT_NO_INDEX. */

@@ -12,25 +12,13 @@
 #include <string.h>
 
 #include "bt_test.h"
+#include "knot_bytes.h"
 #include "boomtab.h"
 #include "../../lib/bt_internal.h" /* bti_boom_seg, bti_seg_index, bti_find_seg */
 #include "../../tables/mms-like-f0.30.c"
 
 static unsigned char kbuf[8u * BT_MAX_KNOTS];
 static double kx[BT_MAX_KNOTS];
-
-/* Little-endian binary64, the table's byte order, on any host. */
-static void put_f64(unsigned char *p, double d) {
-  uint64_t u;
-  int i;
-  memcpy(&u, &d, sizeof u);
-  for (i = 0; i < 8; i++) p[i] = (unsigned char)(u >> (8 * i));
-}
-
-static uint64_t lcg(uint64_t *s) {
-  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
-  return *s >> 11;
-}
 
 static double unit(uint64_t *s) {
   return (double)lcg(s) * (1.0 / 9007199254740992.0);
