@@ -17,11 +17,17 @@
  *     (issue 15's baseline: the GSL side does no MPA and no eigen-solve),
  *     and against the 11 plus the MPA formula (the baseline of 0.2.0's
  *     figures).
- * Timing: every operation runs over the same sequence of X: NPT points
- * drawn uniformly on [0, L] in random order (what a flight computer sees:
- * one state after another, unrelated; GSL's interval cache rarely hits),
- * and, for comparison, the same points sorted (the cache nearly always
- * hits).  ROUNDS interleaved rounds, each timing every operation once;
+ * Timing: every operation runs over the same sequences of X.  "Fresh":
+ * NPT points drawn uniformly on [0, L] in random order, each used once a
+ * round (what a flight computer sees: one state after another, unrelated;
+ * GSL's interval cache rarely hits).  "Replayed": the first NREP of them,
+ * passed over again and again to the same number of calls (the benchmark's
+ * order before library 0.3.0's last measurement): a branch predictor
+ * learns a sequence that short, which a search with data-dependent
+ * branches (GSL's) gains from and a branch-free look-up does not, so the
+ * figure is printed beside, not used for the goals.  "Sorted": the NPT
+ * points in increasing order (the cache nearly always hits).  ROUNDS
+ * interleaved rounds, each timing every operation once on each order;
  * printed are medians of ns per call and of the per-round ratios (a change
  * of load on the shared machine hits a whole round).
  * Memory: bytes the table holds vs bytes GSL allocates (mallinfo2 around
@@ -40,9 +46,9 @@
 
 #define MAXK BT_MAX_KNOTS
 #define NQ 11 /* tau1, tau2, cm x3, J x6 */
-#define ROUNDS 101
-#define NPT 4096
-#define REPS 2 /* passes over the NPT points per timing */
+#define ROUNDS 21
+#define NPT (1 << 18) /* fresh X a round: beyond what a predictor can learn */
+#define NREP 4096     /* the replayed sequence's length */
 static const double rad2deg = 57.295779513082320876798154814105;
 
 static unsigned char buf_t[1 << 22], buf_r[1 << 22];
@@ -105,7 +111,8 @@ typedef struct timing_ctx {
   const double *x, (*y)[MAXK], *yphi; /* knots, the 11 curves', PHI's values */
   gsl_interp **gi, *gphi;
   gsl_interp_accel *acc;
-  const double *pts; /* NPT X values, in the order timed */
+  const double *pts; /* X values, in the order timed ... */
+  int npt, reps;     /* ... npt of them, passed over reps times */
   double sink;
 } timing_ctx;
 
@@ -115,7 +122,7 @@ static const char *op_name[OP_COUNT] = {"`bt_curve_eval` PHI (value and slope)",
                                         "`bt_eval` one boom (11 curves, MPA, moments, axes)",
                                         "GSL steffen x 11", "GSL steffen x 11 + MPA formula"};
 
-/* ns per call of operation `op` over c->pts, REPS passes. */
+/* ns per call of operation `op` over c->pts, c->reps passes. */
 static double time_op(timing_ctx *c, int op) {
   const bt_boom_view *b = &c->t->boom[0];
   const double L = b->length_m;
@@ -124,8 +131,8 @@ static double time_op(timing_ctx *c, int op) {
   bt_state st;
   bt_eval_result er;
   bt_state_init(&st, c->t->boom_count);
-  for (rep = 0; rep < REPS; rep++)
-    for (i = 0; i < NPT; i++) {
+  for (rep = 0; rep < c->reps; rep++)
+    for (i = 0; i < c->npt; i++) {
       const double xx = c->pts[i];
       double yy, dy, v[NQ], m[3];
       switch (op) {
@@ -153,20 +160,24 @@ static double time_op(timing_ctx *c, int op) {
   c->sink += s;
   /* bt_eval's fraction = X / L costs a division the others do not make;
    * it is part of what a caller with X in metres pays, so it stays in. */
-  return (now_ns() - t0) / ((double)REPS * NPT);
+  return (now_ns() - t0) / ((double)c->reps * c->npt);
 }
+
+/* The three point orders of the header comment. */
+enum { ORD_FRESH, ORD_REPLAY, ORD_SORTED, ORD_COUNT };
 
 /* Every operation once per round on each point order; per-round ns. */
 static void rounds(timing_ctx *c, const double *rnd, const double *seq,
-                   double ns_r[OP_COUNT][ROUNDS], double ns_s[OP_COUNT][ROUNDS]) {
-  int r, op;
+                   double ns[ORD_COUNT][OP_COUNT][ROUNDS]) {
+  int r, op, o;
   for (r = 0; r < ROUNDS; r++)
-    for (op = 0; op < OP_COUNT; op++) {
-      c->pts = rnd;
-      ns_r[op][r] = time_op(c, op);
-      c->pts = seq;
-      ns_s[op][r] = time_op(c, op);
-    }
+    for (op = 0; op < OP_COUNT; op++)
+      for (o = 0; o < ORD_COUNT; o++) {
+        c->pts = o == ORD_SORTED ? seq : rnd;
+        c->npt = o == ORD_REPLAY ? NREP : NPT;
+        c->reps = o == ORD_REPLAY ? NPT / NREP : 1;
+        ns[o][op][r] = time_op(c, op);
+      }
 }
 
 static double ratio_median(const double *a, const double *b, double scale) {
@@ -177,40 +188,46 @@ static double ratio_median(const double *a, const double *b, double scale) {
 }
 
 static void time_all(timing_ctx *c) {
-  static double rnd[NPT], seq[NPT], ns_r[OP_COUNT][ROUNDS], ns_s[OP_COUNT][ROUNDS];
+  static double rnd[NPT], seq[NPT], ns[ORD_COUNT][OP_COUNT][ROUNDS];
   const double L = c->t->boom[0].length_m;
   unsigned long long s = 12345;
   double best;
-  int i, op;
+  int i, op, o;
   for (i = 0; i < NPT; i++) { /* a fixed LCG: the same points on every run */
     s = s * 6364136223846793005ull + 1442695040888963407ull;
     rnd[i] = L * (double)(s >> 11) * (1.0 / 9007199254740992.0);
   }
   memcpy(seq, rnd, sizeof seq);
   qsort(seq, NPT, sizeof *seq, cmp_d);
-  rounds(c, rnd, seq, ns_r, ns_s);
-  printf(
-      "\ntiming: %d X uniform on [0, L] of boom 1, %d interleaved rounds of %d passes; medians\n",
-      NPT, ROUNDS, REPS);
-  printf("| operation | ns/call, random order | ns/call, sorted order |\n|---|---:|---:|\n");
-  for (op = 0; op < OP_COUNT; op++)
-    printf("| %s | %.1f | %.1f |\n", op_name[op], median(ns_r[op], ROUNDS),
-           median(ns_s[op], ROUNDS));
-  printf(
-      "\nratios (issue 15 goals; medians of the per-round ratios; random order, sorted in ()):\n");
-  printf("  bt_curve_eval / steffen                  %.2f (%.2f)   goal <= 1\n",
-         ratio_median(ns_r[OP_CURVE], ns_r[OP_STEFFEN1], 1),
-         ratio_median(ns_s[OP_CURVE], ns_s[OP_STEFFEN1], 1));
-  printf("  bt_eval / (11 steffen)                   %.2f (%.2f)   goal <= 1.5\n",
-         ratio_median(ns_r[OP_EVAL], ns_r[OP_STEFFEN11], 1),
-         ratio_median(ns_s[OP_EVAL], ns_s[OP_STEFFEN11], 1));
-  printf("  bt_eval / (11 steffen + MPA formula)     %.2f (%.2f)   (0.2.0's baseline)\n",
-         ratio_median(ns_r[OP_EVAL], ns_r[OP_STEFFEN11_MPA], 1),
-         ratio_median(ns_s[OP_EVAL], ns_s[OP_STEFFEN11_MPA], 1));
-  for (i = 1, best = ns_r[OP_EVAL][0]; i < ROUNDS; i++)
-    if (ns_r[OP_EVAL][i] < best) best = ns_r[OP_EVAL][i];
-  printf("  bt_eval ns, random order: median %.1f, best round %.1f   goal <= 100\n",
-         median(ns_r[OP_EVAL], ROUNDS), best);
+  rounds(c, rnd, seq, ns);
+  printf("\ntiming: %d X uniform on [0, L] of boom 1, %d interleaved rounds; fresh: each X once a "
+         "round; replayed: the first %d, %d passes; sorted: the %d in order; medians\n",
+         NPT, ROUNDS, NREP, NPT / NREP, NPT);
+  printf("| operation | ns/call, fresh random X | replayed random X | sorted X |\n"
+         "|---|---:|---:|---:|\n");
+  for (op = 0; op < OP_COUNT; op++) {
+    printf("| %s |", op_name[op]);
+    for (o = 0; o < ORD_COUNT; o++) printf(" %.1f |", median(ns[o][op], ROUNDS));
+    printf("\n");
+  }
+  printf("\nratios (issue 15 goals on fresh random X; medians of the per-round ratios;\n"
+         "replayed and sorted in ()):\n");
+  printf("  bt_curve_eval / steffen                  %.2f (%.2f, %.2f)   goal <= 1\n",
+         ratio_median(ns[ORD_FRESH][OP_CURVE], ns[ORD_FRESH][OP_STEFFEN1], 1),
+         ratio_median(ns[ORD_REPLAY][OP_CURVE], ns[ORD_REPLAY][OP_STEFFEN1], 1),
+         ratio_median(ns[ORD_SORTED][OP_CURVE], ns[ORD_SORTED][OP_STEFFEN1], 1));
+  printf("  bt_eval / (11 steffen)                   %.2f (%.2f, %.2f)   goal <= 1.5\n",
+         ratio_median(ns[ORD_FRESH][OP_EVAL], ns[ORD_FRESH][OP_STEFFEN11], 1),
+         ratio_median(ns[ORD_REPLAY][OP_EVAL], ns[ORD_REPLAY][OP_STEFFEN11], 1),
+         ratio_median(ns[ORD_SORTED][OP_EVAL], ns[ORD_SORTED][OP_STEFFEN11], 1));
+  printf("  bt_eval / (11 steffen + MPA formula)     %.2f (%.2f, %.2f)   (0.2.0's baseline)\n",
+         ratio_median(ns[ORD_FRESH][OP_EVAL], ns[ORD_FRESH][OP_STEFFEN11_MPA], 1),
+         ratio_median(ns[ORD_REPLAY][OP_EVAL], ns[ORD_REPLAY][OP_STEFFEN11_MPA], 1),
+         ratio_median(ns[ORD_SORTED][OP_EVAL], ns[ORD_SORTED][OP_STEFFEN11_MPA], 1));
+  for (i = 1, best = ns[ORD_FRESH][OP_EVAL][0]; i < ROUNDS; i++)
+    if (ns[ORD_FRESH][OP_EVAL][i] < best) best = ns[ORD_FRESH][OP_EVAL][i];
+  printf("  bt_eval ns, fresh random X: median %.1f, best round %.1f   goal <= 100\n",
+         median(ns[ORD_FRESH][OP_EVAL], ROUNDS), best);
 }
 
 /* ---------------------------------------------------------------- accuracy */
