@@ -200,18 +200,21 @@ static void time_all(timing_ctx *c) {
   memcpy(seq, rnd, sizeof seq);
   qsort(seq, NPT, sizeof *seq, cmp_d);
   rounds(c, rnd, seq, ns);
-  printf("\ntiming: %d X uniform on [0, L] of boom 1, %d interleaved rounds; fresh: each X once a "
-         "round; replayed: the first %d, %d passes; sorted: the %d in order; medians\n",
-         NPT, ROUNDS, NREP, NPT / NREP, NPT);
-  printf("| operation | ns/call, fresh random X | replayed random X | sorted X |\n"
-         "|---|---:|---:|---:|\n");
+  printf(
+      "\ntiming: %d X uniform on [0, L] of boom 1, %d interleaved rounds; fresh: each X once a "
+      "round; replayed: the first %d, %d passes; sorted: the %d in order; medians\n",
+      NPT, ROUNDS, NREP, NPT / NREP, NPT);
+  printf(
+      "| operation | ns/call, fresh random X | replayed random X | sorted X |\n"
+      "|---|---:|---:|---:|\n");
   for (op = 0; op < OP_COUNT; op++) {
     printf("| %s |", op_name[op]);
     for (o = 0; o < ORD_COUNT; o++) printf(" %.1f |", median(ns[o][op], ROUNDS));
     printf("\n");
   }
-  printf("\nratios (issue 15 goals on fresh random X; medians of the per-round ratios;\n"
-         "replayed and sorted in ()):\n");
+  printf(
+      "\nratios (issue 15 goals on fresh random X; medians of the per-round ratios;\n"
+      "replayed and sorted in ()):\n");
   printf("  bt_curve_eval / steffen                  %.2f (%.2f, %.2f)   goal <= 1\n",
          ratio_median(ns[ORD_FRESH][OP_CURVE], ns[ORD_FRESH][OP_STEFFEN1], 1),
          ratio_median(ns[ORD_REPLAY][OP_CURVE], ns[ORD_REPLAY][OP_STEFFEN1], 1),
