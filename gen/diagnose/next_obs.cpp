@@ -15,6 +15,8 @@ struct Known {
   std::vector<std::string> model;
   std::vector<double> u;
   Eigen::MatrixXd C, N;
+  // The precision (C + 1e8 N N^T)^-1 of the same prior, for the design.
+  Eigen::MatrixXd prior;
 };
 
 Known known(const Linearization& L, unsigned mask, const std::vector<double>& u) {
@@ -26,6 +28,17 @@ Known known(const Linearization& L, unsigned mask, const std::vector<double>& u)
   for (size_t i = 0; i < I.size(); ++i)
     for (size_t j = 0; j < I.size(); ++j) G(i, j) = L.Q(I[i], I[j]);
   pinv_sym(G, k.C, k.N);
+  k.prior = Eigen::MatrixXd::Zero(G.rows(), G.cols());
+  if (G.rows() > 0) {
+    // pinv_sym's eigenvalues kept: lambda on the range of C, 1e-8 on N.
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G);
+    const Eigen::VectorXd& lam = es.eigenvalues();
+    const double thr = std::max(1e-6, 1e-12 * std::fabs(lam.maxCoeff()));
+    for (int j = 0; j < lam.size(); ++j) {
+      const Eigen::VectorXd v = es.eigenvectors().col(j);
+      k.prior.noalias() += (lam[j] > thr ? lam[j] : 1e-8) * v * v.transpose();
+    }
+  }
   return k;
 }
 
@@ -106,20 +119,6 @@ double separation(const ProbeSet& P, const Pair& q, const std::vector<Step>& pla
   return std::min(lost(ts, *q.a, true), lost(ts, *q.b, false));
 }
 
-// The fewest rows at `probe`, on top of the plan, that bring the pair to
-// kPlanBic (budget + 1 if none).
-int rows_at(const ProbeSet& P, const Pair& q, std::vector<Step> plan, size_t probe, int budget) {
-  plan.push_back({probe, budget});
-  if (separation(P, q, plan) < kPlanBic) return budget + 1;
-  int lo = 0, hi = budget;
-  while (hi - lo > 1) {
-    const int mid = (lo + hi) / 2;
-    plan.back().rows = mid;
-    (separation(P, q, plan) >= kPlanBic ? hi : lo) = mid;
-  }
-  return hi;
-}
-
 PlanStep step_of(const ProbeSet& P, const Step& s) {
   PlanStep r;
   r.probe = P.probes[s.probe].state;
@@ -137,46 +136,267 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-// Greedy: the pair least separated so far gets the probe needing the
-// fewest further rows, until all are separated or the budget is spent.
-std::vector<Step> plan_rows(const ProbeSet& P, const std::vector<Pair>& pairs) {
-  std::vector<Step> plan;
-  int used = 0;
-  for (int it = 0; it < 8; ++it) {
-    size_t worst = 0;
-    double ws = INFINITY;
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      const double s = separation(P, pairs[k], plan);
-      if (s < ws) ws = s, worst = k;
-    }
-    if (ws >= kPlanBic) break;
-    const int budget = kMaxFurtherRows - used;
-    size_t best = 0;
-    int need = budget + 1;
-    for (size_t i = 0; i < P.probes.size(); ++i) {
-      const int m = rows_at(P, pairs[worst], plan, i, std::min(budget, need));
-      if (m < need) need = m, best = i;
-    }
-    if (need > budget) {
-      // Out of reach: the most the remaining rows can do for it.
-      double top = separation(P, pairs[worst], plan) + 1;
-      bool any = false;
-      for (size_t i = 0; i < P.probes.size() && budget > 0; ++i) {
-        std::vector<Step> with = plan;
-        with.push_back({i, budget});
-        const double sep = separation(P, pairs[worst], with);
-        if (sep > top) top = sep, best = i, any = true;
+// The design's directions: each pair both ways (either model the truth, the
+// other refitting), per probe its band's nodes stacked and weighted.
+std::vector<DesignDir> design_dirs(const ProbeSet& P, const std::vector<Pair>& pairs) {
+  std::vector<DesignDir> dirs;
+  for (const Pair& q : pairs)
+    for (const bool a : {true, false}) {
+      const Known& k = a ? *q.a : *q.b;
+      DesignDir dir;
+      dir.prior = k.prior;
+      const int nk = int(k.prior.rows());
+      for (const Probe& pr : P.probes) {
+        const int nn = int(pr.nodes.size());
+        Eigen::VectorXd D(2 * nn);
+        Eigen::MatrixXd J(2 * nn, nk);
+        for (int j = 0; j < nn; ++j) {
+          const Diff df = diff_at(P.L, pr.nodes[j], *q.a, *q.b);
+          const double w = std::sqrt(pr.weights[j]);
+          D.segment<2>(2 * j) = w * df.d;
+          if (nk) J.middleRows(2 * j, 2) = w * (a ? df.Ja : df.Jb);
+        }
+        dir.D.push_back(D);
+        dir.J.push_back(J);
       }
-      if (any) plan.push_back({best, budget});
-      break;
+      dirs.push_back(std::move(dir));
     }
-    plan.push_back({best, need});
-    used += need;
-  }
+  return dirs;
+}
+
+std::vector<Step> plan_rows(const ProbeSet& P, const std::vector<Pair>& pairs) {
+  const std::vector<int> rows =
+      design_rows(design_dirs(P, pairs), kPlanBic, kMaxFurtherRows, kMaxPlanSteps);
+  std::vector<Step> plan;
+  for (size_t i = 0; i < rows.size(); ++i)
+    if (rows[i] > 0) plan.push_back({i, rows[i]});
+  std::stable_sort(plan.begin(), plan.end(),
+                   [](const Step& x, const Step& y) { return x.rows > y.rows; });
   return plan;
 }
 
 }  // namespace
+
+// ---- the design of further rows (next_obs.hpp) ----
+
+namespace {
+
+// Per probe of one direction: A = J^T J, b = J^T D, c = D^T D.
+struct Pre {
+  Eigen::MatrixXd prior;
+  std::vector<Eigen::MatrixXd> A;
+  std::vector<Eigen::VectorXd> b;
+  std::vector<double> c;
+};
+
+struct Sums {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  double c = 0;
+};
+
+Pre pre_of(const DesignDir& q) {
+  Pre p;
+  p.prior = q.prior;
+  for (size_t i = 0; i < q.D.size(); ++i) {
+    p.A.push_back(q.J[i].transpose() * q.J[i]);
+    p.b.push_back(q.J[i].transpose() * q.D[i]);
+    p.c.push_back(q.D[i].squaredNorm());
+  }
+  return p;
+}
+
+Sums sums_of(const Pre& p, const std::vector<double>& m) {
+  const int k = int(p.prior.rows());
+  Sums s{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0};
+  for (size_t i = 0; i < m.size(); ++i)
+    if (m[i] > 0) {
+      s.A += m[i] * p.A[i];
+      s.b += m[i] * p.b[i];
+      s.c += m[i] * p.c[i];
+    }
+  return s;
+}
+
+// min over theta of c - 2 b^T theta + theta^T (prior + A) theta, and its theta.
+double value(const Eigen::MatrixXd& prior, const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+             double c, Eigen::VectorXd* theta) {
+  if (b.size() == 0) return c;
+  const Eigen::MatrixXd M = prior + A;
+  Eigen::LLT<Eigen::MatrixXd> llt(M);
+  const Eigen::VectorXd t =
+      llt.info() == Eigen::Success ? Eigen::VectorXd(llt.solve(b))
+                                   : Eigen::VectorXd(M.completeOrthogonalDecomposition().solve(b));
+  if (theta) *theta = t;
+  return std::max(0.0, c - b.dot(t));
+}
+
+// Smallest value over the directions, for totals S scaled by t.
+double min_value(const std::vector<Pre>& pre, const std::vector<Sums>& S, double t) {
+  double v = INFINITY;
+  for (size_t q = 0; q < pre.size(); ++q)
+    v = std::min(v, value(pre[q].prior, t * S[q].A, t * S[q].b, t * S[q].c, nullptr));
+  return v;
+}
+
+double min_value(const std::vector<Pre>& pre, const std::vector<double>& m) {
+  std::vector<Sums> S;
+  for (const Pre& p : pre) S.push_back(sums_of(p, m));
+  return min_value(pre, S, 1.0);
+}
+
+// A smooth lower bound of the smallest value (soft-min at temperature tau).
+double soft_min(const std::vector<double>& v, double tau) {
+  const double lo = *std::min_element(v.begin(), v.end());
+  double z = 0;
+  for (double x : v) z += std::exp(-(x - lo) / tau);
+  return lo - tau * std::log(z);
+}
+
+// Frank-Wolfe on the soft-min of the directions' values over allocations of
+// B rows to the candidate probes (each value is concave in the rows, so the
+// soft-min is too): the vertex of steepest ascent, then a golden-section
+// line search towards it. m: the start (summing to B over `cand`), and the result.
+void maximise(const std::vector<Pre>& pre, const std::vector<size_t>& cand, double B,
+              std::vector<double>& m, int iters) {
+  const size_t nq = pre.size();
+  for (int it = 0; it < iters; ++it) {
+    std::vector<Sums> S(nq);
+    std::vector<double> v(nq);
+    std::vector<Eigen::VectorXd> th(nq);
+    for (size_t q = 0; q < nq; ++q) {
+      S[q] = sums_of(pre[q], m);
+      v[q] = value(pre[q].prior, S[q].A, S[q].b, S[q].c, &th[q]);
+    }
+    const double lo = *std::min_element(v.begin(), v.end());
+    const double tau = std::max(0.2, 0.02 * lo);
+    std::vector<double> w(nq);
+    for (size_t q = 0; q < nq; ++q) w[q] = std::exp(-(v[q] - lo) / tau);
+    // d value_q / d m_i = |D_i - J_i theta_q|^2 (envelope theorem)
+    size_t best = cand[0];
+    double gbest = -INFINITY;
+    for (size_t i : cand) {
+      double g = 0;
+      for (size_t q = 0; q < nq; ++q) {
+        if (w[q] < 1e-12) continue;
+        const Pre& p = pre[q];
+        double gi = p.c[i];
+        if (th[q].size()) gi += th[q].dot(p.A[i] * th[q]) - 2 * p.b[i].dot(th[q]);
+        g += w[q] * gi;
+      }
+      if (g > gbest) gbest = g, best = i;
+    }
+    auto along = [&](double gam) {
+      std::vector<double> vv(nq);
+      for (size_t q = 0; q < nq; ++q) {
+        const Pre& p = pre[q];
+        const double s = (1 - gam), e = gam * B;
+        vv[q] = value(p.prior, s * S[q].A + e * p.A[best], s * S[q].b + e * p.b[best],
+                      s * S[q].c + e * p.c[best], nullptr);
+      }
+      return soft_min(vv, tau);
+    };
+    // golden section on [0, 1]
+    const double gr = 0.5 * (std::sqrt(5.0) - 1);
+    double a = 0, b = 1, x1 = b - gr * (b - a), x2 = a + gr * (b - a);
+    double f1 = along(x1), f2 = along(x2);
+    for (int k = 0; k < 24; ++k) {
+      if (f1 < f2) {
+        a = x1, x1 = x2, f1 = f2, x2 = a + gr * (b - a), f2 = along(x2);
+      } else {
+        b = x2, x2 = x1, f2 = f1, x1 = b - gr * (b - a), f1 = along(x1);
+      }
+    }
+    double gam = 0.5 * (a + b);
+    const double f0 = soft_min(v, tau), fe = along(1.0);
+    if (fe > std::max(f0, along(gam))) gam = 1.0;
+    if (!(along(gam) > f0 + 1e-9 * std::max(1.0, std::fabs(f0)))) break;  // no ascent left
+    for (size_t i : cand) m[i] *= (1 - gam);
+    m[best] += gam * B;
+  }
+}
+
+// The smallest scale t in (0, tmax] at which allocation m reaches the target
+// (tmax if it does not).
+double scale_to(const std::vector<Pre>& pre, const std::vector<double>& m, double target,
+                double tmax) {
+  std::vector<Sums> S;
+  for (const Pre& p : pre) S.push_back(sums_of(p, m));
+  if (min_value(pre, S, tmax) < target) return tmax;
+  double lo = 0, hi = tmax;
+  for (int k = 0; k < 40; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (min_value(pre, S, mid) >= target ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+}  // namespace
+
+double design_loss(const DesignDir& q, const std::vector<double>& m) {
+  const Pre p = pre_of(q);
+  const Sums s = sums_of(p, m);
+  return value(p.prior, s.A, s.b, s.c, nullptr);
+}
+
+std::vector<int> design_rows(const std::vector<DesignDir>& dirs, double target, int budget,
+                             int max_steps) {
+  if (dirs.empty() || dirs[0].D.empty() || budget <= 0) return {};
+  const size_t np = dirs[0].D.size();
+  std::vector<Pre> pre;
+  for (const DesignDir& q : dirs) pre.push_back(pre_of(q));
+  std::vector<size_t> all(np);
+  for (size_t i = 0; i < np; ++i) all[i] = i;
+  double B = budget;
+  // Start at the best single probe.
+  std::vector<double> m(np, 0.0);
+  size_t first = 0;
+  double fbest = -INFINITY;
+  for (size_t i = 0; i < np; ++i) {
+    std::vector<double> e(np, 0.0);
+    e[i] = B;
+    const double f = min_value(pre, e);
+    if (f > fbest) fbest = f, first = i;
+  }
+  m[first] = B;
+  maximise(pre, all, B, m, 80);
+  // Reachable: shrink the budget to the target and re-optimise there.
+  for (int round = 0; round < 3 && min_value(pre, m) >= target; ++round) {
+    const double t = scale_to(pre, m, target, 1.0);
+    for (double& x : m) x *= t;
+    B *= t;
+    maximise(pre, all, B, m, 30);
+  }
+  // A plan of a few states: the largest shares, re-optimised among themselves.
+  std::vector<size_t> order(all);
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return m[x] > m[y]; });
+  std::vector<size_t> keep;
+  for (size_t i : order)
+    if (int(keep.size()) < max_steps && m[i] >= 0.02 * B) keep.push_back(i);
+  if (keep.empty()) keep.push_back(order[0]);
+  std::vector<double> mk(np, 0.0);
+  double kept = 0;
+  for (size_t i : keep) kept += m[i];
+  for (size_t i : keep) mk[i] = m[i] * B / kept;
+  maximise(pre, keep, B, mk, 40);
+  // The fewest rows reaching the target, or the whole budget.
+  const double t = scale_to(pre, mk, target, budget / B);
+  std::vector<double> want(np);
+  for (size_t i = 0; i < np; ++i) want[i] = mk[i] * t;
+  std::vector<int> rows(np, 0);
+  int total = 0;
+  for (size_t i : keep) total += rows[i] = int(std::ceil(want[i] - 1e-9));
+  // Rounding up may pass the budget by a few rows: take them off the
+  // largest overshoots.
+  while (total > budget) {
+    size_t w = keep[0];
+    for (size_t i : keep)
+      if (rows[i] - want[i] > rows[w] - want[w]) w = i;
+    --rows[w];
+    --total;
+  }
+  return rows;
+}
 
 NextObservation next_observation(const Selection& S, const ProbeSet& P) {
   NextObservation out;
