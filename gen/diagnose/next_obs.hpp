@@ -28,10 +28,15 @@
 
 namespace boomtab::diag {
 
-// The plan aims at an expected |dBIC| of 20: then the realised difference
-// exceeds 6 (the confusion threshold) in about 90 % of repeats
-// (lambda - 1.28 x 2 sqrt(lambda) >= 6 needs lambda >= 16.4).
-constexpr double kPlanBic = 20.0;
+// The plan aims at an expected |dBIC| of 30 between every two models. The
+// design brings every pair of the group near the target at once (up to six
+// pairs of a group of four), so each must clear the confusion threshold 6
+// with more to spare than one pair alone would need (20 gives about 90 %
+// for one pair, lambda - 1.28 x 2 sqrt(lambda) >= 6; 30 gives about 98.6 %,
+// (30 - 6) / (2 sqrt(30)) = 2.2 sigma, so about 92 % for six together).
+// Development seeds 101 and 202: 20 -> 30 separated 1-2 more sets of each
+// 52-61 at about 45 more rows on average.
+constexpr double kPlanBic = 30.0;
 constexpr int kMaxFurtherRows = 500;
 constexpr int kMaxPlanSteps = 6;
 

@@ -125,9 +125,16 @@ void remaining_text(std::ostringstream& os, const Diagnosis& d) {
 void next_text(std::ostringstream& os, const NextObservation& n) {
   if (n.group.empty()) return;
   os << "what to observe next (to separate " << join(n.group, ", ") << "):\n";
-  for (const auto& r : n.plan)
-    os << fmt("  %d rows at %s, %s%s\n", r.rows, r.fuel_band.c_str(), r.state.c_str(),
+  for (const auto& r : n.plan) {
+    // Where each boom is cut, as a fraction of its length: a plan may ask
+    // for the same region cut at two places.
+    std::string at;
+    for (size_t b = 0; b < r.probe.f.size(); ++b)
+      if (r.probe.f[b] < 1) at += fmt("%sboom %zu at %.3g", at.empty() ? "" : ", ", b + 1, r.probe.f[b]);
+    os << fmt("  %d rows at %s, %s%s%s\n", r.rows, r.fuel_band.c_str(), r.state.c_str(),
+              at.empty() ? "" : (" (cut at " + at + " of its length)").c_str(),
               r.outside_domain ? " (outside the observed domain)" : "");
+  }
   for (const auto& a : n.against)
     os << fmt("  vs %-30s |dBIC| now %.1f, expected with these rows %.1f\n", a.versus.c_str(),
               a.now_delta_bic, a.expected_delta_bic);

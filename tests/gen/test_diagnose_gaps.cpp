@@ -10,6 +10,7 @@
 
 #include "diagnose/adequacy.hpp"
 #include "diagnose/diagnose.hpp"
+#include "diagnose/next_obs.hpp"
 #include "diagnose/probes.hpp"
 #include "diagnose/regimes.hpp"
 #include "diagnose/report.hpp"
@@ -107,7 +108,7 @@ static void plan_separates(void** state) {
     if (d.verdict.confused_with.empty() || m.gap < 30) continue;
     if (d.next.plan.empty() || !d.next.separates_all) continue;  // not separable within 500 rows
     ++tried;
-    for (const auto& a : d.next.against) assert_true(a.expected_delta_bic >= 20);
+    for (const auto& a : d.next.against) assert_true(a.expected_delta_bic >= kPlanBic);
     std::mt19937_64 rng(seed);
     std::vector<ObsRow> more = m.rows;
     for (const PlanStep& step : d.next.plan)
@@ -139,7 +140,7 @@ static void plan_separates_alternatives(void** state) {
     if (alts < 2 || d.verdict.effect == "mpa_bias" || !d.next.separates_all) continue;
     ++tried;
     assert_int_equal(d.next.between.size(), alts * (alts - 1) / 2);
-    for (const auto& b : d.next.between) assert_true(b.expected_delta_bic >= 20);
+    for (const auto& b : d.next.between) assert_true(b.expected_delta_bic >= kPlanBic);
     std::mt19937_64 rng(seed);
     std::vector<ObsRow> more = m.rows;
     for (const PlanStep& step : d.next.plan)
