@@ -152,7 +152,7 @@ struct NextObservation {
   std::vector<Separation> against;      // the verdict against each alternative
   std::vector<PairSeparation> between;  // each two alternatives, with the plan added
   int total_rows = 0;
-  bool separates_all = false;  // every two of the group reach an expected |dBIC| of kPlanBic (next_obs.hpp)
+  bool separates_all = false;  // every two of the group reach the target kPlanBic (next_obs.hpp)
   std::string note;
 };
 

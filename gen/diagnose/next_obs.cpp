@@ -224,9 +224,9 @@ double value(const Eigen::MatrixXd& prior, const Eigen::MatrixXd& A, const Eigen
   if (b.size() == 0) return c;
   const Eigen::MatrixXd M = prior + A;
   Eigen::LLT<Eigen::MatrixXd> llt(M);
-  const Eigen::VectorXd t =
-      llt.info() == Eigen::Success ? Eigen::VectorXd(llt.solve(b))
-                                   : Eigen::VectorXd(M.completeOrthogonalDecomposition().solve(b));
+  const Eigen::VectorXd t = llt.info() == Eigen::Success
+                                ? Eigen::VectorXd(llt.solve(b))
+                                : Eigen::VectorXd(M.completeOrthogonalDecomposition().solve(b));
   if (theta) *theta = t;
   return std::max(0.0, c - b.dot(t));
 }

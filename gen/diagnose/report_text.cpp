@@ -130,9 +130,10 @@ void next_text(std::ostringstream& os, const NextObservation& n) {
     // for the same region cut at two places.
     std::string at;
     for (size_t b = 0; b < r.probe.f.size(); ++b)
-      if (r.probe.f[b] < 1) at += fmt("%sboom %zu at %.3g", at.empty() ? "" : ", ", b + 1, r.probe.f[b]);
+      if (r.probe.f[b] < 1)
+        at += fmt("%s%.3g %% of boom %zu", at.empty() ? "" : ", ", 100 * r.probe.f[b], b + 1);
     os << fmt("  %d rows at %s, %s%s%s\n", r.rows, r.fuel_band.c_str(), r.state.c_str(),
-              at.empty() ? "" : (" (cut at " + at + " of its length)").c_str(),
+              at.empty() ? "" : (" (cut at " + at + ")").c_str(),
               r.outside_domain ? " (outside the observed domain)" : "");
   }
   for (const auto& a : n.against)
