@@ -347,10 +347,10 @@ Trial draw(const std::vector<Spacecraft>& scs, Kind kind, int index, uint64_t se
   t.index = index;
   t.sc = scs.size() > 1 && index % 3 == 2 ? 1 : 0;
   const Spacecraft& sc = scs[t.sc];
-  static const double kRates[] = {0.2, 0.5, 1, 2};
+  static const double kRates[] = {0.1, 0.2, 0.5, 1, 2, 5};
   const double fuel = 0.1 + 0.8 * u(rng);
   t.o = base(sc, fuel);
-  t.o.rate_hz = kRates[index % 4];
+  t.o.rate_hz = kRates[index % 6];
   t.o.spin_rpm = 2 + 3 * u(rng);
   t.o.sigma_arcsec = 5 + 25 * u(rng);
   const double before = 1500 + 1500 * u(rng) + 0.37 / t.o.rate_hz;
@@ -387,7 +387,7 @@ Trial draw(const std::vector<Spacecraft>& scs, Kind kind, int index, uint64_t se
 
 int xcheck(int argc, char** argv) {
   uint64_t seed = 20261225;
-  int n_break = 30, n_quiet = 10, n_kick = 10;
+  int n_break = 40, n_quiet = 20, n_kick = 20;
   for (int i = 2; i < argc; ++i) {
     auto num = [&](const char* name) {
       if (i + 1 >= argc) {
