@@ -12,6 +12,9 @@
 //   test_attitude_xsim --xcheck [--seed S] [--breaks N] [--quiet N] [--kicks N]
 //                                           more files, the goal lines
 //                                           (make attitude-xcheck)
+//   test_attitude_xsim --xcheck [--seed S] --dump break:N FILE
+//                                           one of those files written to FILE,
+//                                           with the estimator's text report
 // C++ headers first: cmocka's macros (fail, ...) clash with libstdc++.
 #include <algorithm>
 #include <chrono>
@@ -27,6 +30,7 @@
 
 #include "attitude/att_file.hpp"
 #include "attitude/estimate.hpp"
+#include "attitude/report.hpp"
 #include "model/solver.hpp"
 #include "model/spacecraft.hpp"
 #include "xsim.hpp"
@@ -388,6 +392,8 @@ Trial draw(const std::vector<Spacecraft>& scs, Kind kind, int index, uint64_t se
 int xcheck(int argc, char** argv) {
   uint64_t seed = 20261225;
   int n_break = 40, n_quiet = 20, n_kick = 20;
+  std::string dump_kind, dump_file;
+  int dump_index = -1;
   for (int i = 2; i < argc; ++i) {
     auto num = [&](const char* name) {
       if (i + 1 >= argc) {
@@ -410,15 +416,56 @@ int xcheck(int argc, char** argv) {
       n_quiet = static_cast<int>(num("--quiet"));
     else if (!std::strcmp(argv[i], "--kicks"))
       n_kick = static_cast<int>(num("--kicks"));
-    else {
-      std::fprintf(stderr, "unknown option %s (--seed S --breaks N --quiet N --kicks N)\n",
-                   argv[i]);
+    else if (!std::strcmp(argv[i], "--dump") && i + 2 < argc) {
+      const std::string spec = argv[++i];
+      dump_file = argv[++i];
+      const size_t colon = spec.find(':');
+      char* end = nullptr;
+      dump_kind = spec.substr(0, colon);
+      if (colon != std::string::npos)
+        dump_index = static_cast<int>(std::strtol(spec.c_str() + colon + 1, &end, 10));
+      if (colon == std::string::npos || !end || *end || dump_index < 0 ||
+          (dump_kind != "break" && dump_kind != "quiet" && dump_kind != "kick")) {
+        std::fprintf(stderr, "--dump: want break:N, quiet:N or kick:N and a file, got %s\n",
+                     spec.c_str());
+        return 2;
+      }
+    } else {
+      std::fprintf(
+          stderr,
+          "unknown option %s (--seed S --breaks N --quiet N --kicks N --dump KIND:N FILE)\n",
+          argv[i]);
       return 2;
     }
   }
   std::vector<Spacecraft> scs{default_spacecraft()};
   const char* other = "tests/data/spacecraft/cluster-like.json";
   if (std::filesystem::is_regular_file(other)) scs.push_back(load_spacecraft(other));
+  if (!dump_file.empty()) {
+    const Kind k = dump_kind == "break"   ? Kind::Break
+                   : dump_kind == "quiet" ? Kind::Quiet
+                                          : Kind::Kick;
+    const Trial t = draw(scs, k, dump_index, seed);
+    const xsim::Result sim = xsim::simulate(scs[t.sc], t.o);
+    std::FILE* f = std::fopen(dump_file.c_str(), "wb");
+    const bool written =
+        f && std::fwrite(sim.text.data(), 1, sim.text.size(), f) == sim.text.size();
+    if (f && std::fclose(f) != 0) f = nullptr;
+    if (!f || !written) {
+      std::fprintf(stderr, "--dump: cannot write %s\n", dump_file.c_str());
+      return 1;
+    }
+    std::printf("%s %d written to %s (%ld rows; truth: MPA", dump_kind.c_str(), dump_index,
+                dump_file.c_str(), sim.rows);
+    for (const auto& p : sim.phases)
+      std::printf(" from %.2f s [%.9f %.9f %.9f]", p.start_s, p.mpa(0), p.mpa(1), p.mpa(2));
+    std::printf(")\n");
+    att::EstimateOptions eo;
+    eo.inertia = solve(scs[t.sc], intact_state(scs[t.sc], t.o.fuel)).inertia;
+    const att::Estimate e = att::estimate_attitude(att::read_att_text(sim.text, dump_file), eo);
+    std::printf("%s", att::estimate_text(e).c_str());
+    return 0;
+  }
   std::printf(
       "attitude-xcheck: %d break files, %d without an event, %d with a thruster pulse; "
       "simulator tests/gen/xsim.hpp (spherical damper, GSL rkck); %s; seed %llu\n\n",
