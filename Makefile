@@ -225,7 +225,7 @@ plots: deps
 
 # Source formatting (.clang-format); the generated tables/*.c are left as written.
 FORMAT_SRC = $(wildcard gen/*/*.cpp gen/*/*.hpp lib/*.c lib/*.h include/*.h tests/*.h tests/*/*.c \
-               tests/*/*.h tests/*/*.cpp bench/*.c target/*.c examples/*/*.c python/boomtab/*.[ch])
+               tests/*/*.h tests/*/*.hpp tests/*/*.cpp bench/*.c target/*.c examples/*/*.c python/boomtab/*.[ch])
 .PHONY: format format-check
 format:
 	clang-format -i $(FORMAT_SRC)
