@@ -131,20 +131,50 @@ bool accepted(const NutationFit& f) {
 NutationFit fit_with_restarts(const Work& w, const Block& blk, const NutationTerm& n, size_t j,
                               const std::vector<Eigen::Vector2d>& offset) {
   std::vector<Eigen::Vector3d> tried;  // (lambda, tau, kappa) of each start
-  auto fit = [&](double lambda, double tau) {
-    NutationTerm s = n;
-    if (lambda >= 0) s.lambda = lambda, s.tau = tau, s.kappa = 0;
-    const Eigen::Vector3d key(std::max(s.lambda, 0.0), s.tau, s.kappa);
-    for (const auto& k : tried)
-      if (k == key) return NutationFit();
-    tried.push_back(key);
-    // Nothing is left of a nutation after 12 e-foldings of its start.
-    size_t i1 = blk.i1;
-    while (i1 > n.i_start + 1 && w.d.t[i1 - 1] - n.onset > 12 * s.tau) --i1;
-    return fit_nutation(w.p, blk, n.i_start, i1, s, 1.5 * w.p.spin, w.sigma, &offset,
-                        w.opt.max_nonlinear_samples);
+  // The starts of one round (lambda < 0: the term's own), each fitted once:
+  // a start tried before gives the same fit, so it is not fitted again and
+  // counts as not accepted.  The fits of one round are independent, so
+  // they run on opt.threads threads; they are considered in order.
+  auto fit_all = [&](const std::vector<std::pair<double, double>>& starts) {
+    std::vector<NutationTerm> s(starts.size(), n);
+    std::vector<size_t> i1(starts.size(), blk.i1);
+    std::vector<int> todo;
+    for (size_t q = 0; q < starts.size(); ++q) {
+      const double lambda = starts[q].first, tau = starts[q].second;
+      if (lambda >= 0) s[q].lambda = lambda, s[q].tau = tau, s[q].kappa = 0;
+      const Eigen::Vector3d key(std::max(s[q].lambda, 0.0), s[q].tau, s[q].kappa);
+      bool seen = false;
+      for (const auto& k : tried) seen = seen || k == key;
+      if (seen) continue;
+      tried.push_back(key);
+      // Nothing is left of a nutation after 12 e-foldings of its start.
+      while (i1[q] > n.i_start + 1 && w.d.t[i1[q] - 1] - n.onset > 12 * s[q].tau) --i1[q];
+      todo.push_back(static_cast<int>(q));
+    }
+    std::vector<NutationFit> out(starts.size());
+    // Each fit reads its own copy of the block (sample_track caches the
+    // block's H basis in it).
+    auto one = [&](int k) {
+      const size_t q = todo[k];
+      const Block b = blk;
+      out[q] = fit_nutation(w.p, b, n.i_start, i1[q], s[q], 1.5 * w.p.spin, w.sigma, &offset,
+                            w.opt.max_nonlinear_samples);
+    };
+    const int nt = std::min(w.opt.threads, static_cast<int>(todo.size()));
+    if (nt > 1)
+      parallel_for(static_cast<int>(todo.size()), nt, one);
+    else
+      for (int k = 0; k < static_cast<int>(todo.size()); ++k) one(k);
+    return out;
   };
-  NutationFit best = fit(-1, n.tau);
+  // Always tried beside the start: the periodogram afresh (lambda 0) and
+  // the spacecraft's predicted rate, at the start's decay time.
+  std::vector<double> lambdas{0};
+  if (std::isfinite(w.p.lambda_model)) lambdas.push_back(w.p.lambda_model);
+  std::vector<std::pair<double, double>> first{{-1, n.tau}};
+  for (double lam : lambdas) first.emplace_back(lam, n.tau);
+  const std::vector<NutationFit> f1 = fit_all(first);
+  NutationFit best = f1[0];
   // Two starts can end on two aliases of one nutation (a frequency and
   // |+-f + k 2 pi / dt| fit the samples alike but for the time tags'
   // jitter): the spacecraft's predicted rate chooses between them as in
@@ -162,16 +192,18 @@ NutationFit fit_with_restarts(const Work& w, const Block& blk, const NutationTer
   auto consider = [&](const NutationFit& f) {
     if (accepted(f) && (!accepted(best) || f.chi2_gain > best.chi2_gain + margin(f))) best = f;
   };
-  std::vector<double> lambdas{0};
-  if (std::isfinite(w.p.lambda_model)) lambdas.push_back(w.p.lambda_model);
-  for (double lam : lambdas) consider(fit(lam, n.tau));
+  for (size_t q = 1; q < f1.size(); ++q) consider(f1[q]);
   if (accepted(best)) return best;
+  // Only when none of those is accepted: the decay times of the file's
+  // other accepted nutations (the same damper) and a quarter of the stretch.
   std::vector<double> taus{0.25 * (w.d.t[blk.i1 - 1] - n.onset)};
   for (size_t k = 0; k < w.spec.nut.size(); ++k)
     if (k != j && w.spec.nut[k].enabled) taus.push_back(w.spec.nut[k].tau);
+  std::vector<std::pair<double, double>> second;
   for (double lam : lambdas)
     for (double tau : taus)
-      if (tau > 0) consider(fit(lam, tau));
+      if (tau > 0) second.emplace_back(lam, tau);
+  for (const NutationFit& f : fit_all(second)) consider(f);
   return best;
 }
 
@@ -218,8 +250,7 @@ std::vector<size_t> onset_samples(const Work& w) {
 }
 
 // Steps too small to excite a visible nutation; true if any was added.
-bool add_steps(Work& w) {
-  const Residuals res = residuals(w.p, w.spec, w.fit);
+bool add_steps(Work& w, const Residuals& res) {
   std::vector<Onset> found;
   for (const auto& b : w.spec.blocks) {
     const auto s = scan_steps(w.p, w.ws, res.r, res.nut, w.sigma, b.i0, b.i1, onset_samples(w),
@@ -317,9 +348,8 @@ void refine(Work& w) {
 // low sampling rate a window holds a few samples, and a large nutation
 // later in the file raises their noise estimate): fitted on the first
 // block's residuals and kept when the fit accepts it.
-bool add_initial_nutation(Work& w) {
+bool add_initial_nutation(Work& w, const Residuals& res) {
   if (w.initial_nut) return false;
-  const Residuals res = residuals(w.p, w.spec, w.fit);
   const Block& blk = w.spec.blocks.front();
   NutationTerm n;
   n.onset = w.d.t.front();
@@ -336,8 +366,7 @@ bool add_initial_nutation(Work& w) {
   return true;
 }
 
-bool add_residual_onsets(Work& w) {
-  const Residuals res = residuals(w.p, w.spec, w.fit);
+bool add_residual_onsets(Work& w, const Residuals& res) {
   const size_t before = w.onsets.size();
   place_all(w, residual_onsets(w.ws, res.r, w.sigma, w.opt.window_z, onset_samples(w)));
   return w.onsets.size() > before;
@@ -347,8 +376,7 @@ bool add_residual_onsets(Work& w) {
 // nutation's phase against the data, in chunks of four of its periods;
 // a bend starts a candidate onset there, which is placed like any other
 // and kept as an event only if its MPA shift passes (merge_segments).
-bool add_nutation_kinks(Work& w) {
-  const Residuals res = residuals(w.p, w.spec, w.fit);
+bool add_nutation_kinks(Work& w, const Residuals& res) {
   std::vector<Eigen::Vector2d> y(res.r), f2(w.p.n, Eigen::Vector2d::Zero());
   for (size_t i = 0; i < w.p.n; ++i) y[i] += res.nut[i];
   std::vector<Onset> cands;
@@ -463,10 +491,16 @@ Estimate estimate_attitude(const AttData& d, const EstimateOptions& opt) {
   refine(w);
   // What the first model leaves unexplained: onsets it missed, then steps
   // too small to show a nutation.
-  bool more = add_initial_nutation(w);
-  more = add_residual_onsets(w) || more;
-  more = add_steps(w) || more;
-  more = add_nutation_kinks(w) || more;
+  // One residual pass for the four: none of them changes the model or its
+  // fit (they add onsets, or an initial nutation, for the rebuild below).
+  bool more = false;
+  {
+    const Residuals res = residuals(w.p, w.spec, w.fit);
+    more = add_initial_nutation(w, res);
+    more = add_residual_onsets(w, res) || more;
+    more = add_steps(w, res) || more;
+    more = add_nutation_kinks(w, res) || more;
+  }
   if (more) {
     build_spec(w);
     refine(w);

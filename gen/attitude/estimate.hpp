@@ -59,6 +59,11 @@ struct EstimateOptions {
   // nutation rate, which chooses among the aliases of a nutation faster
   // than the sampling's Nyquist limit; without it the best fit chooses.
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Constant(NAN);
+  // Threads for the estimate's independent nutation fits (each start of a
+  // restart set is fitted on its own; the results are the same for any
+  // count).  1 where the caller already runs estimates in parallel
+  // (validate-attitude's trials).
+  int threads = 2;
 };
 
 // Torque-free body-frame nutation rate of a rigid body spinning at `spin`

@@ -223,6 +223,7 @@ TrialResult run_trial(const TrialSpec& t, TableCache& tables) {
     eo.crb_noise_arcsec = t.sim.sigma_arcsec;
     // What an operator knows: the spacecraft intact at the nominal fuel.
     eo.inertia = solve(s, intact_state(s, t.fuel_nominal)).inertia;
+    eo.threads = 1;  // the trials already run in parallel
     const Estimate e = estimate_attitude(d, eo);
     r.samples = e.n_samples;
     const double offset = d.epoch - (t.sim.iso_time ? t.sim.epoch : 0);
