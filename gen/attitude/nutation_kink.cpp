@@ -34,6 +34,13 @@ bool chunk_phase(const std::vector<double>& t, const std::vector<Eigen::Vector2d
   const Eigen::Matrix4d C = l.solve(Eigen::Matrix4d::Identity()) * s2;
   const double amp2 = th(0) * th(0) + th(1) * th(1);
   if (!(amp2 > 0) || !std::isfinite(C(0, 0) + C(1, 1))) return false;
+  // The fitted term itself must be large enough in the chunk to give a
+  // phase: at its own amplitude (c^2 + s^2 = 1) the phase's variance is
+  // about (C_cc + C_ss) / 2.  Without this, chunks long after the term
+  // has decayed into the noise pass the test below by chance (a fitted
+  // amplitude of noise is above 2 sigma in 13.5 % of them) with random
+  // phases, and a bend is found in them.
+  if (!(0.5 * (C(0, 0) + C(1, 1)) <= 0.25)) return false;
   // sigma of atan2(s, c) (propagated through the 2 x 2 covariance of c, s).
   const Eigen::Vector2d g(-th(1) / amp2, th(0) / amp2);
   const double var = g.dot(C.topLeftCorner<2, 2>() * g);

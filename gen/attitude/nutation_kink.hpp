@@ -25,7 +25,8 @@ struct NutationKink {
 // Over samples [i0, i1) at times t: y, the data minus the steady model;
 // f1, the fitted nutation; f2, its quadrature (the same term a quarter of a
 // cycle on); onset and tau, the fitted term's.  Chunks of `chunk_s` seconds (at least 12 samples
-// each); a chunk's phase is used when its 1-sigma is below 0.5 rad.  `found` when the best bend
+// each); a chunk's phase is used when its 1-sigma is below 0.5 rad, both at the
+// amplitude the chunk's fit gives and at the fitted term's own.  `found` when the best bend
 // beats the straight line by more than `threshold`.
 NutationKink find_nutation_kink(const std::vector<double>& t, const std::vector<Eigen::Vector2d>& y,
                                 const std::vector<Eigen::Vector2d>& f1,
