@@ -180,11 +180,15 @@ static void rounds(timing_ctx *c, const double *rnd, const double *seq,
       }
 }
 
-static double ratio_median(const double *a, const double *b, double scale) {
+/* Median over n <= ROUNDS rounds of a[r] / (scale b[r]). */
+static double ratio_median_n(const double *a, const double *b, double scale, int n) {
   double q[ROUNDS];
   int r;
-  for (r = 0; r < ROUNDS; r++) q[r] = a[r] / (scale * b[r]);
-  return median(q, ROUNDS);
+  for (r = 0; r < n; r++) q[r] = a[r] / (scale * b[r]);
+  return median(q, n);
+}
+static double ratio_median(const double *a, const double *b, double scale) {
+  return ratio_median_n(a, b, scale, ROUNDS);
 }
 
 static void time_all(timing_ctx *c) {
@@ -233,6 +237,39 @@ static void time_all(timing_ctx *c) {
          median(ns[ORD_FRESH][OP_EVAL], ROUNDS), best);
 }
 
+/* `--lengths`: one curve against one steffen on random sequences of
+ * SWEEP_MAX / len distinct X, each replayed to SWEEP_MAX calls a round:
+ * where a sequence is short enough for the branch predictor to learn,
+ * GSL's search gains and the index's branch-free look-up does not (the
+ * figures docs/api.md, *Speed*, gives for the choice of fresh X). */
+#define SWEEP_MAX (1 << 20)
+#define SWEEP_ROUNDS 11 /* <= ROUNDS, the medians' scratch */
+static void time_lengths(timing_ctx *c) {
+  static double pts[SWEEP_MAX], ns[2][SWEEP_ROUNDS];
+  static const int lens[] = {1024, 4096, 16384, 65536, 262144, SWEEP_MAX};
+  const double L = c->t->boom[0].length_m;
+  unsigned long long s = 12345;
+  int i, r, op;
+  for (i = 0; i < SWEEP_MAX; i++) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    pts[i] = L * (double)(s >> 11) * (1.0 / 9007199254740992.0);
+  }
+  printf("\nsequence length sweep: %d calls a round, %d interleaved rounds; medians\n", SWEEP_MAX,
+         SWEEP_ROUNDS);
+  printf(
+      "| distinct X | passes | `bt_curve_eval` ns | `steffen` ns | ratio "
+      "|\n|---:|---:|---:|---:|---:|\n");
+  c->pts = pts;
+  for (i = 0; i < (int)(sizeof lens / sizeof lens[0]); i++) {
+    c->npt = lens[i];
+    c->reps = SWEEP_MAX / lens[i];
+    for (r = 0; r < SWEEP_ROUNDS; r++)
+      for (op = 0; op < 2; op++) ns[op][r] = time_op(c, op == 0 ? OP_CURVE : OP_STEFFEN1);
+    printf("| %d | %d | %.1f | %.1f | %.2f |\n", lens[i], c->reps, median(ns[0], SWEEP_ROUNDS),
+           median(ns[1], SWEEP_ROUNDS), ratio_median_n(ns[0], ns[1], 1, SWEEP_ROUNDS));
+  }
+}
+
 /* ---------------------------------------------------------------- accuracy */
 
 int main(int argc, char **argv) {
@@ -247,8 +284,8 @@ int main(int argc, char **argv) {
   bt_state st;
   bt_eval_result er;
   timing_ctx c;
-  if (argc != 3) {
-    fprintf(stderr, "usage: compare TABLE.btab DENSE_REF.btab\n");
+  if (argc != 3 && !(argc == 4 && strcmp(argv[3], "--lengths") == 0)) {
+    fprintf(stderr, "usage: compare TABLE.btab DENSE_REF.btab [--lengths]\n");
     return 2;
   }
   if (load(argv[1], buf_t, sizeof buf_t, &t) || load(argv[2], buf_r, sizeof buf_r, &r)) return 1;
@@ -321,7 +358,10 @@ int main(int argc, char **argv) {
   c.gphi = gphi;
   c.acc = acc;
   c.sink = 0;
-  time_all(&c);
+  if (argc == 4)
+    time_lengths(&c);
+  else
+    time_all(&c);
   for (q = 0; q < NQ; q++) gsl_interp_free(gi[q]);
   gsl_interp_free(gphi);
   gsl_interp_accel_free(acc);

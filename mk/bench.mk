@@ -6,7 +6,7 @@ BENCH_CMP     := $(BUILD)/bench/compare
 BENCH_REF_DIR := $(BUILD)/bench/ref
 BENCH_TABLE   := tables/mms-like-f0.30.btab
 
-.PHONY: bench-compare bench-crc-small
+.PHONY: bench-compare bench-compare-lengths bench-crc-small
 
 $(BENCH_CMP): bench/compare.c include/boomtab.h $(LIB_A)
 	@mkdir -p $(@D)
@@ -19,6 +19,12 @@ $(BENCH_REF_DIR)/mms-like-f0.30.btab: $(BOOMTAB)
 
 bench-compare: $(BENCH_CMP) $(BENCH_REF_DIR)/mms-like-f0.30.btab
 	@$(BENCH_CMP) $(BENCH_TABLE) $(BENCH_REF_DIR)/mms-like-f0.30.btab
+
+# make bench-compare-lengths: one curve against one steffen on random X
+# sequences of 1024 .. 2^20 distinct points, each replayed to the same
+# count of calls (why bench-compare times fresh X: docs/api.md, *Speed*).
+bench-compare-lengths: $(BENCH_CMP) $(BENCH_REF_DIR)/mms-like-f0.30.btab
+	@$(BENCH_CMP) $(BENCH_TABLE) $(BENCH_REF_DIR)/mms-like-f0.30.btab --lengths
 
 # make bench-crc-small: bt_table_load with the byte-wise CRC (BT_CRC_SMALL,
 # the Cortex-M4 build's) against the production loader (bench/crc_small.c).
