@@ -163,6 +163,17 @@ static double time_op(timing_ctx *c, int op) {
   return (now_ns() - t0) / ((double)c->reps * c->npt);
 }
 
+/* n X uniform on [0, L] by a fixed LCG: the same points on every run, and
+ * the first n of a longer draw are a shorter one's. */
+static void random_points(double *p, int n, double L) {
+  unsigned long long s = 12345;
+  int i;
+  for (i = 0; i < n; i++) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    p[i] = L * (double)(s >> 11) * (1.0 / 9007199254740992.0);
+  }
+}
+
 /* The three point orders of the header comment. */
 enum { ORD_FRESH, ORD_REPLAY, ORD_SORTED, ORD_COUNT };
 
@@ -194,13 +205,9 @@ static double ratio_median(const double *a, const double *b, double scale) {
 static void time_all(timing_ctx *c) {
   static double rnd[NPT], seq[NPT], ns[ORD_COUNT][OP_COUNT][ROUNDS];
   const double L = c->t->boom[0].length_m;
-  unsigned long long s = 12345;
   double best;
   int i, op, o;
-  for (i = 0; i < NPT; i++) { /* a fixed LCG: the same points on every run */
-    s = s * 6364136223846793005ull + 1442695040888963407ull;
-    rnd[i] = L * (double)(s >> 11) * (1.0 / 9007199254740992.0);
-  }
+  random_points(rnd, NPT, L);
   memcpy(seq, rnd, sizeof seq);
   qsort(seq, NPT, sizeof *seq, cmp_d);
   rounds(c, rnd, seq, ns);
@@ -248,12 +255,8 @@ static void time_lengths(timing_ctx *c) {
   static double pts[SWEEP_MAX], ns[2][SWEEP_ROUNDS];
   static const int lens[] = {1024, 4096, 16384, 65536, 262144, SWEEP_MAX};
   const double L = c->t->boom[0].length_m;
-  unsigned long long s = 12345;
   int i, r, op;
-  for (i = 0; i < SWEEP_MAX; i++) {
-    s = s * 6364136223846793005ull + 1442695040888963407ull;
-    pts[i] = L * (double)(s >> 11) * (1.0 / 9007199254740992.0);
-  }
+  random_points(pts, SWEEP_MAX, L);
   printf("\nsequence length sweep: %d calls a round, %d interleaved rounds; medians\n", SWEEP_MAX,
          SWEEP_ROUNDS);
   printf(
