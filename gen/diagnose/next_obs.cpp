@@ -9,13 +9,13 @@ namespace boomtab::diag {
 
 namespace {
 
-// What the rows so far know about one model: its parameters, the
-// covariance of its free parameters and the directions they leave free.
+// What the rows so far know about one model: its parameters and the
+// precision of its free parameters, (C + 1e8 N N^T)^-1 for pinv_sym's
+// covariance C and null directions N: the rows' Gram matrix on its range,
+// 1e-8 on the directions the rows leave free.
 struct Known {
   std::vector<std::string> model;
   std::vector<double> u;
-  Eigen::MatrixXd C, N;
-  // The precision (C + 1e8 N N^T)^-1 of the same prior, for the design.
   Eigen::MatrixXd prior;
 };
 
@@ -27,18 +27,10 @@ Known known(const Linearization& L, unsigned mask, const std::vector<double>& u)
   Eigen::MatrixXd G(I.size(), I.size());
   for (size_t i = 0; i < I.size(); ++i)
     for (size_t j = 0; j < I.size(); ++j) G(i, j) = L.Q(I[i], I[j]);
-  pinv_sym(G, k.C, k.N);
-  k.prior = Eigen::MatrixXd::Zero(G.rows(), G.cols());
-  if (G.rows() > 0) {
-    // pinv_sym's eigenvalues kept: lambda on the range of C, 1e-8 on N.
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G);
-    const Eigen::VectorXd& lam = es.eigenvalues();
-    const double thr = std::max(1e-6, 1e-12 * std::fabs(lam.maxCoeff()));
-    for (int j = 0; j < lam.size(); ++j) {
-      const Eigen::VectorXd v = es.eigenvectors().col(j);
-      k.prior.noalias() += (lam[j] > thr ? lam[j] : 1e-8) * v * v.transpose();
-    }
-  }
+  Eigen::MatrixXd C, N;
+  pinv_sym(G, C, N);
+  // N spans eigenvectors of G: G less its part there, 1e-8 in its place.
+  k.prior = G - N * (N.transpose() * G * N) * N.transpose() + 1e-8 * N * N.transpose();
   return k;
 }
 
@@ -68,32 +60,6 @@ struct Step {
   int rows;
 };
 
-// One probe's share of a plan: the difference at one of its band's nodes
-// and the rows that fall near that node.
-struct Term {
-  Diff d;
-  double rows;
-};
-
-// Expected chi2 the refitting model k loses with the plan's rows, if the
-// other one is the truth: D^T (diag(I / m) + J C J^T)^-1 D over the plan's
-// terms (each step's rows spread over its band's nodes by their weights).
-double lost(const std::vector<Term>& ts, const Known& k, bool a) {
-  const int p = int(ts.size()), nk = int(k.C.rows());
-  Eigen::VectorXd D(2 * p);
-  Eigen::MatrixXd J(2 * p, nk), K = Eigen::MatrixXd::Zero(2 * p, 2 * p);
-  for (int s = 0; s < p; ++s) {
-    D.segment<2>(2 * s) = ts[s].d.d;
-    if (nk) J.middleRows(2 * s, 2) = a ? ts[s].d.Ja : ts[s].d.Jb;
-    K.block<2, 2>(2 * s, 2 * s) = Eigen::Matrix2d::Identity() / ts[s].rows;
-  }
-  if (nk) {
-    K += J * k.C * J.transpose();
-    if (k.N.cols() > 0) K += 1e8 * (J * k.N) * (J * k.N).transpose();
-  }
-  return D.dot(K.completeOrthogonalDecomposition().solve(D));
-}
-
 struct Alt {
   Known k;
   std::string label;
@@ -105,19 +71,6 @@ struct Pair {
   const Known* a;
   const Known* b;
 };
-
-// Expected |dBIC| between two models with the plan added: the smaller of
-// the two directions (either one being the truth).
-double separation(const ProbeSet& P, const Pair& q, const std::vector<Step>& plan) {
-  if (plan.empty()) return 0;
-  std::vector<Term> ts;
-  for (const Step& s : plan) {
-    const Probe& pr = P.probes[s.probe];
-    for (size_t j = 0; j < pr.nodes.size(); ++j)
-      ts.push_back({diff_at(P.L, pr.nodes[j], *q.a, *q.b), s.rows * pr.weights[j]});
-  }
-  return std::min(lost(ts, *q.a, true), lost(ts, *q.b, false));
-}
 
 PlanStep step_of(const ProbeSet& P, const Step& s) {
   PlanStep r;
@@ -164,15 +117,23 @@ std::vector<DesignDir> design_dirs(const ProbeSet& P, const std::vector<Pair>& p
   return dirs;
 }
 
-std::vector<Step> plan_rows(const ProbeSet& P, const std::vector<Pair>& pairs) {
-  const std::vector<int> rows =
-      design_rows(design_dirs(P, pairs), kPlanBic, kMaxFurtherRows, kMaxPlanSteps);
+std::vector<Step> plan_rows(const std::vector<DesignDir>& dirs) {
+  const std::vector<int> rows = design_rows(dirs, kPlanBic, kMaxFurtherRows, kMaxPlanSteps);
   std::vector<Step> plan;
   for (size_t i = 0; i < rows.size(); ++i)
     if (rows[i] > 0) plan.push_back({i, rows[i]});
   std::stable_sort(plan.begin(), plan.end(),
                    [](const Step& x, const Step& y) { return x.rows > y.rows; });
   return plan;
+}
+
+// Expected |dBIC| between the two models of pair k (directions 2k, 2k + 1
+// of design_dirs) with the plan added: the smaller of the two directions
+// (either one being the truth), the loss the design maximised.
+double separation(const std::vector<DesignDir>& dirs, size_t k, const std::vector<Step>& plan) {
+  std::vector<double> m(dirs[2 * k].D.size(), 0.0);
+  for (const Step& s : plan) m[s.probe] += s.rows;
+  return std::min(design_loss(dirs[2 * k], m), design_loss(dirs[2 * k + 1], m));
 }
 
 }  // namespace
@@ -419,10 +380,11 @@ NextObservation next_observation(const Selection& S, const ProbeSet& P) {
   for (const Alt& alt : alts) pairs.push_back({&a, &alt.k});
   for (size_t i = 0; i < alts.size(); ++i)
     for (size_t j = i + 1; j < alts.size(); ++j) pairs.push_back({&alts[i].k, &alts[j].k});
-  const std::vector<Step> plan = plan_rows(P, pairs);
+  const std::vector<DesignDir> dirs = design_dirs(P, pairs);
+  const std::vector<Step> plan = plan_rows(dirs);
   out.separates_all = true;
   for (size_t k = 0; k < pairs.size(); ++k) {
-    const double e = separation(P, pairs[k], plan);
+    const double e = separation(dirs, k, plan);
     if (k < alts.size())
       out.against.push_back({alts[k].label, alts[k].now, e});
     else
