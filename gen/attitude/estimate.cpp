@@ -427,8 +427,8 @@ void move_boundary(ModelSpec& s, size_t bi, size_t k, const std::vector<double>&
 // fitted models on both sides (event_time.hpp); the blocks follow the
 // posterior median's split and the model is refitted, twice at most.
 void time_onsets(Work& w) {
-  const double scale = w.p.sigma_given ? std::max(1.0, w.out.noise.chi2_per_dof) : 1.0;
   for (int pass = 0; pass < 2; ++pass) {
+    const double scale = w.p.sigma_given ? std::max(1.0, w.out.noise.chi2_per_dof) : 1.0;
     bool moved = false;
     for (size_t bi = 1; bi < w.spec.blocks.size(); ++bi) {
       const Block &A = w.spec.blocks[bi - 1], &B = w.spec.blocks[bi];
@@ -454,7 +454,15 @@ void time_onsets(Work& w) {
       }
     }
     if (!moved) return;
+    // The noise estimate came from the fit before the move, whose misplaced
+    // boundary put the samples between the old and the new split on the
+    // wrong side: one sample of a large nutation on the wrong side (at
+    // 0.1 Hz, 0.5 deg against 20 arcsec of noise) raised it by a fifth.
     global_fit(w);
+    update_noise(w);
+    global_fit(w);
+    // The misfit at the noise now used (update_noise's is at the old one).
+    w.out.noise.chi2_per_dof = w.fit.chi2 / (2 * w.fit.n - w.fit.n_par);
   }
 }
 

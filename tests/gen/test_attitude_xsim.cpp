@@ -332,6 +332,26 @@ void file_variations_are_read(void** state) {
   assert_true(worst * 206264.8 < 6 * std::sqrt(3.0) * t.o.sigma_arcsec);
 }
 
+// xcheck seed 2, break 6 (0.1 Hz, a 0.55 deg nutation at the event): the
+// first placement put the boundary one sample late, so one sample of the
+// nutation sat on the steady side of the fit the noise was estimated from
+// (23.9 arcsec on one axis for 19.8 true) until the noise was re-estimated
+// after the event-time scan moved the boundary.  Drawn by the xcheck's own
+// draw (defined below).
+Trial draw(const std::vector<Spacecraft>& scs, Kind kind, int index, uint64_t seed);
+
+void noise_estimated_after_the_boundary_moves(void** state) {
+  (void)state;
+  const Spacecraft sc = default_spacecraft();
+  const Trial t = draw({sc}, Kind::Break, 6, 2);
+  assert_near(t.o.rate_hz, 0.1, 1e-12);
+  const Outcome r = run_trial(sc, t);
+  check_common(t, r);
+  assert_int_equal(r.events, 1);
+  assert_true(r.time_error_s < r.spin_period_s);
+  for (int a = 0; a < 2; ++a) assert_rel_near(r.noise_arcsec[a], t.o.sigma_arcsec, 0.10, 1);
+}
+
 // ------------------------------------------------------------ --xcheck
 
 const char* goal(bool met) {
@@ -613,6 +633,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(break_found_within_a_spin_period),
       cmocka_unit_test(quiet_file_has_no_event),
       cmocka_unit_test(kick_is_not_a_break),
+      cmocka_unit_test(noise_estimated_after_the_boundary_moves),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
