@@ -313,10 +313,13 @@ void place_all(Work& w, const std::vector<Onset>& cands) {
   }
   std::sort(w.onsets.begin(), w.onsets.end(),
             [](const Onset& x, const Onset& y) { return x.k < y.k; });
-  // Two placements of one disturbance: keep the first.
+  // Two placements of one disturbance: keep the first.  Placements closer
+  // than half a window are one disturbance too (no fit separates them, and
+  // the few samples between would make a segment of their own).
   std::vector<Onset> u;
   for (const auto& o : w.onsets)
-    if (u.empty() || o.k > u.back().k) u.push_back(o);
+    if (u.empty() || o.k >= u.back().k + std::max<size_t>(1, w.ws[o.w_first].n() / 2))
+      u.push_back(o);
   w.onsets = u;
 }
 

@@ -67,27 +67,64 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
   // onset the next three windows start none: their baseline still holds
   // the rise of the first (a window the onset straddled would otherwise
   // make the full window after it look like a second onset).
-  std::vector<Onset> out;
+  std::vector<size_t> usable;
+  for (size_t k = 0; k < ws.size(); ++k)
+    if (ws[k].usable) usable.push_back(k);
+  std::vector<char> fired(usable.size(), 0);
   std::vector<double> recent;  // usable windows, oldest first, at most four
   *initial_nutation = false;
   int quiet_for = 0;  // usable windows left that may not start an onset
-  for (size_t k = 0; k < ws.size(); ++k) {
-    const Window& w = ws[k];
-    if (!w.usable) continue;
+  for (size_t u = 0; u < usable.size(); ++u) {
+    const Window& w = ws[usable[u]];
     if (recent.empty()) *initial_nutation = w.nutating;
     bool fire = false;
     if (recent.size() >= 2 && quiet_for == 0) {
       const double base = *std::max_element(recent.begin(), recent.end() - 1);
       fire = w.nutating && w.z > 4 * std::max(base, 1.0) + z_threshold;
     }
-    if (fire) {
-      Onset o;
-      o.w_first = k;
-      out.push_back(o);
-    }
+    fired[u] = fire;
     quiet_for = fire ? 3 : std::max(quiet_for - 1, 0);
     recent.push_back(w.z);
     if (recent.size() > 4) recent.erase(recent.begin());
+  }
+  // A nutation a few times the noise raises each window only a little,
+  // but for as long as it decays.  So, out of a quiet stretch (the
+  // baseline above below z = 2) and with no onset of
+  // the rule above from three windows before to three after, a nutating
+  // window also starts one when the sum of its and the next three usable
+  // windows' z, over sqrt(4) (a z itself on noise), clears the same bar
+  // (seed 11 kick file 10: an 88 arcsec pulse in 29.6 arcsec of noise at
+  // 1 Hz gave windows of z 9.9, 8.1, 4.7, 13.9 after one it straddled, the
+  // first 0.1 under the single-window bar and the others behind a baseline
+  // the straddled one had raised; missed, the pulse's nutation passed for
+  // noise and raised the noise estimate by a quarter).  The quiet stretch
+  // keeps it out of a decaying nutation (whose windows wander about the
+  // threshold), the distance from the other rule's onsets keeps it from
+  // placing one disturbance twice (a window just before a large onset
+  // would sum that onset's windows).
+  constexpr size_t kAhead = 4;
+  for (size_t u = 4; u + kAhead <= usable.size(); ++u) {
+    const Window& w = ws[usable[u]];
+    if (!w.nutating) continue;
+    bool near = false;
+    for (size_t j = u - 3; j < u + kAhead; ++j) near = near || fired[j];
+    if (near) continue;
+    const double base =
+        std::max({ws[usable[u - 4]].z, ws[usable[u - 3]].z, ws[usable[u - 2]].z});
+    if (base >= 2) continue;
+    double sum = 0;
+    for (size_t j = 0; j < kAhead; ++j) sum += ws[usable[u + j]].z;
+    if (sum / std::sqrt(double(kAhead)) > 4 * std::max(base, 1.0) + z_threshold) {
+      fired[u] = 2;
+      u += kAhead;  // its own windows start no second one
+    }
+  }
+  std::vector<Onset> out;
+  for (size_t u = 0; u < usable.size(); ++u) {
+    if (!fired[u]) continue;
+    Onset o;
+    o.w_first = usable[u];
+    out.push_back(o);
   }
   return out;
 }

@@ -1,7 +1,8 @@
 // The nutation fits' model choice per segment (gen/attitude/estimate.cpp):
 // two trials of validate-attitude's development seed 7 at 0.1 Hz where a
-// nutation was left out of its segment and its residuals passed for noise
-// (below).  Each nutation must be fitted at the simulator's frequency
+// nutation was left out of its segment and its residuals passed for noise,
+// an event under a larger nutation (seed 7) and a small pulse the windows
+// missed (seed 11; below).  Each nutation must be fitted at the simulator's frequency
 // (1e-3 rad/s) and decay time (10 %), and the noise estimated within 10 %
 // of the simulator's.
 // C++ headers first: cmocka's macros (fail, ...) clash with libstdc++.
@@ -25,14 +26,16 @@ using namespace boomtab::att;
 
 namespace {}  // namespace
 
-// Trial `index` of validate-attitude's development seed 7, estimated as
-// the validation does (the spacecraft intact at the nominal fuel known).
-Estimate development_trial(int index, SimResult* r, TrialSpec* spec) {
+// Trial `index` of validate-attitude's development seed `seed` (7 unless
+// given), estimated as the validation does (the spacecraft intact at the
+// nominal fuel known).
+Estimate development_trial(int index, SimResult* r, TrialSpec* spec,
+                           TrialKind kind = TrialKind::Break, unsigned long long seed = 7) {
   ValidateOptions vo;
-  vo.seed = 7;
+  vo.seed = seed;
   const std::vector<Spacecraft> sc{default_spacecraft(),
                                    load_spacecraft("tests/data/spacecraft/cluster-like.json")};
-  *spec = draw_trial(vo, sc, TrialKind::Break, index);
+  *spec = draw_trial(vo, sc, kind, index);
   const Spacecraft& s = sc[spec->sc];
   *r = simulate(s, spec->sim);
   EstimateOptions opt;
@@ -124,11 +127,32 @@ static void event_under_a_larger_nutation_found(void** state) {
   assert_near(e.nutations[k1].frequency_rad_s, ph[1].modes.nutation_rad_s, 1e-4);
 }
 
+// Seed 11, kick file 10: 1 Hz, a 0.024 deg pulse (88 arcsec at the onset,
+// decay time 900 s) in 29.6 arcsec of noise, no inertia change.  Each
+// window of a spin period (12 s, shorter than the 20 s nutation period,
+// so its own steady fit takes up part of the nutation) rose only a little:
+// the first full one 0.1 under the single-window bar, the next ones behind
+// a baseline the straddled window had raised.  Missed, the nutation passed
+// for noise (36.9 arcsec estimated, sigma 1.23 x the Cramer-Rao bound).
+// The sum over four windows finds it; it must be fitted as a pulse (no
+// event) at the simulator's frequency and decay time, the noise within
+// 10 %.
+static void small_pulse_found_over_four_windows(void** state) {
+  (void)state;
+  SimResult r;
+  TrialSpec t;
+  const Estimate e = development_trial(10, &r, &t, TrialKind::Kick, 11);
+  assert_true(t.sim.rate_hz == 1 && t.sim.kick_deg > 0.02 && t.sim.kick_deg < 0.03);
+  assert_int_equal(e.events.size(), 0);
+  check_fit(e, r, t, "pulse", 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(initial_nutation_fitted_at_low_rate),
       cmocka_unit_test(event_nutation_fitted_after_a_failed_start),
       cmocka_unit_test(event_under_a_larger_nutation_found),
+      cmocka_unit_test(small_pulse_found_over_four_windows),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
