@@ -6,8 +6,8 @@ set key top right
 set output 'attitude_spin_axis.png'.part
 set multiplot layout 2,1 title 'spin axis in the body frame (direction of the angular momentum), segments and events (red: event, orange dashed: nutation without an MPA change)'
 unset arrow
-set arrow from 0.8331944444, graph 0 to 0.8331944444, graph 1 nohead lw 2 lc rgb '#d62728' front
-set arrow from 2.499861111, graph 0 to 2.499861111, graph 1 nohead lw 1.5 dt 2 lc rgb '#ff7f0e' front
+set arrow from 0.8332979463, graph 0 to 0.8332979463, graph 1 nohead lw 2 lc rgb '#d62728' front
+set arrow from 2.500007161, graph 0 to 2.500007161, graph 1 nohead lw 1.5 dt 2 lc rgb '#ff7f0e' front
 set xlabel 'time since the first sample (h)'
 set ylabel 'OCS tilt x (deg)'
 plot 'attitude_track.dat' u 1:2 w d lc rgb '#aaaaaa' t 'samples', 'attitude_windows.dat' u 1:2 w p pt 7 ps 0.35 lc rgb '#1f77b4' t 'window mean', 'attitude_segments.dat' u 1:2 w l lw 3 lc rgb '#2ca02c' t 'segment MPA'
@@ -15,12 +15,12 @@ set ylabel 'OCS tilt y (deg)'
 plot 'attitude_track.dat' u 1:3 w d lc rgb '#aaaaaa' t 'samples', 'attitude_windows.dat' u 1:3 w p pt 7 ps 0.35 lc rgb '#1f77b4' t 'window mean', 'attitude_segments.dat' u 1:3 w l lw 3 lc rgb '#2ca02c' t 'segment MPA'
 unset multiplot
 unset arrow
-set arrow from 0.8331944444, graph 0 to 0.8331944444, graph 1 nohead lw 2 lc rgb '#d62728' front
-set arrow from 2.499861111, graph 0 to 2.499861111, graph 1 nohead lw 1.5 dt 2 lc rgb '#ff7f0e' front
+set arrow from 0.8332979463, graph 0 to 0.8332979463, graph 1 nohead lw 2 lc rgb '#d62728' front
+set arrow from 2.500007161, graph 0 to 2.500007161, graph 1 nohead lw 1.5 dt 2 lc rgb '#ff7f0e' front
 set output 'attitude_nutation.png'.part
 set logscale y
 set format y '%g'
-set title 'nutation half-angle, RMS per window (fits: event at 0.8332 h: 0.887 deg, tau 900.3 s; pulse at 2.5 h: 0.368 deg, tau 899.6 s)'
+set title 'nutation half-angle, RMS per window (fits: event at 0.8333 h: 0.887 deg, tau 900.3 s; pulse at 2.5 h: 0.368 deg, tau 899.5 s)'
 set xlabel 'time since the first sample (h)'
 set ylabel 'nutation half-angle (deg)'
 plot 'attitude_windows.dat' u 1:($4>0?$4:1/0) w p pt 7 ps 0.45 lc rgb '#1f77b4' t 'measured (noise removed)', '' u 1:($5>$6/100?$5:1/0) w l lw 2 lc rgb '#000000' t 'fitted decay', '' u 1:6 w l dt 2 lc rgb '#777777' t 'noise floor of one window'
