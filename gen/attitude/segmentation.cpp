@@ -109,8 +109,7 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
     bool near = false;
     for (size_t j = u - 3; j < u + kAhead; ++j) near = near || fired[j];
     if (near) continue;
-    const double base =
-        std::max({ws[usable[u - 4]].z, ws[usable[u - 3]].z, ws[usable[u - 2]].z});
+    const double base = std::max({ws[usable[u - 4]].z, ws[usable[u - 3]].z, ws[usable[u - 2]].z});
     if (base >= 2) continue;
     double sum = 0;
     for (size_t j = 0; j < kAhead; ++j) sum += ws[usable[u + j]].z;
