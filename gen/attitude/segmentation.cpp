@@ -88,10 +88,10 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
     if (recent.size() > 4) recent.erase(recent.begin());
   }
   // A nutation a few times the noise raises each window only a little,
-  // but for as long as it decays.  So, out of a quiet stretch (the
-  // baseline above below z = 2) and with no onset of
-  // the rule above from three windows before to three after, a nutating
-  // window also starts one when the sum of its and the next three usable
+  // but for as long as it decays.  So, out of a quiet stretch (the same
+  // three baseline windows all below z = 2) and with no onset of the rule
+  // above from three windows before to three after, a nutating window
+  // also starts one when the sum of its and the next three usable
   // windows' z, over sqrt(4) (a z itself on noise), clears the same bar
   // (seed 11 kick file 10: an 88 arcsec pulse in 29.6 arcsec of noise at
   // 1 Hz gave windows of z 9.9, 8.1, 4.7, 13.9 after one it straddled, the
