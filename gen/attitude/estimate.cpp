@@ -232,6 +232,11 @@ void refine_nutations(Work& w) {
   }
 }
 
+// chi^2 per degree of freedom of a fit (two axes per sample).
+double chi2_per_dof(const LinearFit& f) {
+  return f.chi2 / (2 * f.n - f.n_par);
+}
+
 // Per-axis noise from the residuals (or the file's sigma, scaled up when
 // the residuals say the data are noisier).
 void update_noise(Work& w) {
@@ -239,7 +244,7 @@ void update_noise(Work& w) {
   const Eigen::Vector2d est = (w.fit.rss / dof_axis).cwiseSqrt();
   w.out.noise.residual_arcsec[0] = est(0) * kArcsecPerRad;
   w.out.noise.residual_arcsec[1] = est(1) * kArcsecPerRad;
-  w.out.noise.chi2_per_dof = w.fit.chi2 / (2 * dof_axis);
+  w.out.noise.chi2_per_dof = chi2_per_dof(w.fit);
   if (!w.p.sigma_given) w.sigma = est;
 }
 
@@ -465,7 +470,7 @@ void time_onsets(Work& w) {
     update_noise(w);
     global_fit(w);
     // The misfit at the noise now used (update_noise's is at the old one).
-    w.out.noise.chi2_per_dof = w.fit.chi2 / (2 * w.fit.n - w.fit.n_par);
+    w.out.noise.chi2_per_dof = chi2_per_dof(w.fit);
   }
 }
 

@@ -70,18 +70,20 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
   std::vector<size_t> usable;
   for (size_t k = 0; k < ws.size(); ++k)
     if (ws[k].usable) usable.push_back(k);
-  std::vector<char> fired(usable.size(), 0);
+  std::vector<bool> fired(usable.size(), false);
+  // Each window's baseline (NaN before two windows) and the bar it sets.
+  std::vector<double> base(usable.size(), NAN), bar(usable.size(), NAN);
   std::vector<double> recent;  // usable windows, oldest first, at most four
   *initial_nutation = false;
   int quiet_for = 0;  // usable windows left that may not start an onset
   for (size_t u = 0; u < usable.size(); ++u) {
     const Window& w = ws[usable[u]];
     if (recent.empty()) *initial_nutation = w.nutating;
-    bool fire = false;
-    if (recent.size() >= 2 && quiet_for == 0) {
-      const double base = *std::max_element(recent.begin(), recent.end() - 1);
-      fire = w.nutating && w.z > 4 * std::max(base, 1.0) + z_threshold;
+    if (recent.size() >= 2) {
+      base[u] = *std::max_element(recent.begin(), recent.end() - 1);
+      bar[u] = 4 * std::max(base[u], 1.0) + z_threshold;
     }
+    const bool fire = recent.size() >= 2 && quiet_for == 0 && w.nutating && w.z > bar[u];
     fired[u] = fire;
     quiet_for = fire ? 3 : std::max(quiet_for - 1, 0);
     recent.push_back(w.z);
@@ -89,7 +91,7 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
   }
   // A nutation a few times the noise raises each window only a little,
   // but for as long as it decays.  So, out of a quiet stretch (the same
-  // three baseline windows all below z = 2) and with no onset of the rule
+  // baseline, of three windows there, below z = 2) and with no onset of the rule
   // above from three windows before to three after, a nutating window
   // also starts one when the sum of its and the next three usable
   // windows' z, over sqrt(4) (a z itself on noise), clears the same bar
@@ -109,12 +111,11 @@ std::vector<Onset> onset_candidates(const std::vector<Window>& ws, double z_thre
     bool near = false;
     for (size_t j = u - 3; j < u + kAhead; ++j) near = near || fired[j];
     if (near) continue;
-    const double base = std::max({ws[usable[u - 4]].z, ws[usable[u - 3]].z, ws[usable[u - 2]].z});
-    if (base >= 2) continue;
+    if (!(base[u] < 2)) continue;
     double sum = 0;
     for (size_t j = 0; j < kAhead; ++j) sum += ws[usable[u + j]].z;
-    if (sum / std::sqrt(double(kAhead)) > 4 * std::max(base, 1.0) + z_threshold) {
-      fired[u] = 2;
+    if (sum / std::sqrt(double(kAhead)) > bar[u]) {
+      fired[u] = true;
       u += kAhead;  // its own windows start no second one
     }
   }
